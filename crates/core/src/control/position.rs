@@ -1,0 +1,36 @@
+//! Trajectory control, the paper's eq. (9).
+
+use nalgebra::Vector3;
+
+use super::Gains;
+use crate::trajectory::PathPoint;
+
+/// Eq. (9): the commanded acceleration `a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d)`,
+/// plus `r̈_d` when `feedforward` is set (not in the paper), m/s², inertial.
+///
+/// ```
+/// # use quatcopter_core::control::{Gains, acceleration_command};
+/// # use quatcopter_core::trajectory::PathPoint;
+/// # use nalgebra::Vector3;
+/// let reference = PathPoint::hold(Vector3::new(1.0, 0.0, 2.0), 0.0);
+/// let a = acceleration_command(&Gains::uniform(0.2, 0.75), &Vector3::new(0.0, 0.0, 2.0),
+///                              &Vector3::zeros(), &reference, false);
+/// assert!((a - Vector3::new(0.2, 0.0, 0.0)).norm() < 1e-15);
+/// ```
+#[must_use]
+#[inline]
+pub fn acceleration_command(
+    gains: &Gains,
+    position_i: &Vector3<f64>,
+    velocity_i: &Vector3<f64>,
+    reference: &PathPoint,
+    feedforward: bool,
+) -> Vector3<f64> {
+    let a = -gains.kp.component_mul(&(position_i - reference.position))
+        - gains.kv.component_mul(&(velocity_i - reference.velocity));
+    if feedforward {
+        a + reference.acceleration
+    } else {
+        a
+    }
+}

@@ -1,0 +1,43 @@
+//! Fixed-step classical Runge–Kutta (RK4), generic over the state.
+
+use core::ops::{Add, Mul};
+
+/// A state an explicit integrator can advance: `x + h·ẋ`.
+pub trait OdeState: Sized {
+    /// The time derivative, a vector space over `f64`.
+    type Derivative: Copy + Add<Output = Self::Derivative> + Mul<f64, Output = Self::Derivative>;
+
+    /// `x + h·d` (a manifold state may project back onto its manifold here).
+    #[must_use]
+    fn advanced(&self, d: &Self::Derivative, h: f64) -> Self;
+}
+
+/// One classical RK4 step of size `h` for `ẋ = f(x)`:
+/// `x₁ = x + h/6 (k₁ + 2k₂ + 2k₃ + k₄)`.
+///
+/// Inputs held over the step (zero-order hold) are captured by `f`. Local
+/// error `O(h⁵)`, no allocation.
+///
+/// ```
+/// # use quatcopter_core::dynamics::{OdeState, rk4_step};
+/// #[derive(Clone, Copy)]
+/// struct X(f64);
+/// impl OdeState for X {
+///     type Derivative = f64;
+///     fn advanced(&self, d: &f64, h: f64) -> X { X(self.0 + d * h) }
+/// }
+/// // ẋ = −x from 1 for 1 s in 10 steps: e⁻¹ to RK4 accuracy.
+/// let mut x = X(1.0);
+/// for _ in 0..10 { x = rk4_step(&x, 0.1, |s: &X| -s.0); }
+/// assert!((x.0 - (-1.0f64).exp()).abs() < 1e-6);
+/// ```
+#[must_use]
+#[inline]
+pub fn rk4_step<S: OdeState>(x: &S, h: f64, mut f: impl FnMut(&S) -> S::Derivative) -> S {
+    let k1 = f(x);
+    let k2 = f(&x.advanced(&k1, 0.5 * h));
+    let k3 = f(&x.advanced(&k2, 0.5 * h));
+    let k4 = f(&x.advanced(&k3, h));
+    let k = (k1 + k4 + (k2 + k3) * 2.0) * (1.0 / 6.0);
+    x.advanced(&k, h)
+}

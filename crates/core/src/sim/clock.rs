@@ -1,0 +1,118 @@
+//! Simulated time in integer ticks.
+
+use crate::vehicle::{ParamError, positive};
+
+/// Relative tolerance for "is an integer multiple of dt".
+const TICK_TOLERANCE: f64 = 1e-9;
+
+/// Step size, length and the control and log rates of a run, in ticks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    dt: f64,
+    steps: u64,
+    control_every: u64,
+    log_every: u64,
+}
+
+impl Clock {
+    /// A clock of step `dt` [s] for `duration` [s], logging `log_rate` rows
+    /// per simulated second and running the controller `control_rate` times a
+    /// second (`None`: every step).
+    ///
+    /// # Errors
+    /// `sim.dt` unless finite and positive; `sim.duration` unless finite,
+    /// positive, at least `dt` and a whole number of steps; `sim.log_rate`
+    /// and `controller.rate` unless they divide the step rate `1/dt` into
+    /// whole ticks.
+    pub fn new(
+        dt: f64,
+        duration: f64,
+        log_rate: f64,
+        control_rate: Option<f64>,
+    ) -> Result<Self, ParamError> {
+        positive("sim.dt", dt)?;
+        positive("sim.duration", duration)?;
+        if dt > duration {
+            return Err(ParamError::new(
+                "sim.dt",
+                format!("{dt} s is larger than sim.duration {duration} s"),
+            ));
+        }
+        let steps = whole(duration / dt).ok_or_else(|| {
+            ParamError::new(
+                "sim.duration",
+                format!("{duration} s is not a whole number of steps of dt = {dt} s"),
+            )
+        })?;
+        let every = |field: &'static str, rate: f64| -> Result<u64, ParamError> {
+            positive(field, rate)?;
+            match whole(1.0 / (rate * dt)) {
+                Some(n) if n >= 1 => Ok(n),
+                _ => Err(ParamError::new(
+                    field,
+                    format!(
+                        "{rate} Hz does not divide the step rate {} Hz into whole steps",
+                        1.0 / dt
+                    ),
+                )),
+            }
+        };
+        let log_every = every("sim.log_rate", log_rate)?;
+        let control_every = match control_rate {
+            None => 1,
+            Some(r) => every("controller.rate", r)?,
+        };
+        Ok(Self {
+            dt,
+            steps,
+            control_every,
+            log_every,
+        })
+    }
+
+    /// Step size, s.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Number of physics steps.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// The controller runs every this many ticks.
+    #[must_use]
+    pub fn control_every(&self) -> u64 {
+        self.control_every
+    }
+    /// A log row every this many ticks (and at the last tick).
+    #[must_use]
+    pub fn log_every(&self) -> u64 {
+        self.log_every
+    }
+    /// Time of tick `tick`, s.
+    #[must_use]
+    #[inline]
+    pub fn time(&self, tick: u64) -> f64 {
+        tick as f64 * self.dt
+    }
+    /// Simulated duration, s.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.time(self.steps)
+    }
+    /// Number of log rows a complete run writes.
+    #[must_use]
+    pub fn log_rows(&self) -> u64 {
+        self.steps / self.log_every + 1 + u64::from(self.steps % self.log_every != 0)
+    }
+}
+
+/// `x` rounded, if it is within tolerance of a whole number ≥ 1.
+fn whole(x: f64) -> Option<u64> {
+    if !x.is_finite() || x < 0.5 || x > 1e15 {
+        return None;
+    }
+    let n = x.round();
+    ((x - n).abs() <= TICK_TOLERANCE * n.max(1.0)).then_some(n as u64)
+}

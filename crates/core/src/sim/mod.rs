@@ -1,0 +1,14 @@
+//! The fixed-step simulation loop.
+//!
+//! Time is kept in integer ticks of `dt`; the control and log rates are
+//! integer divisions of the step rate. Per tick: the controller (on its ticks)
+//! reads the state and the reference, the observer (on log ticks) sees the
+//! sample, then RK4 advances the plant with the voltages held.
+
+mod clock;
+mod run;
+mod summary;
+
+pub use clock::Clock;
+pub use run::{Observer, Outcome, Sample, Simulation, Status};
+pub use summary::Summary;

@@ -1,0 +1,188 @@
+//! The simulation loop and what it reports.
+
+use super::Clock;
+use super::summary::{Accumulator, Summary};
+use crate::control::{Cascade, ControlOutput};
+use crate::dynamics::{Input, State, derivative, rk4_step};
+use crate::environment::Environment;
+use crate::math::quaternion::body_z_up_component;
+use crate::trajectory::{Reference, Trajectory};
+use crate::vehicle::Vehicle;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Status {
+    /// It reached the end of its duration.
+    Completed,
+    /// The state went non-finite in the step ending at `time` [s]; the run
+    /// stopped at the last finite state.
+    NonFinite {
+        /// s.
+        time: f64,
+    },
+    /// The distance from the desired position exceeded the divergence limit
+    /// at `time` [s]; the run stopped there.
+    Diverged {
+        /// s.
+        time: f64,
+        /// `‖r − r_d‖` then, m.
+        position_error: f64,
+    },
+}
+
+impl Status {
+    /// The status as the files name it: `ok`, `nonfinite`, `diverged`.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Completed => "ok",
+            Self::NonFinite { .. } => "nonfinite",
+            Self::Diverged { .. } => "diverged",
+        }
+    }
+
+    /// Whether the run completed.
+    #[must_use]
+    pub fn is_ok(&self) -> bool {
+        matches!(self, Self::Completed)
+    }
+}
+
+/// One logged instant: the state and everything the controller computed from
+/// it (the control output applied over the step that starts here).
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Tick index.
+    pub tick: u64,
+    /// s.
+    pub time: f64,
+    /// The true state.
+    pub state: &'a State,
+    /// The reference the controller last read.
+    pub reference: &'a Reference,
+    /// The controller's signals, held over this step.
+    pub control: &'a ControlOutput,
+}
+
+/// Sees every logged sample of a run (the log writer, a test, a plot).
+pub trait Observer {
+    /// Called at each log tick, in order, from `t = 0` to the last tick.
+    fn sample(&mut self, sample: &Sample<'_>);
+}
+
+impl<F: FnMut(&Sample<'_>)> Observer for F {
+    fn sample(&mut self, sample: &Sample<'_>) {
+        self(sample);
+    }
+}
+
+/// An observer that records nothing.
+impl Observer for () {
+    fn sample(&mut self, _: &Sample<'_>) {}
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// How it ended.
+    pub status: Status,
+    /// Its statistics.
+    pub summary: Summary,
+    /// The last (finite) state.
+    pub final_state: State,
+}
+
+/// Everything one run needs: vehicle, world, controller, reference, clock.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The plant's parameters.
+    pub vehicle: Vehicle,
+    /// The world.
+    pub environment: Environment,
+    /// The controller.
+    pub cascade: Cascade,
+    /// The reference.
+    pub trajectory: Trajectory,
+    /// Step, duration and rates.
+    pub clock: Clock,
+    /// A run stops as diverged when `‖r − r_d‖` exceeds this, m.
+    pub divergence_distance: f64,
+}
+
+impl Simulation {
+    /// Runs from `initial` to the end of the clock (or until the state goes
+    /// non-finite or diverges), showing each log sample to `observer`.
+    ///
+    /// Deterministic: the same simulation and initial state give the same
+    /// samples, bit for bit.
+    pub fn run(&self, initial: State, observer: &mut impl Observer) -> Outcome {
+        let clock = &self.clock;
+        let dt = clock.dt();
+        let mut acc = Accumulator::new();
+        let mut state = initial;
+        let mut reference = self.trajectory.reference(0.0);
+        let mut control = self.cascade.compute(&reference, &state);
+        let mut status = Status::Completed;
+        let mut tick = 0;
+        loop {
+            if tick % clock.control_every() == 0 {
+                reference = self.trajectory.reference(clock.time(tick));
+                control = self.cascade.compute(&reference, &state);
+                let error = reference.position().map(|p| (state.position_i - p).norm());
+                acc.control(error, control.saturated);
+                if let Some(e) = error
+                    && e > self.divergence_distance
+                {
+                    status = Status::Diverged {
+                        time: clock.time(tick),
+                        position_error: e,
+                    };
+                }
+            }
+            acc.state(
+                body_z_up_component(&state.attitude_ib),
+                state.position_i.z,
+                state.velocity_i.norm_squared(),
+                state.rotor_speeds.max(),
+            );
+            let last = tick == clock.steps() || !status.is_ok();
+            if tick % clock.log_every() == 0 || last {
+                observer.sample(&Sample {
+                    tick,
+                    time: clock.time(tick),
+                    state: &state,
+                    reference: &reference,
+                    control: &control,
+                });
+            }
+            if last {
+                break;
+            }
+            let input = Input {
+                voltages: control.voltages,
+            };
+            let next = rk4_step(&state, dt, |s| {
+                derivative(s, &input, &self.vehicle, &self.environment)
+            });
+            if !next.is_finite() {
+                status = Status::NonFinite {
+                    time: clock.time(tick + 1),
+                };
+                break;
+            }
+            acc.rotate(&state.rates_b, &next.rates_b, dt);
+            state = next;
+            tick += 1;
+        }
+        Outcome {
+            status,
+            summary: acc.finish(
+                tick,
+                clock.time(tick),
+                body_z_up_component(&state.attitude_ib),
+                state.velocity_i.norm(),
+            ),
+            final_state: state,
+        }
+    }
+}

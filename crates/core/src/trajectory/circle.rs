@@ -1,0 +1,98 @@
+//! The paper's example 1: a circle around an object.
+
+use core::f64::consts::TAU;
+
+use nalgebra::{Vector2, Vector3};
+
+use super::PathPoint;
+use crate::vehicle::{ParamError, positive};
+
+/// How the yaw reference moves along the circle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Yaw {
+    /// `ψ_d = 2πt/T`: the heading turns with the bearing, so the vehicle
+    /// keeps the same side (its −x axis) towards the centre, as the paper's
+    /// camera does.
+    Follow,
+    /// A fixed heading, rad.
+    Fixed(f64),
+}
+
+/// `x_d = Cx + R cos(2πt/T)`, `y_d = Cy + R sin(2πt/T)`, `z_d = H`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    center: Vector2<f64>,
+    radius: f64,
+    altitude: f64,
+    period: f64,
+    yaw: Yaw,
+}
+
+impl Circle {
+    /// A circle of `radius` [m] about `center` [m] at `altitude` [m], once
+    /// round every `period` [s], counter-clockwise seen from above.
+    ///
+    /// # Errors
+    /// `trajectory.radius` or `trajectory.period` when not finite and
+    /// positive; `trajectory.center`, `trajectory.altitude`, `trajectory.yaw`
+    /// when not finite.
+    pub fn new(
+        center: Vector2<f64>,
+        radius: f64,
+        altitude: f64,
+        period: f64,
+        yaw: Yaw,
+    ) -> Result<Self, ParamError> {
+        positive("trajectory.radius", radius)?;
+        positive("trajectory.period", period)?;
+        if !center.iter().all(|v| v.is_finite()) {
+            return Err(ParamError::new("trajectory.center", "must be finite"));
+        }
+        if !altitude.is_finite() {
+            return Err(ParamError::new("trajectory.altitude", "must be finite"));
+        }
+        if let Yaw::Fixed(y) = yaw
+            && !y.is_finite()
+        {
+            return Err(ParamError::new("trajectory.yaw", "must be finite"));
+        }
+        Ok(Self {
+            center,
+            radius,
+            altitude,
+            period,
+            yaw,
+        })
+    }
+
+    /// The point on the circle at `t = 0`, m.
+    #[must_use]
+    pub fn start(&self) -> Vector3<f64> {
+        self.sample(0.0).position
+    }
+
+    /// The centre object's position, m (on the ground below the circle centre).
+    #[must_use]
+    pub fn center(&self) -> Vector2<f64> {
+        self.center
+    }
+
+    /// The reference at `t`, with its exact derivatives.
+    #[must_use]
+    #[inline]
+    pub fn sample(&self, t: f64) -> PathPoint {
+        let w = TAU / self.period;
+        let angle = w * t;
+        let (s, c) = angle.sin_cos();
+        let r = self.radius;
+        PathPoint {
+            position: Vector3::new(self.center.x + r * c, self.center.y + r * s, self.altitude),
+            velocity: Vector3::new(-r * w * s, r * w * c, 0.0),
+            acceleration: Vector3::new(-r * w * w * c, -r * w * w * s, 0.0),
+            yaw: match self.yaw {
+                Yaw::Follow => angle,
+                Yaw::Fixed(y) => y,
+            },
+        }
+    }
+}

@@ -1,0 +1,150 @@
+//! The paper's example 2: a loop (a full turn about the body x axis).
+
+use core::f64::consts::TAU;
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::{AttitudePoint, PathPoint, Reference, Thrust};
+use crate::math::EulerZyx;
+use crate::vehicle::{ParamError, positive};
+
+/// The loop, in three phases (`DESIGN.md`, the paper's example 2 with its
+/// misprint corrected):
+///
+/// 1. **Approach**, `0 ≤ t < T1`: hold roll `φ_d = approach_roll` (the
+///    paper's `−π/9`) at heading `yaw`, which accelerates the vehicle along
+///    its body y axis, with the thrust that holds `altitude`
+///    ([`Thrust::HoldAltitude`]).
+/// 2. **Turn**, `T1 ≤ t ≤ T2`: `φ_d = 2π (t − T1)/(T2 − T1)` with the
+///    matching body rate `ω_d = (2π/(T2 − T1), 0, 0)` fed forward, and the
+///    collective thrust held at `turn_thrust · m g` (1.0 = hover thrust:
+///    the rotors keep their full symmetric range for the roll torque, and
+///    over a uniform turn the thrust's vertical push averages to zero).
+/// 3. **Recovery**, `t > T2`: the full cascade flies to a level hover at
+///    `recovery` with heading `yaw`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopManeuver {
+    approach_roll: f64,
+    approach_time: f64,
+    turn_end: f64,
+    altitude: f64,
+    turn_thrust: f64,
+    recovery: Vector3<f64>,
+    yaw: f64,
+}
+
+impl LoopManeuver {
+    /// See the type's documentation for the phases. Times in s, angles in rad,
+    /// positions in m, `turn_thrust` a ratio to the weight.
+    ///
+    /// # Errors
+    /// The `trajectory.*` field that is out of range: times must satisfy
+    /// `0 ≤ T1 < T2`, `turn_thrust` must be finite and ≥ 0, the rest finite.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        approach_roll: f64,
+        approach_time: f64,
+        turn_end: f64,
+        altitude: f64,
+        turn_thrust: f64,
+        recovery: Vector3<f64>,
+        yaw: f64,
+    ) -> Result<Self, ParamError> {
+        finite("trajectory.approach_roll", approach_roll)?;
+        finite("trajectory.altitude", altitude)?;
+        finite("trajectory.yaw", yaw)?;
+        if !recovery.iter().all(|v| v.is_finite()) {
+            return Err(ParamError::new("trajectory.recovery", "must be finite"));
+        }
+        if !(approach_time.is_finite() && approach_time >= 0.0) {
+            return Err(ParamError::new(
+                "trajectory.approach_time",
+                format!("must be a finite number >= 0, got {approach_time}"),
+            ));
+        }
+        positive("trajectory.turn_end", turn_end)?;
+        if turn_end <= approach_time {
+            return Err(ParamError::new(
+                "trajectory.turn_end",
+                format!("{turn_end} s must be after approach_time {approach_time} s"),
+            ));
+        }
+        if !(turn_thrust.is_finite() && turn_thrust >= 0.0) {
+            return Err(ParamError::new(
+                "trajectory.turn_thrust",
+                format!("must be a finite number >= 0, got {turn_thrust}"),
+            ));
+        }
+        Ok(Self {
+            approach_roll,
+            approach_time,
+            turn_end,
+            altitude,
+            turn_thrust,
+            recovery,
+            yaw,
+        })
+    }
+
+    /// `T1`, s: the end of the approach.
+    #[must_use]
+    pub fn approach_time(&self) -> f64 {
+        self.approach_time
+    }
+
+    /// `T2`, s: the end of the turn.
+    #[must_use]
+    pub fn turn_end(&self) -> f64 {
+        self.turn_end
+    }
+
+    /// The level hover point the vehicle recovers to, m.
+    #[must_use]
+    pub fn recovery(&self) -> Vector3<f64> {
+        self.recovery
+    }
+
+    /// The reference at `t`.
+    #[must_use]
+    pub fn sample(&self, t: f64) -> Reference {
+        let heading = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.yaw);
+        if t < self.approach_time {
+            let roll = self.approach_roll;
+            Reference::Attitude(AttitudePoint {
+                attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
+                rates_b: Vector3::zeros(),
+                thrust: Thrust::HoldAltitude {
+                    altitude: self.altitude,
+                },
+                euler: Some(EulerZyx {
+                    roll,
+                    pitch: 0.0,
+                    yaw: self.yaw,
+                }),
+            })
+        } else if t <= self.turn_end {
+            let rate = TAU / (self.turn_end - self.approach_time);
+            let roll = rate * (t - self.approach_time);
+            Reference::Attitude(AttitudePoint {
+                attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
+                rates_b: Vector3::new(rate, 0.0, 0.0),
+                thrust: Thrust::WeightRatio(self.turn_thrust),
+                euler: Some(EulerZyx {
+                    roll,
+                    pitch: 0.0,
+                    yaw: self.yaw,
+                }),
+            })
+        } else {
+            Reference::Path(PathPoint::hold(self.recovery, self.yaw))
+        }
+    }
+}
+
+fn finite(field: &'static str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ParamError::new(field, format!("must be finite, got {v}")))
+    }
+}

@@ -1,0 +1,130 @@
+//! Vehicle parameters: rigid body, rotors and motors, validated once.
+//!
+//! Values are checked when built ([`Vehicle::new`], [`Motor::from_time_constant`],
+//! [`Motor::from_passport`]); a [`ParamError`] names the offending field.
+//! Derived quantities (inverse inertia, hover speed) are computed here, once.
+
+mod motor;
+mod rotors;
+
+pub use motor::Motor;
+pub use rotors::{RotorGeometry, Wrench};
+
+use nalgebra::Vector3;
+
+/// A parameter that is out of its physical range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: {reason}")]
+pub struct ParamError {
+    /// The field, as named in scenario files (`mass`, `motor.idle_speed`, ...).
+    pub field: &'static str,
+    /// What is wrong, with the value.
+    pub reason: String,
+}
+
+impl ParamError {
+    pub(crate) fn new(field: &'static str, reason: impl Into<String>) -> Self {
+        Self {
+            field,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number > 0, got {value}"),
+        ))
+    }
+}
+
+/// A quad-X vehicle: rigid body, four rotors, four identical DC motors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    mass: f64,
+    inertia: Vector3<f64>,
+    inverse_inertia: Vector3<f64>,
+    rotors: RotorGeometry,
+    motor: Motor,
+}
+
+impl Vehicle {
+    /// Builds a vehicle from its mass `m` [kg], the diagonal of its inertia
+    /// matrix `I` in the body frame [kg·m²], its rotors and its motors.
+    ///
+    /// # Errors
+    /// A [`ParamError`] naming `mass` or `inertia` when one is not finite and
+    /// positive, or when the principal moments break the triangle inequality
+    /// (`Ixx + Iyy ≥ Izz` and permutations: no rigid body has them).
+    pub fn new(
+        mass: f64,
+        inertia: Vector3<f64>,
+        rotors: RotorGeometry,
+        motor: Motor,
+    ) -> Result<Self, ParamError> {
+        positive("mass", mass)?;
+        for i in 0..3 {
+            positive("inertia", inertia[i])?;
+        }
+        let (a, b, c) = (inertia.x, inertia.y, inertia.z);
+        // A small slack: flat vehicles sit on the boundary (Izz = Ixx + Iyy).
+        let slack = 1e-9 * (a + b + c);
+        if a + b + slack < c || b + c + slack < a || a + c + slack < b {
+            return Err(ParamError::new(
+                "inertia",
+                format!(
+                    "principal moments [{a}, {b}, {c}] break the triangle inequality (each must be <= the sum of the other two)"
+                ),
+            ));
+        }
+        Ok(Self {
+            mass,
+            inertia,
+            inverse_inertia: inertia.map(|v| 1.0 / v),
+            rotors,
+            motor,
+        })
+    }
+
+    /// Mass `m`, kg.
+    #[must_use]
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Diagonal of the body-frame inertia matrix `I`, kg·m².
+    #[must_use]
+    pub fn inertia(&self) -> &Vector3<f64> {
+        &self.inertia
+    }
+
+    /// Diagonal of `I⁻¹`, 1/(kg·m²).
+    #[must_use]
+    pub fn inverse_inertia(&self) -> &Vector3<f64> {
+        &self.inverse_inertia
+    }
+
+    /// Rotor geometry and aerodynamic coefficients (eq. 3).
+    #[must_use]
+    pub fn rotors(&self) -> &RotorGeometry {
+        &self.rotors
+    }
+
+    /// The motor model shared by the four rotors (eq. 6).
+    #[must_use]
+    pub fn motor(&self) -> &Motor {
+        &self.motor
+    }
+
+    /// Rotor speed at which the four rotors together carry the weight,
+    /// `√(m g / 4k)`, rad/s.
+    #[must_use]
+    pub fn hover_speed(&self, gravity: f64) -> f64 {
+        (self.mass * gravity / (4.0 * self.rotors.thrust_coefficient())).sqrt()
+    }
+}

@@ -1,0 +1,119 @@
+//! Rotor geometry and the rotor-speed → thrust and torque map (paper eq. 3).
+
+use nalgebra::{Vector3, Vector4};
+
+use super::{ParamError, positive};
+
+/// Collective thrust along `z_B` and torque about the body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// `F`, N, along body z.
+    pub thrust: f64,
+    /// `τ = (τx, τy, τz)`, N·m, body frame.
+    pub torque_b: Vector3<f64>,
+}
+
+/// Where the rotors are and how hard they push: quad-X with rotor 1 at
+/// `(+lx, +ly)`, 2 at `(−lx, +ly)`, 3 at `(−lx, −ly)`, 4 at `(+lx, −ly)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorGeometry {
+    lx: f64,
+    ly: f64,
+    k: f64,
+    b: f64,
+}
+
+impl RotorGeometry {
+    /// Rotor coordinates `lx, ly` [m], thrust coefficient `k` [N/(rad/s)²]
+    /// (`T = k Ω²`) and drag-torque coefficient `b` [N·m/(rad/s)²]
+    /// (`Q = b Ω²`).
+    ///
+    /// # Errors
+    /// `arm` when `lx` or `ly` is not finite and positive,
+    /// `thrust_coefficient` or `drag_coefficient` likewise.
+    pub fn new(lx: f64, ly: f64, k: f64, b: f64) -> Result<Self, ParamError> {
+        positive("arm", lx)?;
+        positive("arm", ly)?;
+        positive("thrust_coefficient", k)?;
+        positive("drag_coefficient", b)?;
+        Ok(Self { lx, ly, k, b })
+    }
+
+    /// `lx`, m.
+    #[must_use]
+    pub fn lx(&self) -> f64 {
+        self.lx
+    }
+    /// `ly`, m.
+    #[must_use]
+    pub fn ly(&self) -> f64 {
+        self.ly
+    }
+    /// `k`, N/(rad/s)².
+    #[must_use]
+    pub fn thrust_coefficient(&self) -> f64 {
+        self.k
+    }
+    /// `b`, N·m/(rad/s)².
+    #[must_use]
+    pub fn drag_coefficient(&self) -> f64 {
+        self.b
+    }
+
+    /// Rotor positions in the body frame, m, rotors 1–4.
+    #[must_use]
+    pub fn positions_b(&self) -> [Vector3<f64>; 4] {
+        let (x, y) = (self.lx, self.ly);
+        [
+            Vector3::new(x, y, 0.0),
+            Vector3::new(-x, y, 0.0),
+            Vector3::new(-x, -y, 0.0),
+            Vector3::new(x, -y, 0.0),
+        ]
+    }
+
+    /// Spin direction of each rotor about `+z_B`: `+1` counter-clockwise seen
+    /// from above (rotors 1, 3), `−1` clockwise (rotors 2, 4).
+    pub const SPIN: [f64; 4] = [1.0, -1.0, 1.0, -1.0];
+
+    /// Eq. (3) from squared rotor speeds `Ωi²` [(rad/s)²]:
+    ///
+    /// `F = k ΣΩi²`, `τx = k ly (Ω1²+Ω2²−Ω3²−Ω4²)`,
+    /// `τy = k lx (−Ω1²+Ω2²+Ω3²−Ω4²)`, `τz = b (−Ω1²+Ω2²−Ω3²+Ω4²)`.
+    #[must_use]
+    #[inline]
+    pub fn wrench_from_squares(&self, s: &Vector4<f64>) -> Wrench {
+        let (s1, s2, s3, s4) = (s[0], s[1], s[2], s[3]);
+        Wrench {
+            thrust: self.k * (s1 + s2 + s3 + s4),
+            torque_b: Vector3::new(
+                self.k * self.ly * (s1 + s2 - s3 - s4),
+                self.k * self.lx * (-s1 + s2 + s3 - s4),
+                self.b * (-s1 + s2 - s3 + s4),
+            ),
+        }
+    }
+
+    /// Eq. (3) from rotor speeds `Ωi` [rad/s]. A rotor pushes along `+z_B`
+    /// whichever way it is driven (`T = k Ω²`, as the paper writes it).
+    #[must_use]
+    #[inline]
+    pub fn wrench(&self, speeds: &Vector4<f64>) -> Wrench {
+        self.wrench_from_squares(&speeds.component_mul(speeds))
+    }
+
+    /// The inverse of eq. (3): squared rotor speeds that produce `wrench`
+    /// exactly, unclamped (some may be negative). With `A = F/k`,
+    /// `B = τx/(k ly)`, `C = τy/(k lx)`, `D = τz/b`:
+    /// `Ω1² = (A+B−C−D)/4`, `Ω2² = (A+B+C+D)/4`, `Ω3² = (A−B+C−D)/4`,
+    /// `Ω4² = (A−B−C+D)/4`.
+    #[must_use]
+    #[inline]
+    pub fn squares_for(&self, wrench: &Wrench) -> Vector4<f64> {
+        let a = wrench.thrust / self.k;
+        let b = wrench.torque_b.x / (self.k * self.ly);
+        let c = wrench.torque_b.y / (self.k * self.lx);
+        let d = wrench.torque_b.z / self.b;
+        Vector4::new(a + b - c - d, a + b + c + d, a - b + c - d, a - b - c + d) * 0.25
+    }
+}
