@@ -9,14 +9,8 @@ use super::{
 use crate::dynamics::State;
 use crate::environment::Environment;
 use crate::math::EulerZyx;
-use crate::math::quaternion::body_z_up_component;
-use crate::trajectory::{AttitudePoint, Reference, Thrust};
+use crate::trajectory::Reference;
 use crate::vehicle::{Motor, Vehicle, Wrench};
-
-/// The smallest `R₃₃` used when an attitude schedule holds altitude: beyond
-/// about 78° of tilt the thrust needed to hold altitude grows without bound,
-/// so it is capped there.
-const MIN_UP_COMPONENT: f64 = 0.2;
 
 /// The settings of the cascade (the scenario's `[controller]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,7 +132,7 @@ impl Cascade {
                 (Some(a), tt.thrust, Some(euler), q_d, Vector3::zeros())
             }
             Reference::Attitude(s) => {
-                let thrust = self.schedule_thrust(s, state);
+                let thrust = s.thrust_to_weight * self.mass * self.gravity;
                 (None, thrust, s.euler, s.attitude, s.rates_b)
             }
         };
@@ -171,21 +165,6 @@ impl Cascade {
             rotor_speeds_d: mixed.rotor_speeds_d,
             saturated: mixed.saturated,
             voltages,
-        }
-    }
-
-    /// The collective thrust an attitude schedule asks for, N.
-    fn schedule_thrust(&self, s: &AttitudePoint, state: &State) -> f64 {
-        let weight = self.mass * self.gravity;
-        match s.thrust {
-            Thrust::WeightRatio(r) => r * weight,
-            Thrust::HoldAltitude { altitude } => {
-                // The z channel of eq. (9), projected onto the body z axis.
-                let g = &self.config.position_gains;
-                let az = -g.kp.z * (state.position_i.z - altitude) - g.kv.z * state.velocity_i.z;
-                let up = body_z_up_component(&state.attitude_ib).max(MIN_UP_COMPONENT);
-                (self.mass * (self.gravity + az) / up).max(0.0)
-            }
         }
     }
 }

@@ -104,13 +104,13 @@ impl Clock {
     /// Number of log rows a complete run writes.
     #[must_use]
     pub fn log_rows(&self) -> u64 {
-        self.steps / self.log_every + 1 + u64::from(self.steps % self.log_every != 0)
+        self.steps / self.log_every + 1 + u64::from(!self.steps.is_multiple_of(self.log_every))
     }
 }
 
 /// `x` rounded, if it is within tolerance of a whole number ≥ 1.
 fn whole(x: f64) -> Option<u64> {
-    if !x.is_finite() || x < 0.5 || x > 1e15 {
+    if !(0.5..=1e15).contains(&x) {
         return None;
     }
     let n = x.round();

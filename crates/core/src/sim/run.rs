@@ -123,9 +123,9 @@ impl Simulation {
         let mut reference = self.trajectory.reference(0.0);
         let mut control = self.cascade.compute(&reference, &state);
         let mut status = Status::Completed;
-        let mut tick = 0;
+        let mut tick: u64 = 0;
         loop {
-            if tick % clock.control_every() == 0 {
+            if tick.is_multiple_of(clock.control_every()) {
                 reference = self.trajectory.reference(clock.time(tick));
                 control = self.cascade.compute(&reference, &state);
                 let error = reference.position().map(|p| (state.position_i - p).norm());
@@ -146,7 +146,7 @@ impl Simulation {
                 state.rotor_speeds.max(),
             );
             let last = tick == clock.steps() || !status.is_ok();
-            if tick % clock.log_every() == 0 || last {
+            if tick.is_multiple_of(clock.log_every()) || last {
                 observer.sample(&Sample {
                     tick,
                     time: clock.time(tick),

@@ -4,7 +4,7 @@ use core::f64::consts::TAU;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::{AttitudePoint, PathPoint, Reference, Thrust};
+use super::{AttitudePoint, PathPoint, Reference};
 use crate::math::EulerZyx;
 use crate::vehicle::{ParamError, positive};
 
@@ -12,22 +12,25 @@ use crate::vehicle::{ParamError, positive};
 /// misprint corrected):
 ///
 /// 1. **Approach**, `0 ≤ t < T1`: hold roll `φ_d = approach_roll` (the
-///    paper's `−π/9`) at heading `yaw`, which accelerates the vehicle along
-///    its body y axis, with the thrust that holds `altitude`
-///    ([`Thrust::HoldAltitude`]).
+///    paper's `−π/9`) at heading `yaw` with thrust `approach_thrust · m g`.
+///    The tilted thrust accelerates the vehicle along its body y axis; a
+///    thrust above `m g / cos φ_d` also makes it climb.
 /// 2. **Turn**, `T1 ≤ t ≤ T2`: `φ_d = 2π (t − T1)/(T2 − T1)` with the
 ///    matching body rate `ω_d = (2π/(T2 − T1), 0, 0)` fed forward, and the
 ///    collective thrust held at `turn_thrust · m g` (1.0 = hover thrust:
-///    the rotors keep their full symmetric range for the roll torque, and
-///    over a uniform turn the thrust's vertical push averages to zero).
+///    the rotors keep their full symmetric range for the roll torque).
+///    Over a uniform turn the thrust's vertical push averages to zero, so
+///    the vehicle is ballistic on average: it loses `g (T2 − T1)` of
+///    vertical speed. Entering the turn climbing at half that makes the turn
+///    end at the altitude it began.
 /// 3. **Recovery**, `t > T2`: the full cascade flies to a level hover at
 ///    `recovery` with heading `yaw`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopManeuver {
     approach_roll: f64,
     approach_time: f64,
+    approach_thrust: f64,
     turn_end: f64,
-    altitude: f64,
     turn_thrust: f64,
     recovery: Vector3<f64>,
     yaw: f64,
@@ -35,24 +38,25 @@ pub struct LoopManeuver {
 
 impl LoopManeuver {
     /// See the type's documentation for the phases. Times in s, angles in rad,
-    /// positions in m, `turn_thrust` a ratio to the weight.
+    /// positions in m, thrusts as ratios to the weight.
     ///
     /// # Errors
     /// The `trajectory.*` field that is out of range: times must satisfy
-    /// `0 ≤ T1 < T2`, `turn_thrust` must be finite and ≥ 0, the rest finite.
+    /// `0 ≤ T1 < T2`, thrusts must be finite and ≥ 0, the rest finite.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         approach_roll: f64,
         approach_time: f64,
+        approach_thrust: f64,
         turn_end: f64,
-        altitude: f64,
         turn_thrust: f64,
         recovery: Vector3<f64>,
         yaw: f64,
     ) -> Result<Self, ParamError> {
         finite("trajectory.approach_roll", approach_roll)?;
-        finite("trajectory.altitude", altitude)?;
         finite("trajectory.yaw", yaw)?;
+        non_negative("trajectory.approach_thrust", approach_thrust)?;
+        non_negative("trajectory.turn_thrust", turn_thrust)?;
         if !recovery.iter().all(|v| v.is_finite()) {
             return Err(ParamError::new("trajectory.recovery", "must be finite"));
         }
@@ -69,17 +73,11 @@ impl LoopManeuver {
                 format!("{turn_end} s must be after approach_time {approach_time} s"),
             ));
         }
-        if !(turn_thrust.is_finite() && turn_thrust >= 0.0) {
-            return Err(ParamError::new(
-                "trajectory.turn_thrust",
-                format!("must be a finite number >= 0, got {turn_thrust}"),
-            ));
-        }
         Ok(Self {
             approach_roll,
             approach_time,
+            approach_thrust,
             turn_end,
-            altitude,
             turn_thrust,
             recovery,
             yaw,
@@ -113,9 +111,7 @@ impl LoopManeuver {
             Reference::Attitude(AttitudePoint {
                 attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
                 rates_b: Vector3::zeros(),
-                thrust: Thrust::HoldAltitude {
-                    altitude: self.altitude,
-                },
+                thrust_to_weight: self.approach_thrust,
                 euler: Some(EulerZyx {
                     roll,
                     pitch: 0.0,
@@ -128,7 +124,7 @@ impl LoopManeuver {
             Reference::Attitude(AttitudePoint {
                 attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
                 rates_b: Vector3::new(rate, 0.0, 0.0),
-                thrust: Thrust::WeightRatio(self.turn_thrust),
+                thrust_to_weight: self.turn_thrust,
                 euler: Some(EulerZyx {
                     roll,
                     pitch: 0.0,
@@ -138,6 +134,17 @@ impl LoopManeuver {
         } else {
             Reference::Path(PathPoint::hold(self.recovery, self.yaw))
         }
+    }
+}
+
+fn non_negative(field: &'static str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number >= 0, got {v}"),
+        ))
     }
 }
 

@@ -45,19 +45,6 @@ impl PathPoint {
     }
 }
 
-/// The collective thrust an attitude schedule asks for.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Thrust {
-    /// A multiple of the weight `m g` (1.0 = hover thrust), N / N.
-    WeightRatio(f64),
-    /// Whatever holds the altitude (m, inertial z) with the z channel of
-    /// eq. (9), divided by the body's up component `R₃₃`.
-    HoldAltitude {
-        /// Altitude to hold, m.
-        altitude: f64,
-    },
-}
-
 /// A point of an attitude schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudePoint {
@@ -65,8 +52,9 @@ pub struct AttitudePoint {
     pub attitude: UnitQuaternion<f64>,
     /// `ω_d`, rad/s, body frame.
     pub rates_b: Vector3<f64>,
-    /// The thrust to apply.
-    pub thrust: Thrust,
+    /// Collective thrust as a multiple of the weight `m g` (1.0 = hover
+    /// thrust), N/N.
+    pub thrust_to_weight: f64,
     /// The schedule's Euler form, for logs (it may pass gimbal lock).
     pub euler: Option<EulerZyx>,
 }

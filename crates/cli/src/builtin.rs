@@ -1,0 +1,30 @@
+//! The scenarios shipped in `scenarios/`, built into the binary.
+
+/// `(name, file text)` of each built-in scenario.
+pub const SCENARIOS: &[(&str, &str)] = &[
+    (
+        "paper-circle",
+        include_str!("../../../scenarios/paper-circle.toml"),
+    ),
+    (
+        "paper-loop",
+        include_str!("../../../scenarios/paper-loop.toml"),
+    ),
+    ("hover", include_str!("../../../scenarios/hover.toml")),
+    (
+        "waypoints",
+        include_str!("../../../scenarios/waypoints.toml"),
+    ),
+];
+
+/// The text of built-in scenario `name`.
+pub fn get(name: &str) -> Option<&'static str> {
+    SCENARIOS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The first comment line of a scenario: its one-line description.
+pub fn description(text: &str) -> &str {
+    text.lines()
+        .find_map(|l| l.strip_prefix("# "))
+        .unwrap_or("")
+}

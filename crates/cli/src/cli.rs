@@ -1,0 +1,53 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+const AFTER_HELP: &str = "\
+Getting started:
+  quatcopter scenarios                       list the built-in scenarios
+  quatcopter run paper-circle                fly the paper's circle (built-in)
+  quatcopter run scenarios/paper-loop.toml   fly a scenario file
+  quatcopter check my.toml                   validate a file, print every default
+
+A run writes log.csv, summary.json and replay.html into runs/<scenario>/
+(or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
+3 the run went non-finite or diverged (its output is still written).";
+
+/// A quadcopter simulator: unit-quaternion attitude, voltage-driven motors,
+/// the feedback-linearization cascade of the paper, flips included.
+#[derive(Debug, Parser)]
+#[command(name = "quatcopter", version, about, after_help = AFTER_HELP, arg_required_else_help = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario and write its log, summary and replay.
+    Run {
+        /// A scenario file, or the name of a built-in scenario.
+        scenario: String,
+        /// Output folder [default: runs/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Validate a scenario and print it with every default filled in.
+    Check {
+        /// A scenario file, or the name of a built-in scenario.
+        scenario: String,
+    },
+    /// List the built-in scenarios (or print one with --print NAME).
+    Scenarios {
+        /// Print this built-in scenario's file.
+        #[arg(long)]
+        print: Option<String>,
+    },
+}

@@ -1,0 +1,45 @@
+//! Errors of the command line, and their exit codes.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use quatcopter_scenario::ScenarioError;
+
+/// What went wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The scenario did not validate.
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// No such file or built-in scenario.
+    #[error("cannot read scenario `{name}`: {source}{hint}")]
+    Read {
+        name: String,
+        source: std::io::Error,
+        hint: String,
+    },
+    /// Writing output failed.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// The run stopped early; its output was written.
+    #[error("{0}")]
+    RunFailed(String),
+}
+
+impl CliError {
+    pub fn write(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| Self::Write { path, source }
+    }
+
+    /// 1 for bad input and I/O, 3 for a run that went non-finite or diverged.
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            Self::RunFailed(_) => ExitCode::from(3),
+            _ => ExitCode::from(1),
+        }
+    }
+}
