@@ -33,8 +33,9 @@ pub struct ThrustTilt {
 /// let a = Vector3::new(1.0, -2.0, 0.5);
 /// let tt = thrust_and_tilt(&a, 0.7, 1.5, 9.81);
 /// let q = desired_attitude(tt.roll, tt.pitch, 0.7);
-/// let wanted = 1.5 * Vector3::new(1.0, -2.0, 0.5 + 9.81);
-/// assert!((q * Vector3::new(0.0, 0.0, tt.thrust) - wanted).norm() < 1e-12);
+/// let wanted: Vector3<f64> = Vector3::new(1.0, -2.0, 0.5 + 9.81) * 1.5;
+/// let force: Vector3<f64> = q * Vector3::new(0.0, 0.0, tt.thrust);
+/// assert!((force - wanted).norm() < 1e-12);
 /// ```
 #[must_use]
 #[inline]
