@@ -1,6 +1,7 @@
 //! `replay.html`: the run as a 3-D scene in one self-contained page.
 
 use quatcopter_core::sim::Sample;
+use quatcopter_core::trajectory::Trajectory;
 use quatcopter_replay::{Replay, VehicleGeometry};
 use quatcopter_scenario::{Scenario, SceneObject};
 
@@ -8,6 +9,25 @@ use quatcopter_scenario::{Scenario, SceneObject};
 pub struct ReplayCollector {
     replay: Replay,
     last_desired: Option<[f64; 3]>,
+    ghosts: Option<Vec<f64>>,
+}
+
+/// The paper's numbered positions: for the circle every T/6 from t = 0 (its
+/// Fig. 3); for the loop two during the approach and six through the turn
+/// (its Fig. 4); `None` for the rest (evenly spaced).
+fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f64>> {
+    let times: Vec<f64> = match trajectory {
+        Trajectory::Circle(c) => (0..6).map(|k| f64::from(k) * c.period() / 6.0).collect(),
+        Trajectory::Loop(l) => {
+            let (t1, t2) = (l.approach_time(), l.turn_end());
+            [0.0, 0.5 * t1]
+                .into_iter()
+                .chain((0..6).map(|k| t1 + f64::from(k) * (t2 - t1) / 5.0))
+                .collect()
+        }
+        Trajectory::Hover(_) | Trajectory::Waypoints(_) => return None,
+    };
+    Some(times.into_iter().filter(|&t| t <= duration).collect())
 }
 
 impl ReplayCollector {
@@ -44,6 +64,10 @@ impl ReplayCollector {
                 ghost_times: Vec::new(),
             },
             last_desired: None,
+            ghosts: paper_ghost_times(
+                &scenario.simulation.trajectory,
+                scenario.simulation.clock.duration(),
+            ),
         }
     }
 
@@ -68,10 +92,14 @@ impl ReplayCollector {
         r.desired_position.push(desired);
     }
 
-    /// The page, with ghost snapshots at eight evenly spaced times (the
-    /// paper's numbered positions).
+    /// The page, with ghost snapshots at the paper's numbered positions (or
+    /// eight evenly spaced times), those the run reached.
     pub fn render(mut self) -> Result<String, quatcopter_replay::ReplayError> {
-        self.replay.ghost_times = self.replay.evenly_spaced_ghost_times(8);
+        let end = self.replay.time.last().copied().unwrap_or(0.0);
+        self.replay.ghost_times = match self.ghosts.take() {
+            Some(t) => t.into_iter().filter(|&t| t <= end).collect(),
+            None => self.replay.evenly_spaced_ghost_times(8),
+        };
         quatcopter_replay::render_html(&self.replay)
     }
 }

@@ -71,6 +71,12 @@ impl Circle {
         self.sample(0.0).position
     }
 
+    /// `T`, s: the time once round.
+    #[must_use]
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
     /// The centre object's position, m (on the ground below the circle centre).
     #[must_use]
     pub fn center(&self) -> Vector2<f64> {
