@@ -28,11 +28,25 @@ fn text(p: &Path) -> String {
 fn run_writes_log_summary_and_replay_deterministically() {
     let (a, b) = (scratch("det-a"), scratch("det-b"));
     for dir in [&a, &b] {
-        let out = quatcopter(&["run", &scenario("paper-loop"), "--out", dir.to_str().unwrap(), "--quiet"]);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = quatcopter(&[
+            "run",
+            &scenario("paper-loop"),
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let log = std::fs::read(a.join("log.csv")).unwrap();
-    assert_eq!(log, std::fs::read(b.join("log.csv")).unwrap(), "log.csv differs between runs");
+    assert_eq!(
+        log,
+        std::fs::read(b.join("log.csv")).unwrap(),
+        "log.csv differs between runs"
+    );
     let log = String::from_utf8(log).unwrap();
     let header = log.lines().next().unwrap();
     assert!(header.starts_with(
@@ -45,7 +59,12 @@ fn run_writes_log_summary_and_replay_deterministically() {
     let summary: serde_json::Value = serde_json::from_str(&text(&a.join("summary.json"))).unwrap();
     assert_eq!(summary["status"], "ok");
     assert_eq!(summary["nonfinite"], false);
-    for key in ["rms_position_error", "max_position_error", "max_tilt", "wall_time"] {
+    for key in [
+        "rms_position_error",
+        "max_position_error",
+        "max_tilt",
+        "wall_time",
+    ] {
         assert!(summary[key].is_number(), "{key}");
     }
     assert_eq!(summary["total_rotation"].as_array().unwrap().len(), 3);
@@ -53,7 +72,11 @@ fn run_writes_log_summary_and_replay_deterministically() {
     assert!(html.contains("<canvas") && !html.contains("https://"));
     // The resolved scenario reads back.
     let again = quatcopter(&["check", a.join("scenario.toml").to_str().unwrap()]);
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -64,14 +87,24 @@ fn a_rejected_scenario_writes_nothing_and_names_the_key() {
     let dir = scratch("rejected");
     let bad = scratch("rejected-input.toml");
     let good = text(Path::new(&scenario("hover")));
-    let line = good.lines().position(|l| l.starts_with("mass = 1.0")).unwrap() + 1;
+    let line = good
+        .lines()
+        .position(|l| l.starts_with("mass = 1.0"))
+        .unwrap()
+        + 1;
     std::fs::write(&bad, good.replace("mass = 1.0", "mass = -2.0")).unwrap();
     let out = quatcopter(&["run", bad.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("vehicle.mass") && err.contains("> 0"), "{err}");
-    assert!(err.contains(&format!(".toml:{line}:")), "line {line} missing: {err}");
-    assert!(!dir.exists(), "output folder created for a rejected scenario");
+    assert!(
+        err.contains(&format!(".toml:{line}:")),
+        "line {line} missing: {err}"
+    );
+    assert!(
+        !dir.exists(),
+        "output folder created for a rejected scenario"
+    );
     let _ = std::fs::remove_file(bad);
 }
 
@@ -84,13 +117,28 @@ fn a_run_that_goes_non_finite_keeps_its_log_and_says_so() {
     let t = text(Path::new(&scenario("hover")))
         .replace("dt = 0.001", "dt = 0.5")
         .replace("duration = 30.0", "duration = 5000.0")
-        .replace("log_rate = 100", "log_rate = 2\ndivergence_distance = 1e300");
+        .replace(
+            "log_rate = 100",
+            "log_rate = 2\ndivergence_distance = 1e300",
+        );
     std::fs::write(&input, t).unwrap();
-    let out = quatcopter(&["run", input.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--quiet"]);
-    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = quatcopter(&[
+        "run",
+        input.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("nonfinite"), "{err}");
-    let summary: serde_json::Value = serde_json::from_str(&text(&dir.join("summary.json"))).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(&dir.join("summary.json"))).unwrap();
     assert_eq!(summary["status"], "nonfinite");
     assert_eq!(summary["nonfinite"], true);
     let log = text(&dir.join("log.csv"));
@@ -109,7 +157,13 @@ fn check_prints_every_default() {
     let out = quatcopter(&["check", &scenario("hover")]);
     assert!(out.status.success());
     let s = String::from_utf8_lossy(&out.stdout);
-    for needle in ["motor_gain = 100.0", "attitude_error = \"geodesic\"", "gravity = 9.81", "rotor_speeds", "hover rotor speed"] {
+    for needle in [
+        "motor_gain = 100.0",
+        "attitude_error = \"geodesic\"",
+        "gravity = 9.81",
+        "rotor_speeds",
+        "hover rotor speed",
+    ] {
         assert!(s.contains(needle), "missing {needle:?} in\n{s}");
     }
 }
@@ -123,7 +177,10 @@ fn builtin_scenarios_run_by_name_and_unknown_names_fail_clearly() {
     let out = quatcopter(&["run", "no-such-scenario"]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no-such-scenario") && err.contains("built-in"), "{err}");
+    assert!(
+        err.contains("no-such-scenario") && err.contains("built-in"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -131,5 +188,8 @@ fn no_arguments_prints_help() {
     let out = quatcopter(&[]);
     assert_eq!(out.status.code(), Some(2));
     let s = String::from_utf8_lossy(&out.stderr);
-    assert!(s.contains("Getting started") && s.contains("quatcopter run"), "{s}");
+    assert!(
+        s.contains("Getting started") && s.contains("quatcopter run"),
+        "{s}"
+    );
 }

@@ -59,9 +59,19 @@ fn the_good_scenario_parses() {
 #[test]
 fn unknown_keys() {
     let e = fails("mass = 1.0", "mass = 1.0\nmas = 2.0");
-    check(&e, "vehicle.mas", line_of("mass = 1.0") + 1, "unknown field `mas`");
+    check(
+        &e,
+        "vehicle.mas",
+        line_of("mass = 1.0") + 1,
+        "unknown field `mas`",
+    );
     let e = fails("radius = 3.0", "radius = 3.0\nradios = 2.0");
-    check(&e, "trajectory.radios", line_of("radius") + 1, "unknown field `radios`");
+    check(
+        &e,
+        "trajectory.radios",
+        line_of("radius") + 1,
+        "unknown field `radios`",
+    );
     let e = fails("[initial]", "[inital]");
     check(&e, "inital", line_of("[initial]"), "unknown field `inital`");
 }
@@ -70,7 +80,10 @@ fn unknown_keys() {
 fn wrong_types() {
     let e = fails("mass = 1.0", r#"mass = "heavy""#);
     check(&e, "vehicle.mass", line_of("mass = 1.0"), "invalid type");
-    let e = fails("inertia = [0.025, 0.025, 0.030]", "inertia = [0.025, 0.025]");
+    let e = fails(
+        "inertia = [0.025, 0.025, 0.030]",
+        "inertia = [0.025, 0.025]",
+    );
     check(&e, "vehicle.inertia", line_of("inertia"), "3");
     let e = fails("period = 60.0", "period = [60.0]");
     check(&e, "trajectory.period", line_of("period"), "invalid type");
@@ -81,11 +94,26 @@ fn missing_required_keys() {
     let e = fails("mass = 1.0\n", "");
     check(&e, "vehicle", line_of("[vehicle]"), "missing field `mass`");
     let e = fails("radius = 3.0\n", "");
-    check(&e, "trajectory", line_of("[trajectory]"), "missing field `radius`");
+    check(
+        &e,
+        "trajectory",
+        line_of("[trajectory]"),
+        "missing field `radius`",
+    );
     let e = fails("kind = \"circle\"\n", "");
-    check(&e, "trajectory.kind", line_of("[trajectory]"), "missing key `kind`");
+    check(
+        &e,
+        "trajectory.kind",
+        line_of("[trajectory]"),
+        "missing key `kind`",
+    );
     let e = fails("time_constant = 0.05\n", "");
-    check(&e, "vehicle.motor", line_of("[vehicle.motor]"), "time_constant");
+    check(
+        &e,
+        "vehicle.motor",
+        line_of("[vehicle.motor]"),
+        "time_constant",
+    );
 }
 
 #[test]
@@ -95,20 +123,75 @@ fn non_finite_and_non_physical_values() {
         ("mass = 1.0", "mass = -1.0", "vehicle.mass", "> 0"),
         ("mass = 1.0", "mass = nan", "vehicle.mass", "finite"),
         ("mass = 1.0", "mass = inf", "vehicle.mass", "finite"),
-        ("[0.025, 0.025, 0.030]", "[0.025, -0.025, 0.030]", "vehicle.inertia", "> 0"),
-        ("[0.025, 0.025, 0.030]", "[0.025, 0.025, 0.3]", "vehicle.inertia", "triangle"),
-        ("arm = [0.17, 0.17]", "arm = [0.17, 0.0]", "vehicle.arm", "> 0"),
-        ("thrust_coefficient = 5.0e-6", "thrust_coefficient = -5.0e-6", "vehicle.thrust_coefficient", "> 0"),
-        ("drag_coefficient = 1.0e-7", "drag_coefficient = 0.0", "vehicle.drag_coefficient", "> 0"),
-        ("idle_speed = 1000.0", "idle_speed = 0.0", "vehicle.motor.idle_speed", "> 0"),
-        ("time_constant = 0.05", "time_constant = -0.05", "vehicle.motor.time_constant", "> 0"),
+        (
+            "[0.025, 0.025, 0.030]",
+            "[0.025, -0.025, 0.030]",
+            "vehicle.inertia",
+            "> 0",
+        ),
+        (
+            "[0.025, 0.025, 0.030]",
+            "[0.025, 0.025, 0.3]",
+            "vehicle.inertia",
+            "triangle",
+        ),
+        (
+            "arm = [0.17, 0.17]",
+            "arm = [0.17, 0.0]",
+            "vehicle.arm",
+            "> 0",
+        ),
+        (
+            "thrust_coefficient = 5.0e-6",
+            "thrust_coefficient = -5.0e-6",
+            "vehicle.thrust_coefficient",
+            "> 0",
+        ),
+        (
+            "drag_coefficient = 1.0e-7",
+            "drag_coefficient = 0.0",
+            "vehicle.drag_coefficient",
+            "> 0",
+        ),
+        (
+            "idle_speed = 1000.0",
+            "idle_speed = 0.0",
+            "vehicle.motor.idle_speed",
+            "> 0",
+        ),
+        (
+            "time_constant = 0.05",
+            "time_constant = -0.05",
+            "vehicle.motor.time_constant",
+            "> 0",
+        ),
         ("dt = 0.001", "dt = 0.0", "sim.dt", "> 0"),
         ("dt = 0.001", "dt = -0.001", "sim.dt", "> 0"),
-        ("dt = 0.001", "dt = 5.0", "sim.dt", "larger than sim.duration"),
-        ("duration = 2.0", "duration = 2.0005", "sim.duration", "whole number"),
+        (
+            "dt = 0.001",
+            "dt = 5.0",
+            "sim.dt",
+            "larger than sim.duration",
+        ),
+        (
+            "duration = 2.0",
+            "duration = 2.0005",
+            "sim.duration",
+            "whole number",
+        ),
         ("radius = 3.0", "radius = 0.0", "trajectory.radius", "> 0"),
-        ("period = 60.0", "period = nan", "trajectory.period", "finite"),
-        ("attitude = [1.0, 0.0, 0.0, 0.0]", "attitude = [0.0, 0.0, 0.0, 0.0]", "initial.attitude", "zero norm"),
+        (
+            "period = 60.0",
+            "period = nan",
+            "trajectory.period",
+            "finite",
+        ),
+        (
+            "attitude = [1.0, 0.0, 0.0, 0.0]",
+            "attitude = [0.0, 0.0, 0.0, 0.0]",
+            "initial.attitude",
+            "zero norm",
+        ),
     ] {
         let e = fails(from, to);
         let line = line_of(from);
@@ -124,10 +207,23 @@ fn log_rate_must_divide_the_step_rate() {
 
 #[test]
 fn unknown_enum_values() {
-    let e = fails(r#"attitude_error = "geodesic""#, r#"attitude_error = "shortest""#);
-    check(&e, "controller.attitude_error", line_of("attitude_error"), "unknown variant `shortest`");
+    let e = fails(
+        r#"attitude_error = "geodesic""#,
+        r#"attitude_error = "shortest""#,
+    );
+    check(
+        &e,
+        "controller.attitude_error",
+        line_of("attitude_error"),
+        "unknown variant `shortest`",
+    );
     let e = fails(r#"kind = "circle""#, r#"kind = "spiral""#);
-    check(&e, "trajectory.kind", line_of("kind"), "unknown trajectory kind `spiral`");
+    check(
+        &e,
+        "trajectory.kind",
+        line_of("kind"),
+        "unknown trajectory kind `spiral`",
+    );
 }
 
 #[test]
@@ -140,6 +236,14 @@ fn toml_syntax_errors_give_the_line() {
 
 #[test]
 fn both_motor_forms_at_once_is_an_error() {
-    let e = fails("time_constant = 0.05", "time_constant = 0.05\ninertia = 2e-5\nstarting_torque = 0.4");
-    check(&e, "vehicle.motor.time_constant", line_of("time_constant"), "not both");
+    let e = fails(
+        "time_constant = 0.05",
+        "time_constant = 0.05\ninertia = 2e-5\nstarting_torque = 0.4",
+    );
+    check(
+        &e,
+        "vehicle.motor.time_constant",
+        line_of("time_constant"),
+        "not both",
+    );
 }

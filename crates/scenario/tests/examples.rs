@@ -30,7 +30,10 @@ fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
         rows.push(Row {
             t: x.time,
             position: x.state.position_i.into(),
-            error: x.reference.position().map(|p| (x.state.position_i - p).norm()),
+            error: x
+                .reference
+                .position()
+                .map(|p| (x.state.position_i - p).norm()),
             up: body_z_up_component(&x.state.attitude_ib),
             yaw_d: x.control.euler_d.map(|e| e.yaw),
             speed: x.state.velocity_i.norm(),
@@ -48,13 +51,23 @@ fn paper_circle_flies_the_full_circle_yaw_included() {
     assert!((duration - 60.0).abs() < 1e-9);
     let settled = rows.iter().filter(|r| r.t >= 0.1 * duration);
     let max_error = settled.filter_map(|r| r.error).fold(0.0, f64::max);
-    assert!(max_error < 0.5, "max position error after the first tenth: {max_error} m");
+    assert!(
+        max_error < 0.5,
+        "max position error after the first tenth: {max_error} m"
+    );
     // Steady lag of this loop: |ω² / (K_pt − ω² + j K_vt ω)| R at ω = 2π/T.
     let w = TAU / 60.0;
     let lag = 3.0 * w * w / ((0.2 - w * w).powi(2) + (0.75 * w).powi(2)).sqrt();
-    let late: Vec<f64> = rows.iter().filter(|r| r.t > 30.0).filter_map(|r| r.error).collect();
+    let late: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.t > 30.0)
+        .filter_map(|r| r.error)
+        .collect();
     let mean = late.iter().sum::<f64>() / late.len() as f64;
-    assert!((mean - lag).abs() < 0.01, "mean error {mean} m vs analytic lag {lag} m");
+    assert!(
+        (mean - lag).abs() < 0.01,
+        "mean error {mean} m vs analytic lag {lag} m"
+    );
     // Yaw reference 0 → 2π, and the vehicle turned once about its z axis.
     assert_eq!(rows[0].yaw_d, Some(0.0));
     assert!((rows.last().unwrap().yaw_d.unwrap() - TAU).abs() < 1e-9);
@@ -62,7 +75,10 @@ fn paper_circle_flies_the_full_circle_yaw_included() {
     assert!((turned - TAU).abs() < 0.05, "turned {turned} rad about z");
     // It went all the way round: positions in all four quadrants.
     for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
-        assert!(rows.iter().any(|r| r.position[0] * sx > 1.5 && r.position[1] * sy > 1.5));
+        assert!(
+            rows.iter()
+                .any(|r| r.position[0] * sx > 1.5 && r.position[1] * sy > 1.5)
+        );
     }
 }
 
@@ -73,16 +89,28 @@ fn paper_loop_turns_a_full_circle_about_body_x_and_recovers() {
     assert_eq!(outcome.status, Status::Completed);
     let sum = &outcome.summary;
     // A full turn about body x, none about the others.
-    assert!((sum.total_rotation.x - TAU).abs() < 0.02, "{:?}", sum.total_rotation);
+    assert!(
+        (sum.total_rotation.x - TAU).abs() < 0.02,
+        "{:?}",
+        sum.total_rotation
+    );
     assert!(sum.total_rotation.y.abs() < 0.02 && sum.total_rotation.z.abs() < 0.02);
     // Through 90° (where Euler angles lose a degree of freedom) and inverted.
     assert!(rows.iter().any(|r| r.up.abs() < 0.05), "never on its side");
     assert!(rows.iter().any(|r| r.up < -0.99), "never inverted");
-    assert!((sum.max_tilt - PI).abs() < 0.05, "max tilt {}", sum.max_tilt);
+    assert!(
+        (sum.max_tilt - PI).abs() < 0.05,
+        "max tilt {}",
+        sum.max_tilt
+    );
     // Never touches the ground (checked at every physics step).
     assert!(sum.min_altitude > 0.0, "min altitude {}", sum.min_altitude);
     // Ends level and still.
-    assert!(sum.final_tilt < 3f64.to_radians(), "final tilt {}", sum.final_tilt);
+    assert!(
+        sum.final_tilt < 3f64.to_radians(),
+        "final tilt {}",
+        sum.final_tilt
+    );
     assert!(sum.final_speed < 0.2, "final speed {}", sum.final_speed);
     let last = rows.last().unwrap();
     assert!(last.error.unwrap() < 0.05, "final error {:?}", last.error);
@@ -91,7 +119,10 @@ fn paper_loop_turns_a_full_circle_about_body_x_and_recovers() {
 #[test]
 fn paper_attitude_error_diverges_on_the_circle_once_yaw_passes_pi() {
     let (text, _) = scenario("paper-circle");
-    let text = text.replace(r#"attitude_error = "geodesic""#, r#"attitude_error = "paper""#);
+    let text = text.replace(
+        r#"attitude_error = "geodesic""#,
+        r#"attitude_error = "paper""#,
+    );
     let s = parse(&text, "paper-mode.toml").unwrap();
     let (outcome, rows) = fly(&s);
     let Status::Diverged { time, .. } = outcome.status else {
@@ -154,7 +185,12 @@ fn passport_and_time_constant_motors_give_the_same_run() {
             assert!((x.position[k] - y.position[k]).abs() < 1e-12);
         }
     }
-    assert!((oa.final_state.attitude_ib.angle_to(&ob.final_state.attitude_ib)) < 1e-12);
+    assert!(
+        (oa.final_state
+            .attitude_ib
+            .angle_to(&ob.final_state.attitude_ib))
+            < 1e-12
+    );
 }
 
 #[test]

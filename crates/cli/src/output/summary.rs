@@ -1,7 +1,7 @@
 //! `summary.json`: what a run did, in a few numbers (keys documented in
 //! `docs/files.md`, stable).
 
-use quatcopter_core::sim::{Outcome, Status};
+use quatcopter_core::sim::{Outcome, Status, Summary};
 use serde::Serialize;
 
 /// The file's content.
@@ -16,32 +16,13 @@ pub struct SummaryFile<'a> {
     pub stop_reason: Option<String>,
     /// Whether any state value went non-finite.
     pub nonfinite: bool,
-    /// m, over control steps with a desired position (`null`: none had one).
-    pub rms_position_error: Option<f64>,
-    /// m.
-    pub max_position_error: Option<f64>,
-    /// m.
-    pub final_position_error: Option<f64>,
-    /// rad.
-    pub max_tilt: f64,
-    /// rad.
-    pub final_tilt: f64,
-    /// `∫ω dt` about body x, y, z, rad.
-    pub total_rotation: [f64; 3],
-    /// m.
-    pub min_altitude: f64,
-    /// m/s.
-    pub max_speed: f64,
-    /// m/s.
-    pub final_speed: f64,
-    /// rad/s.
-    pub max_rotor_speed: f64,
-    /// Share of control steps with the mixer at a rotor limit.
-    pub saturated_fraction: f64,
-    /// Physics steps taken.
-    pub steps: u64,
-    /// s.
-    pub simulated_time: f64,
+    /// The core's statistics: `rms_position_error`, `max_position_error`,
+    /// `final_position_error` (m, `null` when no step had a desired position),
+    /// `max_tilt`, `final_tilt` (rad), `total_rotation` (rad, body x, y, z),
+    /// `min_altitude` (m), `max_speed`, `final_speed` (m/s), `max_rotor_speed`
+    /// (rad/s), `saturated_fraction`, `steps`, `simulated_time` (s).
+    #[serde(flatten)]
+    pub summary: &'a Summary,
     /// Rows in log.csv.
     pub log_rows: u64,
     /// `sim.seed`.
@@ -57,7 +38,7 @@ pub struct SummaryFile<'a> {
 impl<'a> SummaryFile<'a> {
     pub fn new(
         scenario: &'a str,
-        outcome: &Outcome,
+        outcome: &'a Outcome,
         log_rows: u64,
         seed: u64,
         wall_time: f64,
@@ -80,19 +61,7 @@ impl<'a> SummaryFile<'a> {
             status: outcome.status.name(),
             stop_reason,
             nonfinite: matches!(outcome.status, Status::NonFinite { .. }),
-            rms_position_error: s.rms_position_error,
-            max_position_error: s.max_position_error,
-            final_position_error: s.final_position_error,
-            max_tilt: s.max_tilt,
-            final_tilt: s.final_tilt,
-            total_rotation: s.total_rotation.into(),
-            min_altitude: s.min_altitude,
-            max_speed: s.max_speed,
-            final_speed: s.final_speed,
-            max_rotor_speed: s.max_rotor_speed,
-            saturated_fraction: s.saturated_fraction,
-            steps: s.steps,
-            simulated_time: s.simulated_time,
+            summary: s,
             log_rows,
             seed,
             wall_time,

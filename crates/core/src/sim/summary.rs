@@ -2,8 +2,10 @@
 
 use nalgebra::Vector3;
 
-/// Statistics of a run, accumulated over its control steps.
+/// Statistics of a run, accumulated over its control steps. With the `serde`
+/// feature it serializes with these field names (the keys of `summary.json`).
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Summary {
     /// RMS of `‖r − r_d‖` over the control steps that had a desired position,
     /// m; `None` when none had.

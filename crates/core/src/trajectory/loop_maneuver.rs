@@ -2,7 +2,7 @@
 
 use core::f64::consts::TAU;
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 use super::{AttitudePoint, PathPoint, Reference};
 use crate::math::EulerZyx;
@@ -105,35 +105,29 @@ impl LoopManeuver {
     /// The reference at `t`.
     #[must_use]
     pub fn sample(&self, t: f64) -> Reference {
-        let heading = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.yaw);
         if t < self.approach_time {
-            let roll = self.approach_roll;
-            Reference::Attitude(AttitudePoint {
-                attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
-                rates_b: Vector3::zeros(),
-                thrust_to_weight: self.approach_thrust,
-                euler: Some(EulerZyx {
-                    roll,
-                    pitch: 0.0,
-                    yaw: self.yaw,
-                }),
-            })
+            self.rolled(self.approach_roll, 0.0, self.approach_thrust)
         } else if t <= self.turn_end {
             let rate = TAU / (self.turn_end - self.approach_time);
-            let roll = rate * (t - self.approach_time);
-            Reference::Attitude(AttitudePoint {
-                attitude: heading * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll),
-                rates_b: Vector3::new(rate, 0.0, 0.0),
-                thrust_to_weight: self.turn_thrust,
-                euler: Some(EulerZyx {
-                    roll,
-                    pitch: 0.0,
-                    yaw: self.yaw,
-                }),
-            })
+            self.rolled(rate * (t - self.approach_time), rate, self.turn_thrust)
         } else {
             Reference::Path(PathPoint::hold(self.recovery, self.yaw))
         }
+    }
+
+    /// `q_d = q_z(yaw) ⊗ q_x(roll)`, rolling at `rate` [rad/s] about body x.
+    fn rolled(&self, roll: f64, rate: f64, thrust_to_weight: f64) -> Reference {
+        let euler = EulerZyx {
+            roll,
+            pitch: 0.0,
+            yaw: self.yaw,
+        };
+        Reference::Attitude(AttitudePoint {
+            attitude: euler.to_quaternion(),
+            rates_b: Vector3::new(rate, 0.0, 0.0),
+            thrust_to_weight,
+            euler: Some(euler),
+        })
     }
 }
 
