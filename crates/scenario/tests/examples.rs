@@ -21,7 +21,6 @@ struct Row {
     error: Option<f64>,
     up: f64,
     yaw_d: Option<f64>,
-    speed: f64,
 }
 
 fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
@@ -36,7 +35,6 @@ fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
                 .map(|p| (x.state.position_i - p).norm()),
             up: body_z_up_component(&x.state.attitude_ib),
             yaw_d: x.control.euler_d.map(|e| e.yaw),
-            speed: x.state.velocity_i.norm(),
         });
     });
     (outcome, rows)
