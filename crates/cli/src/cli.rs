@@ -44,6 +44,12 @@ pub enum Command {
         /// A scenario file, or the name of a built-in scenario.
         scenario: String,
     },
+    /// Measure how fast the simulator runs on this machine.
+    Bench {
+        /// Print one JSON object (keys documented in `commands/bench.rs`).
+        #[arg(long)]
+        json: bool,
+    },
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.

@@ -126,8 +126,8 @@ pub fn bench(json: bool) -> Result<ExitCode, CliError> {
     let text = crate::builtin::get(SCENARIO).expect("paper-circle is built in");
     let report = measure(text, REPEATS)?;
     if json {
-        let line = serde_json::to_string(&report)
-            .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+        let line =
+            serde_json::to_string(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
         println!("{line}");
     } else {
         print_table(&report);

@@ -1,5 +1,6 @@
 //! The subcommands: each a thin wrapper over the core and the scenario crate.
 
+mod bench;
 mod check;
 mod run;
 mod scenarios;
@@ -19,6 +20,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             quiet,
         } => run::run(&scenario, out.as_deref(), quiet),
         Command::Check { scenario } => check::check(&scenario),
+        Command::Bench { json } => bench::bench(json),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
     }
 }
