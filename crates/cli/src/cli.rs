@@ -38,6 +38,17 @@ pub enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Also write the figures (PNG and SVG) into DIR/plots.
+        #[arg(long)]
+        plots: bool,
+    },
+    /// Draw the figures of a run (PNG and SVG) from its log.csv.
+    Plot {
+        /// A folder written by `quatcopter run`.
+        run_dir: PathBuf,
+        /// Where to write the figures [default: RUN_DIR/plots].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Validate a scenario and print it with every default filled in.
     Check {

@@ -24,6 +24,9 @@ pub enum CliError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// Plotting failed.
+    #[error("cannot plot: {0}")]
+    Plot(String),
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),

@@ -193,3 +193,55 @@ fn no_arguments_prints_help() {
         "{s}"
     );
 }
+
+#[test]
+fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
+    let dir = scratch("plots");
+    let out = quatcopter(&[
+        "run",
+        "hover",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+        "--plots",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in [
+        "position",
+        "tracking_error",
+        "attitude",
+        "rates",
+        "thrust_torque",
+        "rotors",
+        "path3d",
+    ] {
+        let png = std::fs::read(dir.join("plots").join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png");
+        let svg = text(&dir.join("plots").join(format!("{name}.svg")));
+        assert!(svg.contains("</svg>"), "{name}.svg");
+    }
+    let again = dir.join("again");
+    let out = quatcopter(&[
+        "plot",
+        dir.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read(again.join("path3d.svg")).unwrap(),
+        std::fs::read(dir.join("plots").join("path3d.svg")).unwrap()
+    );
+    let missing = quatcopter(&["plot", dir.join("nope").to_str().unwrap()]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("log.csv"));
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod plot;
 mod run;
 mod scenarios;
 
@@ -18,7 +19,9 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             scenario,
             out,
             quiet,
-        } => run::run(&scenario, out.as_deref(), quiet),
+            plots,
+        } => run::run(&scenario, out.as_deref(), quiet, plots),
+        Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario } => check::check(&scenario),
         Command::Bench { json } => bench::bench(json),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),

@@ -13,7 +13,12 @@ use crate::output::summary::SummaryFile;
 use crate::output::write_atomic;
 use crate::progress::Progress;
 
-pub fn run(scenario: &str, out: Option<&Path>, quiet: bool) -> Result<ExitCode, CliError> {
+pub fn run(
+    scenario: &str,
+    out: Option<&Path>,
+    quiet: bool,
+    plots: bool,
+) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     // Validate everything before anything is written.
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
@@ -45,6 +50,12 @@ pub fn run(scenario: &str, out: Option<&Path>, quiet: bool) -> Result<ExitCode, 
             "replay.html".to_owned()
         }
         Err(e) => format!("no replay.html ({e})"),
+    };
+    let replay_note = if plots {
+        let n = super::plot::write(&log_path, &dir.join("plots"), Some(&s))?;
+        format!("{replay_note}, {n} figures in plots/")
+    } else {
+        replay_note
     };
 
     if !quiet {

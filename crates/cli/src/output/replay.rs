@@ -15,7 +15,7 @@ pub struct ReplayCollector {
 /// The paper's numbered positions: for the circle every T/6 from t = 0 (its
 /// Fig. 3); for the loop two during the approach and six through the turn
 /// (its Fig. 4); `None` for the rest (evenly spaced).
-fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f64>> {
+pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f64>> {
     let times: Vec<f64> = match trajectory {
         Trajectory::Circle(c) => (0..6).map(|k| f64::from(k) * c.period() / 6.0).collect(),
         Trajectory::Loop(l) => {
