@@ -25,7 +25,8 @@
 //! use quatcopter_plot::{Limits, plot_all, read_log};
 //!
 //! let log = read_log(Path::new("runs/paper-loop/log.csv"))?;
-//! let figures = plot_all(&log, Path::new("runs/paper-loop/plots"), &Limits { max_rotor_speed: Some(800.0) })?;
+//! let limits = Limits { max_rotor_speed: Some(800.0), snapshot_times: None };
+//! let figures = plot_all(&log, Path::new("runs/paper-loop/plots"), &limits)?;
 //! for f in &figures {
 //!     println!("{}: {}", f.name, f.png.display());
 //! }
