@@ -7,6 +7,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         include_str!("../../../scenarios/paper-circle.toml"),
     ),
     (
+        "paper-circle-noisy",
+        include_str!("../../../scenarios/paper-circle-noisy.toml"),
+    ),
+    (
         "paper-loop",
         include_str!("../../../scenarios/paper-loop.toml"),
     ),

@@ -74,6 +74,7 @@ fn paper_circle(duration: f64) -> (Simulation, State) {
         trajectory,
         clock: Clock::new(DT, duration, 100.0, None).expect("clock"),
         divergence_distance: 50.0,
+        sensing: None,
     };
     (simulation, initial)
 }

@@ -16,6 +16,8 @@
 //! | [`dynamics`] | typed state, the plant derivative (eqs. 4–6), the RK4 integrator |
 //! | [`control`] | one pure law per block of the paper's Fig. 2 and the cascade assembled from them |
 //! | [`trajectory`] | references: hover, circle, loop, waypoints |
+//! | [`sensors`] | virtual sensors: IMU, position, barometer, magnetometer |
+//! | [`estimation`] | the error-state EKF that turns them back into a state |
 //! | [`sim`] | the fixed-step simulation loop, its samples and its summary |
 //!
 //! Conventions (SI units, z-up inertial frame, Hamilton quaternions rotating
@@ -24,7 +26,9 @@
 pub mod control;
 pub mod dynamics;
 pub mod environment;
+pub mod estimation;
 pub mod math;
+pub mod sensors;
 pub mod sim;
 pub mod trajectory;
 pub mod vehicle;

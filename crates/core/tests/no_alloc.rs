@@ -117,6 +117,7 @@ fn paper_circle(steps: u64) -> (Simulation, State) {
         trajectory,
         clock: Clock::new(0.001, steps as f64 * 0.001, 100.0, None).unwrap(),
         divergence_distance: 50.0,
+        sensing: None,
     };
     assert_eq!(simulation.clock.steps(), steps);
     (simulation, initial)

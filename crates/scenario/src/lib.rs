@@ -35,10 +35,13 @@
 mod error;
 mod locate;
 mod raw;
+mod raw_sensors;
 mod validate;
+mod validate_sensors;
 
 pub use error::ScenarioError;
 pub use raw::RawScenario;
+pub use raw_sensors::{RawEstimator, RawSensors};
 pub use validate::{Scenario, SceneObject};
 
 /// Parses and validates a scenario. `file` names the source in errors.

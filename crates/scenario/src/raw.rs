@@ -22,6 +22,12 @@ pub struct RawScenario {
     pub trajectory: RawTrajectory,
     /// `[initial]`.
     pub initial: RawInitial,
+    /// `[sensors]`; absent: the controller reads the true state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::raw_sensors::RawSensors>,
+    /// `[estimator]` (needs `[sensors]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<crate::raw_sensors::RawEstimator>,
 }
 
 /// `[sim]`.
@@ -404,6 +410,10 @@ struct Rest {
     controller: RawController,
     #[serde(default)]
     initial: RawInitial,
+    #[serde(default)]
+    sensors: Option<crate::raw_sensors::RawSensors>,
+    #[serde(default)]
+    estimator: Option<crate::raw_sensors::RawEstimator>,
 }
 
 impl RawScenario {
@@ -494,6 +504,8 @@ impl RawScenario {
             controller: rest.controller,
             trajectory,
             initial: rest.initial,
+            sensors: rest.sensors,
+            estimator: rest.estimator,
         })
     }
 

@@ -50,13 +50,13 @@ pub struct Scenario {
 }
 
 /// Turns a [`ParamError`] into a [`ScenarioError`] at the key `prefix.field`.
-struct Ctx<'a> {
+pub(crate) struct Ctx<'a> {
     text: &'a str,
     file: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err(&self, prefix: &str, e: ParamError) -> ScenarioError {
+    pub(crate) fn err(&self, prefix: &str, e: ParamError) -> ScenarioError {
         let key = if prefix.is_empty() {
             e.field.to_owned()
         } else {
@@ -65,7 +65,7 @@ impl Ctx<'_> {
         self.error(key, e.reason)
     }
 
-    fn error(&self, key: String, message: impl Into<String>) -> ScenarioError {
+    pub(crate) fn error(&self, key: String, message: impl Into<String>) -> ScenarioError {
         let span = span_of(self.text, &key);
         ScenarioError::at(self.text, self.file, Some(key), span, message)
     }
@@ -108,6 +108,7 @@ pub(crate) fn validate(
     let cascade = cascade(&raw, &cx, &vehicle, &environment)?;
     let (trajectory, objects) = trajectory(&raw.trajectory, &cx)?;
     let initial = initial(&mut raw, &cx, &vehicle, &environment, &trajectory)?;
+    let sensing = crate::validate_sensors::sensing(&raw, &cx, &clock)?;
 
     Ok(Scenario {
         seed: raw.sim.seed,
@@ -118,6 +119,7 @@ pub(crate) fn validate(
             trajectory,
             clock,
             divergence_distance: raw.sim.divergence_distance,
+            sensing,
         },
         initial,
         objects,

@@ -5,7 +5,8 @@
 //! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
-//! omega1_d..omega4_d, saturated`. A value that does not exist at that
+//! omega1_d..omega4_d, saturated`, and when sensors fly the estimated state
+//! the controller read: `x_est .. wz_est` ([`ESTIMATE_COLUMNS`]). A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
 //! empty field. Numbers are written in the shortest form that reads back to
 //! the same `f64`, so the file is byte-identical run to run.
@@ -76,6 +77,13 @@ pub const COLUMNS: [&str; 53] = [
     "saturated",
 ];
 
+/// The columns of the estimated state, appended after [`COLUMNS`] when
+/// sensors fly (`docs/files.md`).
+pub const ESTIMATE_COLUMNS: [&str; 13] = [
+    "x_est", "y_est", "z_est", "vx_est", "vy_est", "vz_est", "qw_est", "qx_est", "qy_est",
+    "qz_est", "wx_est", "wy_est", "wz_est",
+];
+
 /// The values of one row, `None` for an empty field.
 pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.clear();
@@ -108,6 +116,13 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(c.rotor_speeds_d.iter().map(|v| Some(*v)));
     out.push(Some(if c.saturated { 1.0 } else { 0.0 }));
     debug_assert_eq!(out.len(), COLUMNS.len());
+    if let Some(e) = s.estimate {
+        let q = e.attitude_ib.quaternion();
+        out.extend(e.position_i.iter().map(|v| Some(*v)));
+        out.extend(e.velocity_i.iter().map(|v| Some(*v)));
+        out.extend([q.w, q.i, q.j, q.k].map(Some));
+        out.extend(e.rates_b.iter().map(|v| Some(*v)));
+    }
 }
 
 fn push3(out: &mut Vec<Option<f64>>, v: Option<&quatcopter_core::nalgebra::Vector3<f64>>) {
@@ -130,11 +145,17 @@ pub struct LogWriter {
 
 impl LogWriter {
     pub fn create(dir: &Path) -> Result<Self, CliError> {
+        Self::create_with(dir, false)
+    }
+
+    /// As [`LogWriter::create`], with the [`ESTIMATE_COLUMNS`] when `estimate`.
+    pub fn create_with(dir: &Path, estimate: bool) -> Result<Self, CliError> {
         let tmp = super::partial_path(dir, "log.csv");
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
         let mut writer = csv::Writer::from_writer(BufWriter::with_capacity(1 << 16, file));
+        let extra: &[&str] = if estimate { &ESTIMATE_COLUMNS } else { &[] };
         writer
-            .write_record(COLUMNS)
+            .write_record(COLUMNS.iter().chain(extra))
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
         Ok(Self {
             writer,

@@ -20,7 +20,10 @@ pub struct SummaryFile<'a> {
     /// `final_position_error` (m, `null` when no step had a desired position),
     /// `max_tilt`, `final_tilt` (rad), `total_rotation` (rad, body x, y, z),
     /// `min_altitude` (m), `max_speed`, `final_speed` (m/s), `max_rotor_speed`
-    /// (rad/s), `saturated_fraction`, `steps`, `simulated_time` (s).
+    /// (rad/s), `saturated_fraction`, `steps`, `simulated_time` (s); when
+    /// sensors fly, `rms_position_estimate_error`, `max_position_estimate_error`
+    /// (m), `rms_velocity_estimate_error` (m/s), `rms_attitude_estimate_error`,
+    /// `max_attitude_estimate_error` (rad).
     #[serde(flatten)]
     pub summary: &'a Summary,
     /// Rows in log.csv.

@@ -109,7 +109,7 @@ impl Clock {
 }
 
 /// `x` rounded, if it is within tolerance of a whole number ≥ 1.
-fn whole(x: f64) -> Option<u64> {
+pub(crate) fn whole(x: f64) -> Option<u64> {
     if !(0.5..=1e15).contains(&x) {
         return None;
     }

@@ -7,8 +7,11 @@
 
 mod clock;
 mod run;
+mod sensing;
 mod summary;
 
 pub use clock::Clock;
+pub(crate) use clock::whole as whole_ticks;
+pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use summary::Summary;

@@ -1,6 +1,6 @@
 //! The simulation loop and what it reports.
 
-use super::Clock;
+use super::{Clock, Sensing, SensingRun};
 use super::summary::{Accumulator, Summary};
 use crate::control::{Cascade, ControlOutput};
 use crate::dynamics::{Input, State, derivative, rk4_step};
@@ -58,6 +58,8 @@ pub struct Sample<'a> {
     pub time: f64,
     /// The true state.
     pub state: &'a State,
+    /// The estimated state the controller read, when sensors fly.
+    pub estimate: Option<&'a State>,
     /// The reference the controller last read.
     pub reference: &'a Reference,
     /// The controller's signals, held over this step.
@@ -107,6 +109,8 @@ pub struct Simulation {
     pub clock: Clock,
     /// A run stops as diverged when `‖r − r_d‖` exceeds this, m.
     pub divergence_distance: f64,
+    /// Sensors and estimator; `None`: the controller reads the true state.
+    pub sensing: Option<Sensing>,
 }
 
 impl Simulation {
@@ -124,10 +128,21 @@ impl Simulation {
         let mut control = self.cascade.compute(&reference, &state);
         let mut status = Status::Completed;
         let mut tick: u64 = 0;
+        let mut sensing = self
+            .sensing
+            .as_ref()
+            .map(|s| s.start(&initial, self.environment.gravity()));
         loop {
+            if let Some(s) = sensing.as_mut() {
+                let applied = Input {
+                    voltages: control.voltages,
+                };
+                s.update(tick, &state, &applied, &self.vehicle, &self.environment);
+            }
             if tick.is_multiple_of(clock.control_every()) {
                 reference = self.trajectory.reference(clock.time(tick));
-                control = self.cascade.compute(&reference, &state);
+                let sensed = sensing.as_ref().map_or(&state, SensingRun::estimate);
+                control = self.cascade.compute(&reference, sensed);
                 let error = reference.position().map(|p| (state.position_i - p).norm());
                 acc.control(error, control.saturated);
                 if let Some(e) = error
@@ -151,6 +166,7 @@ impl Simulation {
                     tick,
                     time: clock.time(tick),
                     state: &state,
+                    estimate: sensing.as_ref().map(SensingRun::estimate),
                     reference: &reference,
                     control: &control,
                 });
@@ -174,14 +190,16 @@ impl Simulation {
             state = next;
             tick += 1;
         }
+        let mut summary = acc.finish(
+            tick,
+            clock.time(tick),
+            body_z_up_component(&state.attitude_ib),
+            state.velocity_i.norm(),
+        );
+        summary.estimation = sensing.as_ref().map(SensingRun::summary);
         Outcome {
             status,
-            summary: acc.finish(
-                tick,
-                clock.time(tick),
-                body_z_up_component(&state.attitude_ib),
-                state.velocity_i.norm(),
-            ),
+            summary,
             final_state: state,
         }
     }

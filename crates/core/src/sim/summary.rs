@@ -34,6 +34,9 @@ pub struct Summary {
     pub steps: u64,
     /// Simulated time reached, s.
     pub simulated_time: f64,
+    /// How far the estimate was from the truth, when sensors fly.
+    #[cfg_attr(feature = "serde", serde(flatten, skip_serializing_if = "Option::is_none"))]
+    pub estimation: Option<super::EstimationSummary>,
 }
 
 /// Running sums behind [`Summary`], updated without allocation.
@@ -123,6 +126,7 @@ impl Accumulator {
             },
             steps,
             simulated_time,
+            estimation: None,
         }
     }
 }
