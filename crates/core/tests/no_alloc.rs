@@ -11,6 +11,8 @@
 //!   fact zero.
 //! - `Cascade::compute` and `rk4_step` of the plant: zero allocations over
 //!   10 000 calls.
+//! - With sensors and estimator on: one allocation per run (the fix latency
+//!   queue, at the start), the same for 1 000 and 10 000 steps.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -178,6 +180,38 @@ fn simulation_run_with_reading_closure_does_not_allocate_per_step() {
         long, 0,
         "a run with a reading observer allocated {long} times"
     );
+}
+
+/// Allocations of a run of `steps` steps with sensors and estimator on.
+fn run_with_sensing(steps: u64) -> u64 {
+    use quatcopter_core::estimation::EstimatorConfig;
+    use quatcopter_core::sensors::{MagnetometerParams, PositionParams, SensorsConfig};
+    use quatcopter_core::sim::Sensing;
+    let (mut simulation, initial) = paper_circle(steps);
+    let sensors = SensorsConfig {
+        position: Some(PositionParams {
+            latency: 0.1,
+            ..PositionParams::default()
+        }),
+        magnetometer: Some(MagnetometerParams::default()),
+        ..SensorsConfig::default()
+    };
+    simulation.sensing =
+        Some(Sensing::new(sensors, EstimatorConfig::default(), 1, &simulation.clock).unwrap());
+    count_allocations(|| {
+        let outcome = simulation.run(black_box(initial), &mut ());
+        assert!(outcome.status.is_ok());
+        outcome
+    })
+}
+
+#[test]
+fn sensing_allocates_once_per_run_not_per_step() {
+    // The fix latency queue is allocated when the run starts.
+    let short = run_with_sensing(1_000);
+    let long = run_with_sensing(10_000);
+    assert_eq!(short, long, "allocations grow with the number of steps");
+    assert!(short <= 1, "{short} allocations");
 }
 
 #[test]
