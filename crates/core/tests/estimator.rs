@@ -30,7 +30,12 @@ fn cruising(t: f64, v: &Vector3<f64>, hover: f64) -> State {
 /// Flies the truth `cruising(v)` for `duration` s through `sensors`;
 /// returns the position errors after `settle` s and the largest attitude
 /// error.
-fn fly(sensors: SensorsConfig, v: Vector3<f64>, duration: f64, settle: f64) -> (Vec<Vector3<f64>>, f64) {
+fn fly(
+    sensors: SensorsConfig,
+    v: Vector3<f64>,
+    duration: f64,
+    settle: f64,
+) -> (Vec<Vector3<f64>>, f64) {
     let vehicle = common::vehicle();
     let env = common::earth();
     let hover = vehicle.hover_speed(env.gravity());

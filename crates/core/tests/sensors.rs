@@ -10,9 +10,9 @@ use core::f64::consts::PI;
 
 use quatcopter_core::nalgebra::{UnitQuaternion, Vector3};
 use quatcopter_core::sensors::{
-    Accelerometer, AccelerometerParams, Barometer, BarometerParams, Gyro, GyroParams,
-    Magnetometer, MagnetometerParams, NoiseSource, PositionParams, PositionSensor, discrete_std,
-    heading, specific_force_b, streams, wrap_angle,
+    Accelerometer, AccelerometerParams, Barometer, BarometerParams, Gyro, GyroParams, Magnetometer,
+    MagnetometerParams, NoiseSource, PositionParams, PositionSensor, discrete_std, heading,
+    specific_force_b, streams, wrap_angle,
 };
 
 /// Relative tolerance on a sample variance of `n` draws: 5 standard errors.
@@ -38,7 +38,10 @@ fn assert_variance(samples: &[f64], expected: f64, what: &str) {
     );
     // The mean of n draws has standard error σ/√n.
     let se = (expected / samples.len() as f64).sqrt();
-    assert!(m.abs() < 5.0 * se, "{what}: mean {m:e}, standard error {se:e}");
+    assert!(
+        m.abs() < 5.0 * se,
+        "{what}: mean {m:e}, standard error {se:e}"
+    );
 }
 
 const N: usize = 200_000;
@@ -94,7 +97,11 @@ fn position_barometer_and_compass_noise_have_their_deviations() {
     let m: Vec<Vector3<f64>> = (0..N).map(|_| s.measure(&r) - r).collect();
     for axis in 0..3 {
         let x: Vec<f64> = m.iter().map(|v| v[axis]).collect();
-        assert_variance(&x, p.noise_std[axis].powi(2), &format!("position axis {axis}"));
+        assert_variance(
+            &x,
+            p.noise_std[axis].powi(2),
+            &format!("position axis {axis}"),
+        );
     }
 
     let b = BarometerParams::default();
@@ -164,21 +171,30 @@ fn accelerometer_bias_random_walk_variance_grows_as_k_squared_t() {
         let b = a.noise().bias() - p.initial_bias;
         samples.extend(b.iter());
     }
-    assert_variance(&samples, p.bias_random_walk.powi(2) * t, "accelerometer bias");
+    assert_variance(
+        &samples,
+        p.bias_random_walk.powi(2) * t,
+        "accelerometer bias",
+    );
 }
 
 #[test]
 fn same_seed_same_numbers_other_seed_or_stream_other_numbers() {
     let draw = |seed, stream| {
         let mut s = NoiseSource::new(seed, stream);
-        (0..1000).map(|_| s.normal().to_bits()).collect::<Vec<u64>>()
+        (0..1000)
+            .map(|_| s.normal().to_bits())
+            .collect::<Vec<u64>>()
     };
     assert_eq!(draw(5, streams::GYRO_NOISE), draw(5, streams::GYRO_NOISE));
     assert_ne!(draw(5, streams::GYRO_NOISE), draw(6, streams::GYRO_NOISE));
     assert_ne!(draw(5, streams::GYRO_NOISE), draw(5, streams::GYRO_BIAS));
 
     // Two streams of one seed are uncorrelated: |ρ| < 5/√n.
-    let a: Vec<f64> = draw(5, streams::GYRO_NOISE).into_iter().map(f64::from_bits).collect();
+    let a: Vec<f64> = draw(5, streams::GYRO_NOISE)
+        .into_iter()
+        .map(f64::from_bits)
+        .collect();
     let b: Vec<f64> = draw(5, streams::ACCELEROMETER_NOISE)
         .into_iter()
         .map(f64::from_bits)

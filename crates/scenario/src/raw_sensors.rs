@@ -23,7 +23,10 @@ pub struct RawSensors {
     #[serde(default, deserialize_with = "gyro")]
     pub gyro: RawImuAxes,
     /// `[sensors.accelerometer]`.
-    #[serde(default = "RawImuAxes::accelerometer", deserialize_with = "accelerometer")]
+    #[serde(
+        default = "RawImuAxes::accelerometer",
+        deserialize_with = "accelerometer"
+    )]
     pub accelerometer: RawImuAxes,
     /// `[sensors.position]`; absent: no position sensor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -101,9 +104,7 @@ fn gyro<'de, D: serde::Deserializer<'de>>(d: D) -> Result<RawImuAxes, D::Error> 
 }
 
 /// Reads `[sensors.accelerometer]` with the accelerometer's defaults.
-fn accelerometer<'de, D: serde::Deserializer<'de>>(
-    d: D,
-) -> Result<RawImuAxes, D::Error> {
+fn accelerometer<'de, D: serde::Deserializer<'de>>(d: D) -> Result<RawImuAxes, D::Error> {
     Ok(PartialImu::deserialize(d)?.fill(RawImuAxes::accelerometer()))
 }
 

@@ -21,7 +21,9 @@ struct Row {
 fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
     let mut rows = Vec::new();
     let outcome = s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
-        let e = x.estimate.expect("sensors fly: the sample carries the estimate");
+        let e = x
+            .estimate
+            .expect("sensors fly: the sample carries the estimate");
         let q = e.attitude_ib.quaternion();
         rows.push(Row {
             t: x.time,
@@ -67,10 +69,17 @@ fn the_noisy_circle_flies_on_the_estimate_and_the_estimate_tracks_the_truth() {
     );
     // It flies the circle: the noiseless run trails it by 0.16 m; through the
     // sensors it stays within half a metre.
-    assert!(max_after < 0.5, "max tracking error after T/10 {max_after} m");
+    assert!(
+        max_after < 0.5,
+        "max tracking error after T/10 {max_after} m"
+    );
     assert!(sm.rms_position_error.unwrap() < 0.35);
     // It turns once about z, as the noiseless circle does (6.262 rad).
-    assert!((sm.total_rotation.z - 6.262).abs() < 0.05, "{}", sm.total_rotation.z);
+    assert!(
+        (sm.total_rotation.z - 6.262).abs() < 0.05,
+        "{}",
+        sm.total_rotation.z
+    );
     // The position estimate is better than one fix: the fixes have
     // σ = (0.02, 0.02, 0.03) m, i.e. an rms 3-D error of 0.041 m.
     let fix_rms = (0.02f64.powi(2) * 2.0 + 0.03f64.powi(2)).sqrt();
@@ -109,7 +118,11 @@ fn other_seeds_fly_the_circle_too() {
         let s = parse(&text, "noisy.toml").unwrap();
         let (outcome, rows) = fly(&s);
         assert!(outcome.status.is_ok());
-        let max_after = rows.iter().filter(|r| r.t >= 3.0).map(|r| r.tracking).fold(0.0, f64::max);
+        let max_after = rows
+            .iter()
+            .filter(|r| r.t >= 3.0)
+            .map(|r| r.tracking)
+            .fold(0.0, f64::max);
         assert!(max_after < 0.5, "seed {seed}: {max_after} m");
     }
 }
@@ -166,8 +179,16 @@ fn line_of(text: &str, needle: &str) -> usize {
 #[test]
 fn bad_sensor_input_names_key_file_and_line() {
     let cases = [
-        ("\n[sensors.gyro]\nnoise_densty = 1e-4\n", "noise_densty", "sensors.gyro"),
-        ("\n[sensors]\nimu_rate = 300.0\n", "imu_rate = 300.0", "sensors.imu_rate"),
+        (
+            "\n[sensors.gyro]\nnoise_densty = 1e-4\n",
+            "noise_densty",
+            "sensors.gyro",
+        ),
+        (
+            "\n[sensors]\nimu_rate = 300.0\n",
+            "imu_rate = 300.0",
+            "sensors.imu_rate",
+        ),
         (
             "\n[sensors.accelerometer]\nnoise_density = -1.0\n",
             "noise_density = -1.0",
@@ -183,7 +204,11 @@ fn bad_sensor_input_names_key_file_and_line() {
             "noise_std = [0.1, -0.1, 0.1]",
             "sensors.position.noise_std",
         ),
-        ("\n[sensors.barometer]\nrate = 0.0\n", "rate = 0.0", "sensors.barometer.rate"),
+        (
+            "\n[sensors.barometer]\nrate = 0.0\n",
+            "rate = 0.0",
+            "sensors.barometer.rate",
+        ),
         (
             "\n[sensors.magnetometer]\nheading_std = inf\n",
             "heading_std = inf",
@@ -194,8 +219,16 @@ fn bad_sensor_input_names_key_file_and_line() {
             "initial_attitude_std = 0.0",
             "estimator.initial_attitude_std",
         ),
-        ("\n[estimator]\nkind = \"ekf\"\n", "[estimator]", "estimator"),
-        ("\n[sensors]\n[estimator]\nkind = \"ukf\"\n", "kind = \"ukf\"", "estimator.kind"),
+        (
+            "\n[estimator]\nkind = \"ekf\"\n",
+            "[estimator]",
+            "estimator",
+        ),
+        (
+            "\n[sensors]\n[estimator]\nkind = \"ukf\"\n",
+            "kind = \"ukf\"",
+            "estimator.kind",
+        ),
     ];
     for (extra, needle, key) in cases {
         let text = CIRCLE.to_owned() + extra;

@@ -47,7 +47,10 @@ impl EstimatorConfig {
         positive("estimator.initial_position_std", self.initial_position_std)?;
         positive("estimator.initial_velocity_std", self.initial_velocity_std)?;
         positive("estimator.initial_attitude_std", self.initial_attitude_std)?;
-        positive("estimator.initial_gyro_bias_std", self.initial_gyro_bias_std)?;
+        positive(
+            "estimator.initial_gyro_bias_std",
+            self.initial_gyro_bias_std,
+        )?;
         positive(
             "estimator.initial_accelerometer_bias_std",
             self.initial_accelerometer_bias_std,

@@ -32,8 +32,7 @@ impl Ekf {
         self.position_i += self.velocity_i * dt + a_i * (0.5 * dt * dt);
         self.velocity_i += a_i * dt;
         let turn = UnitQuaternion::from_scaled_axis(w * dt);
-        self.attitude_ib =
-            UnitQuaternion::new_normalize((self.attitude_ib * turn).into_inner());
+        self.attitude_ib = UnitQuaternion::new_normalize((self.attitude_ib * turn).into_inner());
         self.rates_b = w;
 
         let mut phi = Cov::identity();

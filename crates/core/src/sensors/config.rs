@@ -89,7 +89,10 @@ impl SensorsConfig {
                     crate::sim::whole_ticks(p.latency / dt).ok_or_else(|| {
                         ParamError::new(
                             "sensors.position.latency",
-                            format!("{} s is not a whole number of steps of dt = {dt} s", p.latency),
+                            format!(
+                                "{} s is not a whole number of steps of dt = {dt} s",
+                                p.latency
+                            ),
                         )
                     })?
                 };

@@ -12,6 +12,6 @@ mod summary;
 
 pub use clock::Clock;
 pub(crate) use clock::whole as whole_ticks;
-pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
+pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub use summary::Summary;

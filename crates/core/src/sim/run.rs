@@ -1,7 +1,7 @@
 //! The simulation loop and what it reports.
 
-use super::{Clock, Sensing, SensingRun};
 use super::summary::{Accumulator, Summary};
+use super::{Clock, Sensing, SensingRun};
 use crate::control::{Cascade, ControlOutput};
 use crate::dynamics::{Input, State, derivative, rk4_step};
 use crate::environment::Environment;

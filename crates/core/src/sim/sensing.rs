@@ -152,9 +152,10 @@ impl SensingRun {
                 .measure(&state.attitude_ib, &a_i, self.gravity);
             self.ekf.predict(&w, &f, t.imu_every as f64 * dt);
         }
-        if let (Some(sensor), Some(p)) = (self.position.as_mut(), self.config.sensors.position)
-        {
-            if tick.is_multiple_of(t.position_every) && self.in_flight.len() < self.in_flight.capacity() {
+        if let (Some(sensor), Some(p)) = (self.position.as_mut(), self.config.sensors.position) {
+            if tick.is_multiple_of(t.position_every)
+                && self.in_flight.len() < self.in_flight.capacity()
+            {
                 self.in_flight.push_back(Fix {
                     due: tick + t.position_latency,
                     measured: sensor.measure(&state.position_i),

@@ -35,7 +35,10 @@ pub struct Summary {
     /// Simulated time reached, s.
     pub simulated_time: f64,
     /// How far the estimate was from the truth, when sensors fly.
-    #[cfg_attr(feature = "serde", serde(flatten, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(flatten, skip_serializing_if = "Option::is_none")
+    )]
     pub estimation: Option<super::EstimationSummary>,
 }
 
