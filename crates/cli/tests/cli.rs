@@ -56,6 +56,13 @@ fn run_writes_log_summary_and_replay_deterministically() {
     assert_eq!(log.lines().count(), 1 + 3001);
     assert!(log.lines().nth(1).unwrap().starts_with("0.0,"));
     assert!(log.lines().last().unwrap().starts_with("30.0,"));
+    // Every row is whole and in order (the rows cross many writer chunks).
+    let width = header.split(',').count();
+    for (i, line) in log.lines().skip(1).enumerate() {
+        assert_eq!(line.split(',').count(), width, "row {i}");
+        let t: f64 = line.split(',').next().unwrap().parse().unwrap();
+        assert!((t - i as f64 * 0.01).abs() < 1e-9, "row {i} has t = {t}");
+    }
     let summary: serde_json::Value = serde_json::from_str(&text(&a.join("summary.json"))).unwrap();
     assert_eq!(summary["status"], "ok");
     assert_eq!(summary["nonfinite"], false);

@@ -11,8 +11,10 @@
 //! the same `f64`, so the file is byte-identical run to run.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
 
 use quatcopter_core::sim::Sample;
 use quatcopter_core::trajectory::Reference;
@@ -117,14 +119,29 @@ fn push3(out: &mut Vec<Option<f64>>, v: Option<&quatcopter_core::nalgebra::Vecto
     }
 }
 
+/// Rows a chunk holds before it is handed to the writer thread.
+const CHUNK_ROWS: usize = 256;
+
+/// A chunk of rows, `width` values each, `None` for an empty field.
+type Chunk = Vec<Option<f64>>;
+
 /// Streams rows into `dir/.log.csv.partial`; [`LogWriter::finish`] renames it
 /// to `log.csv`.
+///
+/// Logging stays off the simulation's hot path: [`LogWriter::write`] only
+/// copies the row's values into a chunk; a writer thread formats full chunks
+/// (shortest round-trip decimal, `ryu`) into a buffered file and hands the
+/// emptied chunks back for reuse, so a long run allocates nothing per row.
+/// Rows reach the file in order, so the bytes are the same run to run.
 pub struct LogWriter {
-    writer: csv::Writer<BufWriter<File>>,
+    values: Vec<Option<f64>>,
+    chunk: Chunk,
+    width: usize,
+    to_writer: Option<SyncSender<Chunk>>,
+    spare: Receiver<Chunk>,
+    thread: Option<JoinHandle<io::Result<()>>>,
     tmp: PathBuf,
     path: PathBuf,
-    values: Vec<Option<f64>>,
-    error: Option<CliError>,
     rows: u64,
 }
 
@@ -132,61 +149,123 @@ impl LogWriter {
     pub fn create(dir: &Path) -> Result<Self, CliError> {
         let tmp = super::partial_path(dir, "log.csv");
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
-        let mut writer = csv::Writer::from_writer(BufWriter::with_capacity(1 << 16, file));
-        writer
+        let mut header = csv::Writer::from_writer(Vec::new());
+        header
             .write_record(COLUMNS)
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
+        let header = header
+            .into_inner()
+            .map_err(|e| CliError::write(&tmp)(e.into_error()))?;
+        let width = COLUMNS.len();
+        let (to_writer, chunks) = sync_channel::<Chunk>(4);
+        let (give_back, spare) = sync_channel::<Chunk>(8);
+        let thread = std::thread::Builder::new()
+            .name("log.csv".to_owned())
+            .spawn(move || {
+                let mut out = BufWriter::with_capacity(1 << 16, file);
+                out.write_all(&header)?;
+                for mut chunk in chunks {
+                    for row in chunk.chunks(width) {
+                        write_row(&mut out, row)?;
+                    }
+                    chunk.clear();
+                    let _ = give_back.try_send(chunk);
+                }
+                out.flush()
+            })
+            .map_err(CliError::write(&tmp))?;
         Ok(Self {
-            writer,
+            values: Vec::with_capacity(width),
+            chunk: Vec::with_capacity(CHUNK_ROWS * width),
+            width,
+            to_writer: Some(to_writer),
+            spare,
+            thread: Some(thread),
             tmp,
             path: dir.join("log.csv"),
-            values: Vec::with_capacity(64),
-            error: None,
             rows: 0,
         })
     }
 
-    /// Appends one sample (errors are kept and reported by `finish`).
+    /// Appends one sample (a write error is reported by `finish`).
     pub fn write(&mut self, s: &Sample<'_>) {
-        if self.error.is_some() {
-            return;
-        }
         row(s, &mut self.values);
-        let mut buf = ryu::Buffer::new();
-        let mut result = Ok(());
-        for v in &self.values {
-            let field: &str = match v {
-                Some(x) if x.is_finite() => buf.format_finite(*x),
-                Some(x) if x.is_nan() => "NaN",
-                Some(x) if *x > 0.0 => "inf",
-                Some(_) => "-inf",
-                None => "",
-            };
-            result = self.writer.write_field(field);
-            if result.is_err() {
-                break;
-            }
+        self.chunk.extend_from_slice(&self.values);
+        self.rows += 1;
+        if self.chunk.len() >= CHUNK_ROWS * self.width {
+            self.hand_over();
         }
-        let result = result.and_then(|()| self.writer.write_record(None::<&[u8]>));
-        match result {
-            Ok(()) => self.rows += 1,
-            Err(e) => self.error = Some(CliError::write(&self.tmp)(e.into())),
+    }
+
+    /// Sends the current chunk to the writer thread and takes a spare one.
+    fn hand_over(&mut self) {
+        let next = self
+            .spare
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(CHUNK_ROWS * self.width));
+        let full = std::mem::replace(&mut self.chunk, next);
+        // A failed send means the writer stopped on an I/O error, which
+        // `finish` reports; the rows after it are dropped.
+        if let Some(tx) = &self.to_writer
+            && tx.send(full).is_err()
+        {
+            self.to_writer = None;
+        }
+    }
+
+    /// Waits for the writer thread; its I/O error, if any.
+    fn join(&mut self) -> Result<(), CliError> {
+        if !self.chunk.is_empty() {
+            self.hand_over();
+        }
+        self.to_writer = None;
+        let Some(thread) = self.thread.take() else {
+            return Ok(());
+        };
+        match thread.join() {
+            Ok(result) => result.map_err(CliError::write(&self.tmp)),
+            Err(_) => Err(CliError::write(&self.tmp)(io::Error::other(
+                "the log writer thread panicked",
+            ))),
         }
     }
 
     /// Flushes and renames into place; returns the path and the row count.
-    pub fn finish(self) -> Result<(PathBuf, u64), CliError> {
-        if let Some(e) = self.error {
+    pub fn finish(mut self) -> Result<(PathBuf, u64), CliError> {
+        if let Err(e) = self.join() {
             let _ = std::fs::remove_file(&self.tmp);
             return Err(e);
         }
-        let mut inner = self
-            .writer
-            .into_inner()
-            .map_err(|e| CliError::write(&self.tmp)(e.into_error()))?;
-        inner.flush().map_err(CliError::write(&self.tmp))?;
-        drop(inner);
         std::fs::rename(&self.tmp, &self.path).map_err(CliError::write(&self.path))?;
-        Ok((self.path, self.rows))
+        Ok((self.path.clone(), self.rows))
     }
+}
+
+/// A writer dropped without `finish` (an error elsewhere) leaves no partial file.
+impl Drop for LogWriter {
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            let _ = self.join();
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// One CSV row: numbers need no quoting, so they are written as they are.
+fn write_row(out: &mut impl Write, row: &[Option<f64>]) -> io::Result<()> {
+    let mut buf = ryu::Buffer::new();
+    for (i, v) in row.iter().enumerate() {
+        if i > 0 {
+            out.write_all(b",")?;
+        }
+        let field: &str = match v {
+            Some(x) if x.is_finite() => buf.format_finite(*x),
+            Some(x) if x.is_nan() => "NaN",
+            Some(x) if *x > 0.0 => "inf",
+            Some(_) => "-inf",
+            None => "",
+        };
+        out.write_all(field.as_bytes())?;
+    }
+    out.write_all(b"\n")
 }
