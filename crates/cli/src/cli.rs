@@ -10,6 +10,7 @@ Getting started:
   quatcopter run paper-circle                fly the paper's circle (built-in)
   quatcopter run scenarios/paper-loop.toml   fly a scenario file
   quatcopter check my.toml                   validate a file, print every default
+  quatcopter sweep paper-circle --runs 100   a Monte Carlo study on every core
 
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
@@ -54,6 +55,25 @@ pub enum Command {
     Check {
         /// A scenario file, or the name of a built-in scenario.
         scenario: String,
+    },
+    /// Fly a scenario many times (seeds, and parameters drawn from ranges) on
+    /// every core; write a table and its statistics.
+    Sweep {
+        /// A scenario file, or the name of a built-in scenario.
+        scenario: String,
+        /// How many runs (run i uses sim.seed + i).
+        #[arg(long, default_value_t = 100)]
+        runs: u64,
+        /// Draw a parameter per run: KEY=LO..HI sets it, KEY*=LO..HI scales it
+        /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
+        #[arg(long, value_name = "SPEC")]
+        vary: Vec<String>,
+        /// Output folder [default: runs/<scenario name>-sweep].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Measure how fast the simulator runs on this machine.
     Bench {

@@ -27,6 +27,9 @@ pub enum CliError {
     /// Plotting failed.
     #[error("cannot plot: {0}")]
     Plot(String),
+    /// A sweep's specs or one of its runs' scenarios are wrong.
+    #[error("{0}")]
+    Sweep(String),
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),

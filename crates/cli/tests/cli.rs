@@ -252,3 +252,82 @@ fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
     assert!(String::from_utf8_lossy(&missing.stderr).contains("log.csv"));
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
+    let (a, b) = (scratch("sweep-a"), scratch("sweep-b"));
+    for dir in [&a, &b] {
+        let out = quatcopter(&[
+            "sweep",
+            "hover",
+            "--runs",
+            "6",
+            "--vary",
+            "sim.duration=1..1",
+            "--vary",
+            "vehicle.mass=0.9..1.1",
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let table = text(&a.join("sweep.csv"));
+    assert_eq!(
+        table,
+        text(&b.join("sweep.csv")),
+        "sweep.csv differs between runs"
+    );
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 6);
+    let masses: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    assert!(masses.iter().all(|m| (0.9..=1.1).contains(m)), "{masses:?}");
+    assert!(masses.windows(2).all(|w| w[0] != w[1]), "{masses:?}");
+    let stats: serde_json::Value = serde_json::from_str(&text(&a.join("sweep.json"))).unwrap();
+    let base = stats["base_seed"].as_u64().unwrap();
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[1], (base + i as u64).to_string(), "run {i} seed");
+        assert_eq!(r[4], "ok");
+        assert_eq!(r[r.len() - 1], "1.0", "simulated time");
+    }
+    assert_eq!(stats["completed"], 6);
+    assert_eq!(stats["failures"]["total"], 0);
+    assert!(stats["metrics"]["max_position_error"]["p95"].is_number());
+
+    for (spec, needle) in [
+        ("vehicle.mass=2..1", "LO is larger than HI"),
+        ("vehicle.mass=-1..-0.5", "vehicle.mass"),
+        ("vehicle.nope*=1..2", "vehicle.nope"),
+    ] {
+        let dir = scratch("sweep-bad");
+        let out = quatcopter(&[
+            "sweep",
+            "hover",
+            "--runs",
+            "2",
+            "--vary",
+            spec,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{spec}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{spec}: {err}");
+        assert!(
+            !dir.exists(),
+            "{spec}: a rejected sweep wrote {}",
+            dir.display()
+        );
+    }
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

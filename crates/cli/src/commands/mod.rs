@@ -5,6 +5,7 @@ mod check;
 mod plot;
 mod run;
 mod scenarios;
+mod sweep;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -23,6 +24,13 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         } => run::run(&scenario, out.as_deref(), quiet, plots),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario } => check::check(&scenario),
+        Command::Sweep {
+            scenario,
+            runs,
+            vary,
+            out,
+            quiet,
+        } => sweep::sweep(&scenario, runs, &vary, out.as_deref(), quiet),
         Command::Bench { json } => bench::bench(json),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
     }
