@@ -62,3 +62,41 @@ fn without_sensors_there_are_no_estimate_columns_or_keys() {
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(!summary.contains("estimate"));
 }
+
+#[test]
+fn a_sweep_of_the_noisy_circle_reports_the_estimate_error_per_seed() {
+    let text = include_str!("../../../scenarios/paper-circle-noisy.toml")
+        .replace("duration = 60.0", "duration = 1.0");
+    let file = std::env::temp_dir().join(format!(
+        "quatcopter-sensing-sweep-{}.toml",
+        std::process::id()
+    ));
+    std::fs::write(&file, text).unwrap();
+    let dir = std::env::temp_dir().join(format!("quatcopter-sensing-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_quatcopter"))
+        .args(["sweep", file.to_str().unwrap(), "--runs", "3", "--out"])
+        .arg(&dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",rms_position_estimate_error,max_attitude_estimate_error"));
+    let est: Vec<String> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').nth(1).unwrap().to_owned())
+        .collect();
+    assert_eq!(est.len(), 3);
+    // Each seed has its own noise.
+    assert!(est[0] != est[1] && est[1] != est[2], "{est:?}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(json["metrics"]["rms_position_estimate_error"]["runs"], 3);
+}

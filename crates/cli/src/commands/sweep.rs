@@ -19,7 +19,9 @@
 //! - `sweep.csv`: one row per run: `run, seed`, one column per `--vary` key
 //!   (the value it was given; for `*=` the factor, named `KEY*`), `status`,
 //!   `rms_position_error, max_position_error, final_position_error` (m),
-//!   `max_tilt` (rad), `min_altitude` (m), `simulated_time` (s).
+//!   `max_tilt` (rad), `min_altitude` (m), `simulated_time` (s); with
+//!   `[sensors]` also `rms_position_estimate_error` (m) and
+//!   `max_attitude_estimate_error` (rad).
 //!   Byte-identical for the same scenario, N and specs.
 //! - `sweep.json`: the study in aggregate: runs, failures by status, and for
 //!   each metric over the runs that completed `mean, std, min, p05, p50,
@@ -318,8 +320,16 @@ fn table(vary: &[Vary], results: &[RunResult]) -> String {
         let _ = write!(out, ",{}", v.column());
     }
     out.push_str(
-        ",status,rms_position_error,max_position_error,final_position_error,max_tilt,min_altitude,simulated_time\n",
+        ",status,rms_position_error,max_position_error,final_position_error,max_tilt,min_altitude,simulated_time",
     );
+    // With sensors, the estimate's error too (absent otherwise: same bytes).
+    let sensing = results
+        .iter()
+        .any(|r| r.outcome.summary.estimation.is_some());
+    if sensing {
+        out.push_str(",rms_position_estimate_error,max_attitude_estimate_error");
+    }
+    out.push('\n');
     let num = |x: f64| ryu::Buffer::new().format(x).to_owned();
     let opt = |x: Option<f64>| x.map_or_else(String::new, num);
     for (i, r) in results.iter().enumerate() {
@@ -328,7 +338,7 @@ fn table(vary: &[Vary], results: &[RunResult]) -> String {
         for x in &r.values {
             let _ = write!(out, ",{}", num(*x));
         }
-        let _ = writeln!(
+        let _ = write!(
             out,
             ",{},{},{},{},{},{},{}",
             r.outcome.status.name(),
@@ -339,6 +349,16 @@ fn table(vary: &[Vary], results: &[RunResult]) -> String {
             num(s.min_altitude),
             num(s.simulated_time)
         );
+        if sensing {
+            let e = s.estimation.as_ref();
+            let _ = write!(
+                out,
+                ",{},{}",
+                opt(e.map(|e| e.rms_position_estimate_error)),
+                opt(e.map(|e| e.max_attitude_estimate_error))
+            );
+        }
+        out.push('\n');
     }
     out
 }
@@ -402,6 +422,12 @@ struct Metrics {
     rms_position_error: Option<Aggregate>,
     max_position_error: Option<Aggregate>,
     max_tilt: Option<Aggregate>,
+    /// With sensors only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rms_position_estimate_error: Option<Aggregate>,
+    /// With sensors only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_attitude_estimate_error: Option<Aggregate>,
 }
 
 #[derive(Debug, Serialize)]
@@ -468,6 +494,18 @@ impl<'a> Stats<'a> {
                 rms_position_error: metric(|r| r.outcome.summary.rms_position_error),
                 max_position_error: metric(|r| r.outcome.summary.max_position_error),
                 max_tilt: metric(|r| Some(r.outcome.summary.max_tilt)),
+                rms_position_estimate_error: metric(|r| {
+                    r.outcome
+                        .summary
+                        .estimation
+                        .map(|e| e.rms_position_estimate_error)
+                }),
+                max_attitude_estimate_error: metric(|r| {
+                    r.outcome
+                        .summary
+                        .estimation
+                        .map(|e| e.max_attitude_estimate_error)
+                }),
             },
             wall_time,
             threads: rayon::current_num_threads(),
