@@ -70,7 +70,7 @@ fn paper_circle(duration: f64) -> (Simulation, State) {
     let simulation = Simulation {
         vehicle,
         environment,
-        cascade,
+        controller: cascade.into(),
         trajectory,
         clock: Clock::new(DT, duration, 100.0, None).expect("clock"),
         divergence_distance: 50.0,

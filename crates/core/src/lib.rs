@@ -16,6 +16,7 @@
 //! | [`dynamics`] | typed state, the plant derivative (eqs. 4–6), the RK4 integrator |
 //! | [`control`] | one pure law per block of the paper's Fig. 2 and the cascade assembled from them |
 //! | [`trajectory`] | references: hover, circle, loop, waypoints |
+//! | [`scheme`] | block-diagram schemes: typed blocks and wires, evaluated in an order computed once |
 //! | [`sim`] | the fixed-step simulation loop, its samples and its summary |
 //!
 //! Conventions (SI units, z-up inertial frame, Hamilton quaternions rotating
@@ -25,6 +26,7 @@ pub mod control;
 pub mod dynamics;
 pub mod environment;
 pub mod math;
+pub mod scheme;
 pub mod sim;
 pub mod trajectory;
 pub mod vehicle;

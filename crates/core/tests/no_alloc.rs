@@ -113,7 +113,7 @@ fn paper_circle(steps: u64) -> (Simulation, State) {
     let simulation = Simulation {
         vehicle,
         environment,
-        cascade,
+        controller: cascade.into(),
         trajectory,
         clock: Clock::new(0.001, steps as f64 * 0.001, 100.0, None).unwrap(),
         divergence_distance: 50.0,

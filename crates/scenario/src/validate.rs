@@ -114,7 +114,7 @@ pub(crate) fn validate(
         simulation: Simulation {
             vehicle,
             environment,
-            cascade,
+            controller: cascade.into(),
             trajectory,
             clock,
             divergence_distance: raw.sim.divergence_distance,

@@ -42,6 +42,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+use quatcopter_core::control::Controller;
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::nalgebra::{Vector3, Vector4};
 use quatcopter_core::sim::Sample;
@@ -218,12 +219,12 @@ fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
         velocity_i: Vector3::zeros(),
         ..s.initial
     };
+    let Controller::Preset(cascade) = &sim.controller else {
+        unreachable!("the bench scenario flies the preset cascade")
+    };
     let start = Instant::now();
     for _ in 0..steps {
-        black_box(
-            sim.cascade
-                .compute(black_box(&reference), black_box(&state)),
-        );
+        black_box(cascade.compute(black_box(&reference), black_box(&state)));
     }
     start.elapsed().as_secs_f64()
 }

@@ -2,7 +2,7 @@
 
 use super::Clock;
 use super::summary::{Accumulator, Summary};
-use crate::control::{Cascade, ControlOutput};
+use crate::control::{ControlOutput, Controller};
 use crate::dynamics::{Input, State, derivative, rk4_step};
 use crate::environment::Environment;
 use crate::math::quaternion::body_z_up_component;
@@ -62,6 +62,9 @@ pub struct Sample<'a> {
     pub reference: &'a Reference,
     /// The controller's signals, held over this step.
     pub control: &'a ControlOutput,
+    /// The values of the scheme's probes (`Controller::probe_names`), held
+    /// like `control`; empty for the preset.
+    pub probes: &'a [f64],
 }
 
 /// Sees every logged sample of a run (the log writer, a test, a plot).
@@ -99,8 +102,8 @@ pub struct Simulation {
     pub vehicle: Vehicle,
     /// The world.
     pub environment: Environment,
-    /// The controller.
-    pub cascade: Cascade,
+    /// The controller (the preset cascade or a scheme).
+    pub controller: Controller,
     /// The reference.
     pub trajectory: Trajectory,
     /// Step, duration and rates.
@@ -121,13 +124,15 @@ impl Simulation {
         let mut acc = Accumulator::new();
         let mut state = initial;
         let mut reference = self.trajectory.reference(0.0);
-        let mut control = self.cascade.compute(&reference, &state);
+        // A scheme's dynamic blocks carry state: each run starts from a copy.
+        let mut controller = self.controller.clone();
+        let mut control = ControlOutput::default();
         let mut status = Status::Completed;
         let mut tick: u64 = 0;
         loop {
             if tick.is_multiple_of(clock.control_every()) {
                 reference = self.trajectory.reference(clock.time(tick));
-                control = self.cascade.compute(&reference, &state);
+                control = controller.compute(clock.time(tick), &reference, &state);
                 let error = reference.position().map(|p| (state.position_i - p).norm());
                 acc.control(error, control.saturated);
                 if let Some(e) = error
@@ -153,6 +158,7 @@ impl Simulation {
                     state: &state,
                     reference: &reference,
                     control: &control,
+                    probes: controller.probe_values(),
                 });
             }
             if last {
