@@ -10,6 +10,14 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "paper-loop",
         include_str!("../../../scenarios/paper-loop.toml"),
     ),
+    (
+        "paper-circle-scheme",
+        include_str!("../../../scenarios/paper-circle-scheme.toml"),
+    ),
+    (
+        "paper-loop-scheme",
+        include_str!("../../../scenarios/paper-loop-scheme.toml"),
+    ),
     ("hover", include_str!("../../../scenarios/hover.toml")),
     (
         "waypoints",

@@ -35,10 +35,12 @@
 mod error;
 mod locate;
 mod raw;
+mod scheme;
 mod validate;
 
 pub use error::ScenarioError;
 pub use raw::RawScenario;
+pub use scheme::{KINDS as SCHEME_BLOCK_KINDS, RawBlock, RawScheme, RawWire};
 pub use validate::{Scenario, SceneObject};
 
 /// Parses and validates a scenario. `file` names the source in errors.

@@ -178,6 +178,10 @@ pub struct RawController {
     /// Control rate, Hz (default: every physics step).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
+    /// A block-diagram scheme instead of the preset cascade (whose keys
+    /// above it then ignores).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scheme: Option<crate::scheme::RawScheme>,
 }
 
 impl Default for RawController {
@@ -190,6 +194,7 @@ impl Default for RawController {
             acceleration_feedforward: false,
             allocation: AllocationName::default(),
             rate: None,
+            scheme: None,
         }
     }
 }

@@ -106,6 +106,14 @@ pub(crate) fn validate(
     }
     let vehicle = vehicle(&raw, &cx)?;
     let cascade = cascade(&raw, &cx, &vehicle, &environment)?;
+    let controller = match &raw.controller.scheme {
+        None => cascade.into(),
+        Some(s) => {
+            let dt = clock.dt() * clock.control_every() as f64;
+            let scheme = crate::scheme::build(s, text, file, &vehicle, &environment, dt)?;
+            quatcopter_core::control::Controller::Scheme(Box::new(scheme))
+        }
+    };
     let (trajectory, objects) = trajectory(&raw.trajectory, &cx)?;
     let initial = initial(&mut raw, &cx, &vehicle, &environment, &trajectory)?;
 
@@ -114,7 +122,7 @@ pub(crate) fn validate(
         simulation: Simulation {
             vehicle,
             environment,
-            controller: cascade.into(),
+            controller,
             trajectory,
             clock,
             divergence_distance: raw.sim.divergence_distance,
