@@ -10,6 +10,7 @@ Getting started:
   quatcopter run paper-circle                fly the paper's circle (built-in)
   quatcopter run scenarios/paper-loop.toml   fly a scenario file
   quatcopter check my.toml                   validate a file, print every default
+  quatcopter scheme paper-circle-scheme      print and draw a block-diagram controller
 
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
@@ -54,6 +55,15 @@ pub enum Command {
     Check {
         /// A scenario file, or the name of a built-in scenario.
         scenario: String,
+    },
+    /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
+    /// Graphviz, scheme.md with a Mermaid diagram).
+    Scheme {
+        /// A scenario file with a [controller.scheme], or a built-in name.
+        scenario: String,
+        /// Output folder [default: runs/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
     Bench {

@@ -27,6 +27,9 @@ pub enum CliError {
     /// Plotting failed.
     #[error("cannot plot: {0}")]
     Plot(String),
+    /// `quatcopter scheme` on a scenario that flies the preset cascade.
+    #[error("{0}")]
+    NotAScheme(String),
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),

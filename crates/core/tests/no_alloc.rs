@@ -249,3 +249,35 @@ fn a_per_sample_allocation_is_caught() {
     let (short, long) = (count(1_000), count(10_000));
     assert!(long > short, "{short} vs {long}: the counter missed them");
 }
+
+#[test]
+fn scheme_compute_does_not_allocate() {
+    use quatcopter_core::scheme::Scheme;
+    use quatcopter_core::scheme::preset::{References, cascade_spec};
+    let vehicle = vehicle();
+    let environment = Environment::default();
+    let spec = cascade_spec(
+        &CascadeConfig::paper(),
+        &vehicle,
+        &environment,
+        References::PathsAndSchedules,
+    );
+    let mut scheme = Scheme::build(&spec).unwrap();
+    let trajectory = circle();
+    let mut state = State::at_rest(
+        Vector3::new(3.0, 0.0, 2.0),
+        vehicle.hover_speed(environment.gravity()),
+    );
+    state.attitude_ib = UnitQuaternion::from_euler_angles(0.05, -0.03, 0.2);
+    let count = count_allocations(|| {
+        let mut acc = 0.0;
+        for i in 0..10_000 {
+            let t = f64::from(i) * 0.001;
+            let reference = trajectory.reference(t);
+            let out = scheme.compute(t, black_box(&reference), black_box(&state));
+            acc += out.voltages.sum();
+        }
+        acc
+    });
+    assert_eq!(count, 0, "10 000 scheme steps allocated {count} times");
+}

@@ -5,6 +5,7 @@ mod check;
 mod plot;
 mod run;
 mod scenarios;
+mod scheme;
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -24,6 +25,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario } => check::check(&scenario),
         Command::Bench { json } => bench::bench(json),
+        Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
     }
 }

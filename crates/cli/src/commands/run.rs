@@ -26,7 +26,7 @@ pub fn run(
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
     let clock = s.simulation.clock;
-    let mut log = LogWriter::create(&dir)?;
+    let mut log = LogWriter::with_probes(&dir, s.simulation.controller.probe_names())?;
     let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
     let mut progress = Progress::new(clock.steps(), quiet);
     let start = Instant::now();

@@ -5,7 +5,9 @@
 //! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
-//! omega1_d..omega4_d, saturated`. A value that does not exist at that
+//! omega1_d..omega4_d, saturated`, then the probes of a scheme
+//! (`block.port`, with `.x .y .z` / `.1 .. .4` / `.w .x .y .z` per
+//! component). A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
 //! empty field. Numbers are written in the shortest form that reads back to
 //! the same `f64`, so the file is byte-identical run to run.
@@ -107,7 +109,8 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(c.torque_d.iter().map(|v| Some(*v)));
     out.extend(c.rotor_speeds_d.iter().map(|v| Some(*v)));
     out.push(Some(if c.saturated { 1.0 } else { 0.0 }));
-    debug_assert_eq!(out.len(), COLUMNS.len());
+    out.extend(s.probes.iter().map(|v| Some(*v)));
+    debug_assert_eq!(out.len(), COLUMNS.len() + s.probes.len());
 }
 
 fn push3(out: &mut Vec<Option<f64>>, v: Option<&quatcopter_core::nalgebra::Vector3<f64>>) {
@@ -130,11 +133,17 @@ pub struct LogWriter {
 
 impl LogWriter {
     pub fn create(dir: &Path) -> Result<Self, CliError> {
+        Self::with_probes(dir, &[])
+    }
+
+    /// A log with the scheme's probes (`block.port` columns) after the
+    /// fixed columns.
+    pub fn with_probes(dir: &Path, probes: &[String]) -> Result<Self, CliError> {
         let tmp = super::partial_path(dir, "log.csv");
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
         let mut writer = csv::Writer::from_writer(BufWriter::with_capacity(1 << 16, file));
         writer
-            .write_record(COLUMNS)
+            .write_record(COLUMNS.iter().copied().chain(probes.iter().map(String::as_str)))
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
         Ok(Self {
             writer,

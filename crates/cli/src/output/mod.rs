@@ -3,6 +3,7 @@
 //! Every file is written under a temporary name and renamed into place when
 //! complete, so a folder never holds a half-written file.
 
+pub mod diagram;
 pub mod log;
 pub mod replay;
 pub mod summary;

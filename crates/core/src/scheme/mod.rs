@@ -18,6 +18,7 @@
 //! - [`block`]: every block kind, its ports and its typing rule;
 //! - [`library`]: the blocks' laws, by family, each tested;
 //! - [`graph`]: building (validation, order, buffer);
+//! - [`preset`]: the preset cascade as a scheme;
 //! - [`eval`]: one control step.
 
 pub mod block;
@@ -25,6 +26,7 @@ mod error;
 mod eval;
 pub mod graph;
 pub mod library;
+pub mod preset;
 pub mod types;
 
 pub use block::{Block, OUTPUT_PORTS, Port, PortKind, SENSOR_PORTS, TRAJECTORY_PORTS};

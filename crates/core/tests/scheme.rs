@@ -1,0 +1,123 @@
+//! The preset cascade drawn as a scheme computes what the cascade computes,
+//! bit for bit: step by step, and over whole runs with every sample.
+
+mod common;
+
+use core::f64::consts::PI;
+
+use common::{earth, vehicle};
+use quatcopter_core::control::{
+    Allocation, AttitudeError, Cascade, CascadeConfig, ControlOutput, Controller, Gains,
+};
+use quatcopter_core::dynamics::State;
+use quatcopter_core::nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
+use quatcopter_core::scheme::Scheme;
+use quatcopter_core::scheme::preset::{References, cascade_spec};
+use quatcopter_core::sim::{Clock, Sample, Simulation};
+use quatcopter_core::trajectory::{Circle, LoopManeuver, Trajectory, Yaw};
+
+fn configs() -> Vec<CascadeConfig> {
+    let paper = CascadeConfig::paper();
+    vec![
+        paper,
+        CascadeConfig {
+            attitude_error: AttitudeError::Paper,
+            ..paper
+        },
+        CascadeConfig {
+            acceleration_feedforward: true,
+            allocation: Allocation::Prioritized,
+            position_gains: Gains {
+                kp: Vector3::new(0.5, 0.6, 0.7),
+                kv: Vector3::new(1.0, 1.1, 1.2),
+            },
+            motor_gain: 80.0,
+            ..paper
+        },
+    ]
+}
+
+fn circle() -> Trajectory {
+    Trajectory::Circle(Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).unwrap())
+}
+
+fn looping() -> Trajectory {
+    Trajectory::Loop(
+        LoopManeuver::new(-PI / 9.0, 1.0, 1.6, 2.0, 1.0, Vector3::new(0.0, 14.0, 12.0), 0.0)
+            .unwrap(),
+    )
+}
+
+/// A state off the reference: moving, tilted, spinning, rotors uneven.
+fn state(i: u32) -> State {
+    let f = f64::from(i);
+    State {
+        position_i: Vector3::new(2.9 + 0.01 * f, 0.4, 2.05 - 0.02 * f),
+        velocity_i: Vector3::new(-0.05, 0.3, 0.01 * f),
+        attitude_ib: UnitQuaternion::from_euler_angles(0.02 * f, -0.01, 0.15 + 0.7 * f),
+        rates_b: Vector3::new(0.01, -0.02 * f, 0.1),
+        rotor_speeds: Vector4::new(700.0 + f, 690.0, 710.0 - f, 705.0),
+    }
+}
+
+fn same(a: &ControlOutput, b: &ControlOutput) {
+    assert_eq!(a, b);
+}
+
+#[test]
+fn one_step_matches_the_cascade_for_paths_and_schedules() {
+    let (v, e) = (vehicle(), earth());
+    for config in configs() {
+        let cascade = Cascade::new(config, &v, &e);
+        for references in [References::Paths, References::PathsAndSchedules] {
+            let mut scheme = Scheme::build(&cascade_spec(&config, &v, &e, references)).unwrap();
+            for i in 0..20 {
+                let t = 0.25 * f64::from(i);
+                let s = state(i);
+                same(&scheme.compute(t, &circle().reference(t), &s), &cascade.compute(&circle().reference(t), &s));
+                if references == References::PathsAndSchedules {
+                    let r = looping().reference(t);
+                    same(&scheme.compute(t, &r, &s), &cascade.compute(&r, &s));
+                }
+            }
+        }
+    }
+}
+
+/// Every sample of a run, flattened.
+fn fly(simulation: &Simulation, initial: State) -> Vec<(f64, State, ControlOutput)> {
+    let mut rows = Vec::new();
+    simulation.run(initial, &mut |s: &Sample<'_>| rows.push((s.time, *s.state, *s.control)));
+    rows
+}
+
+#[test]
+fn whole_runs_match_the_cascade_sample_for_sample() {
+    let (v, e) = (vehicle(), earth());
+    let config = CascadeConfig::paper();
+    for (trajectory, start, duration) in [
+        (circle(), Vector3::new(3.0, 0.0, 2.0), 6.0),
+        (looping(), Vector3::new(0.0, 0.0, 10.0), 4.0),
+    ] {
+        let preset = Simulation {
+            vehicle: v.clone(),
+            environment: e,
+            controller: Cascade::new(config, &v, &e).into(),
+            trajectory,
+            clock: Clock::new(0.001, duration, 100.0, Some(500.0)).unwrap(),
+            divergence_distance: 50.0,
+        };
+        let spec = cascade_spec(&config, &v, &e, References::PathsAndSchedules);
+        let scheme = Simulation {
+            controller: Controller::Scheme(Box::new(Scheme::build(&spec).unwrap())),
+            ..preset.clone()
+        };
+        let initial = State::at_rest(start, v.hover_speed(e.gravity()));
+        let (a, b) = (fly(&preset, initial), fly(&scheme, initial));
+        assert_eq!(a.len(), b.len());
+        assert!(a.len() > 100);
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x, y, "at t = {}", x.0);
+        }
+    }
+}
