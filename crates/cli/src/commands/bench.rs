@@ -9,6 +9,9 @@
 //!   hover, the state fed back step to step;
 //! - **cascade**: 60 000 calls of `Cascade::compute` alone (one reference,
 //!   one hovering state, both hidden from the optimiser);
+//! - **scheme**: 60 000 calls of `Scheme::compute` alone on the same inputs,
+//!   for the built-in `paper-circle-scheme` (the same cascade drawn as the
+//!   paper's Fig. 2 from blocks); the budget is 2× the cascade;
 //! - **full step**: `Simulation::run` over the whole scenario with a `()`
 //!   observer: reference, cascade, RK4 and the run statistics;
 //! - **end to end**: "file to log", as `quatcopter run` does it: parse the
@@ -29,6 +32,8 @@
 //! | `simulated_time_s` | simulated time of the scenario, s (60) |
 //! | `dynamics_steps_per_s` | `{"median", "min", "max"}`: RK4 plant steps per second |
 //! | `cascade_steps_per_s` | `{"median", "min", "max"}`: cascade computations per second |
+//! | `scheme_steps_per_s` | `{"median", "min", "max"}`: `paper-circle-scheme` scheme computations per second |
+//! | `scheme_cost_ratio` | median cascade rate over median scheme rate (the scheme's cost per step in cascades) |
 //! | `full_step_steps_per_s` | `{"median", "min", "max"}`: full steps per second |
 //! | `paper_circle_end_to_end_ms` | `{"median", "min", "max"}`: wall time of parse + run + log.csv + summary.json, ms |
 //! | `paper_circle_real_time_factor` | `{"median", "min", "max"}`: simulated time over that wall time |
@@ -59,6 +64,9 @@ pub const REPEATS: usize = 7;
 
 /// The scenario every figure uses.
 const SCENARIO: &str = "paper-circle";
+
+/// The same cascade as a scheme, for the scheme figure.
+const SCHEME_SCENARIO: &str = "paper-circle-scheme";
 
 /// A figure over several runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -117,6 +125,8 @@ pub struct Report {
     pub simulated_time_s: f64,
     pub dynamics_steps_per_s: Spread,
     pub cascade_steps_per_s: Spread,
+    pub scheme_steps_per_s: Spread,
+    pub scheme_cost_ratio: f64,
     pub full_step_steps_per_s: Spread,
     pub paper_circle_end_to_end_ms: Spread,
     pub paper_circle_real_time_factor: Spread,
@@ -151,6 +161,11 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
     let dynamics = per_s(&timed(repeats, || dynamics_seconds(&s, steps)));
     let cascade = per_s(&timed(repeats, || cascade_seconds(&s, steps)));
     let full = per_s(&timed(repeats, || full_step_seconds(&s)));
+    let scheme_text = crate::builtin::get(SCHEME_SCENARIO).expect("the scheme scenario is built in");
+    let scheme_scenario = quatcopter_scenario::parse(scheme_text, SCHEME_SCENARIO)?;
+    let scheme = per_s(&timed(repeats, || {
+        scheme_seconds(&scheme_scenario, &s, steps)
+    }));
 
     let dir = TempDir::new()?;
     let mut walls = Vec::with_capacity(repeats);
@@ -174,6 +189,8 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
         simulated_time_s: simulated,
         dynamics_steps_per_s: dynamics,
         cascade_steps_per_s: cascade,
+        scheme_cost_ratio: cascade.median / scheme.median,
+        scheme_steps_per_s: scheme,
         full_step_steps_per_s: full,
         paper_circle_end_to_end_ms: Spread::of(&ms),
         paper_circle_real_time_factor: Spread::of(&factors),
@@ -225,6 +242,25 @@ fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
     let start = Instant::now();
     for _ in 0..steps {
         black_box(cascade.compute(black_box(&reference), black_box(&state)));
+    }
+    start.elapsed().as_secs_f64()
+}
+
+/// Seconds for `steps` computations of the scheme of `scheme` on the inputs
+/// of [`cascade_seconds`] (taken from `s`, the preset scenario).
+fn scheme_seconds(scheme: &Scenario, s: &Scenario, steps: u64) -> f64 {
+    let Some(built) = scheme.simulation.controller.scheme() else {
+        unreachable!("{SCHEME_SCENARIO} is a scheme")
+    };
+    let mut built = built.clone();
+    let reference = s.simulation.trajectory.reference(1.0);
+    let state = State {
+        velocity_i: Vector3::zeros(),
+        ..s.initial
+    };
+    let start = Instant::now();
+    for _ in 0..steps {
+        black_box(built.compute(black_box(1.0), black_box(&reference), black_box(&state)));
     }
     start.elapsed().as_secs_f64()
 }
@@ -314,6 +350,11 @@ fn print_table(r: &Report) {
     };
     rate("dynamics (RK4 plant step)", &r.dynamics_steps_per_s);
     rate("cascade (compute)", &r.cascade_steps_per_s);
+    rate("scheme (paper-circle-scheme)", &r.scheme_steps_per_s);
+    println!(
+        "  {:<30} {:>7.2}x the cascade per control step (budget 2x)",
+        "scheme cost", r.scheme_cost_ratio
+    );
     rate("full step (Simulation::run)", &r.full_step_steps_per_s);
     let ms = &r.paper_circle_end_to_end_ms;
     let f = &r.paper_circle_real_time_factor;
@@ -366,6 +407,7 @@ mod tests {
         for s in [
             r.dynamics_steps_per_s,
             r.cascade_steps_per_s,
+            r.scheme_steps_per_s,
             r.full_step_steps_per_s,
             r.paper_circle_end_to_end_ms,
             r.paper_circle_real_time_factor,
@@ -382,6 +424,8 @@ mod tests {
             "simulated_time_s",
             "dynamics_steps_per_s",
             "cascade_steps_per_s",
+            "scheme_steps_per_s",
+            "scheme_cost_ratio",
             "full_step_steps_per_s",
             "paper_circle_end_to_end_ms",
             "paper_circle_real_time_factor",

@@ -421,9 +421,12 @@ fn topological_order(
             // Forward: node[i+1] → node[i] in backward walk; after reverse,
             // wire i feeds node i from node i−1.
             let len = nodes.len();
-            let out = (0..len)
+            let mut out: Vec<(usize, usize)> = (0..len)
                 .map(|i| (nodes[i], wires[(i + 1) % len]))
                 .collect();
+            // Start at the block declared first.
+            let first = (0..len).min_by_key(|&i| out[i].0).unwrap_or(0);
+            out.rotate_left(first);
             return Err(out);
         }
         let (from, _, wire) = sources[at]

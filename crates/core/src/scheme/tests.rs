@@ -207,9 +207,9 @@ fn algebraic_loops_are_rejected_and_delays_break_them() {
     // err.in2 ← k.out: err → k → err with no delay.
     spec.wires[1] = wire("k.out", "err.in2");
     let e = err(&spec);
-    assert!(e.message.contains("algebraic loop through `k` → `err` → `k`"), "{e}");
-    assert!(e.message.contains("(k.out → err.in2, err.out → k.in)"), "{e}");
-    assert_eq!(e.place, Place::Block(1));
+    assert!(e.message.contains("algebraic loop through `err` → `k` → `err`"), "{e}");
+    assert!(e.message.contains("(err.out → k.in, k.out → err.in2)"), "{e}");
+    assert_eq!(e.place, Place::Block(0), "the block declared first");
     // The same loop through a unit delay builds.
     spec.blocks.push(block(
         "z",

@@ -190,6 +190,16 @@ pub(crate) fn build(
             .push(endpoint(&keys, &format!("{PREFIX}.probes[{i}]"), p)?);
     }
     Scheme::build(&spec).map_err(|e| {
+        // An unconnected input of a block without `inputs` points at its name.
+        if let Place::Block(i) = e.place
+            && e.message.contains("not connected")
+            && i < raw.block.len()
+            && raw.block[i].inputs.is_empty()
+        {
+            let key = format!("{}.inputs", block_keys[i]);
+            let span = span_of(text, &format!("{}.name", block_keys[i]));
+            return ScenarioError::at(text, file, Some(key), span, e.message);
+        }
         let key = match e.place {
             Place::Block(i) => {
                 let k = &block_keys[i.min(block_keys.len() - 1)];
