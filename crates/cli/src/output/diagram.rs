@@ -40,13 +40,17 @@ fn drawn<'a>(blocks: &'a [BlockView<'a>]) -> Vec<&'a BlockView<'a>> {
         .collect()
 }
 
-/// Every wire: `(from block, from port, to block, to port)`.
+/// Every wire of the control path: `(from block, from port, to block, to
+/// port)`. The output block's logged signals (all its inputs but
+/// `voltages`) are left out of the drawings; [`text`] lists them.
 fn wires<'a>(blocks: &'a [BlockView<'a>]) -> Vec<(&'a str, &'a str, &'a str, &'a str)> {
     blocks
         .iter()
         .flat_map(|b| {
+            let output = b.block.kind_name() == "output";
             b.inputs
                 .iter()
+                .filter(move |(port, _)| !output || *port == "voltages")
                 .filter_map(move |(port, s)| s.map(|(f, fp)| (f, fp, b.name, *port)))
         })
         .collect()
@@ -194,7 +198,9 @@ mod tests {
         let wires = m.lines().filter(|l| l.contains("-->")).count();
         let dot_wires = d.lines().filter(|l| l.contains("->")).count();
         assert_eq!(wires, dot_wires);
-        // 4 + 2 + 3 + 4 + 2 + 2 inputs of the blocks, 12 of the output.
-        assert_eq!(wires, 29);
+        // 4 + 2 + 3 + 4 + 2 + 2 inputs of the blocks and the voltages (the
+        // output's 11 logged signals are not drawn).
+        assert_eq!(wires, 18);
+        assert!(!m.contains("thrust_d"));
     }
 }
