@@ -25,11 +25,23 @@ fn scenario(name: &str) -> String {
 /// Runs `name` into a fresh folder; its log's header and rows.
 fn run(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let dir = scratch(name);
-    let out = quatcopter(&["run", &scenario(name), "--out", dir.to_str().unwrap(), "--quiet"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = quatcopter(&[
+        "run",
+        &scenario(name),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    let mut lines = log.lines().map(|l| l.split(',').map(str::to_owned).collect::<Vec<_>>());
+    let mut lines = log
+        .lines()
+        .map(|l| l.split(',').map(str::to_owned).collect::<Vec<_>>());
     let header = lines.next().unwrap();
     (header, lines.collect())
 }
@@ -39,7 +51,11 @@ fn run(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
 fn compare(preset: &str, scheme: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let (ha, ra) = run(preset);
     let (hb, rb) = run(scheme);
-    assert_eq!(&hb[..ha.len()], &ha[..], "the scheme keeps the preset's columns");
+    assert_eq!(
+        &hb[..ha.len()],
+        &ha[..],
+        "the scheme keeps the preset's columns"
+    );
     assert_eq!(ra.len(), rb.len());
     let mut worst: f64 = 0.0;
     for (x, y) in ra.iter().zip(&rb) {
@@ -60,7 +76,12 @@ fn paper_circle_scheme_logs_the_presets_values_and_its_probes() {
     let (extra, rows) = compare("paper-circle", "paper-circle-scheme");
     assert_eq!(
         extra,
-        ["tilt.roll", "position.acceleration.x", "position.acceleration.y", "position.acceleration.z"]
+        [
+            "tilt.roll",
+            "position.acceleration.x",
+            "position.acceleration.y",
+            "position.acceleration.z"
+        ]
     );
     // The probe of tilt.roll is the logged roll_d; the acceleration, ax_d.
     let (header, _) = run("paper-circle-scheme");
@@ -80,11 +101,26 @@ fn paper_loop_scheme_logs_the_presets_values() {
 #[test]
 fn scheme_prints_and_draws_the_diagram() {
     let dir = scratch("draw");
-    let out = quatcopter(&["scheme", "paper-circle-scheme", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = quatcopter(&[
+        "scheme",
+        "paper-circle-scheme",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("position (position_control, eq. 9)"), "{stdout}");
-    assert!(stdout.contains("in  attitude_d       ← q_d.attitude"), "{stdout}");
+    assert!(
+        stdout.contains("position (position_control, eq. 9)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("in  attitude_d       ← q_d.attitude"),
+        "{stdout}"
+    );
     let dot = std::fs::read_to_string(dir.join("scheme.dot")).unwrap();
     assert!(dot.contains("digraph scheme"));
     let md = std::fs::read_to_string(dir.join("scheme.md")).unwrap();
@@ -98,7 +134,10 @@ fn scheme_of_a_preset_scenario_says_so() {
     let out = quatcopter(&["scheme", "paper-circle", "--out", dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("the preset cascade, not a scheme"), "{stderr}");
+    assert!(
+        stderr.contains("the preset cascade, not a scheme"),
+        "{stderr}"
+    );
     assert!(!dir.exists());
 }
 
@@ -108,30 +147,49 @@ fn a_rejected_scheme_writes_no_output() {
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(scenario("paper-circle-scheme"))
         .unwrap()
-        .replacen("yaw = \"trajectory.yaw\" }", "yaw = \"trajectory.yaw\", extra = \"tilt.roll\" }", 1);
+        .replacen(
+            "yaw = \"trajectory.yaw\" }",
+            "yaw = \"trajectory.yaw\", extra = \"tilt.roll\" }",
+            1,
+        );
     let file = dir.join("bad.toml");
     std::fs::write(&file, &text).unwrap();
     let out_dir = dir.join("out");
-    let out = quatcopter(&["run", file.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let out = quatcopter(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("bad.toml:"), "{stderr}");
-    assert!(stderr.contains("block `tilt` (thrust_tilt) has no input `extra`"), "{stderr}");
+    assert!(
+        stderr.contains("block `tilt` (thrust_tilt) has no input `extra`"),
+        "{stderr}"
+    );
     assert!(!out_dir.exists(), "nothing written");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-
 #[test]
 fn the_readme_and_docs_show_the_diagram_the_command_draws() {
     let dir = scratch("readme");
-    let out = quatcopter(&["scheme", "paper-circle-scheme", "--out", dir.to_str().unwrap()]);
+    let out = quatcopter(&[
+        "scheme",
+        "paper-circle-scheme",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(out.status.success());
     let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
     let md = std::fs::read_to_string(dir.join("scheme.md")).unwrap();
     let mermaid = &md[md.find("```mermaid").unwrap()..];
     let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
-    assert!(readme.contains(mermaid), "README.md's diagram is stale: run `quatcopter scheme paper-circle-scheme`");
+    assert!(
+        readme.contains(mermaid),
+        "README.md's diagram is stale: run `quatcopter scheme paper-circle-scheme`"
+    );
     let dot = std::fs::read_to_string(dir.join("scheme.dot")).unwrap();
     let docs = std::fs::read_to_string(format!("{root}/docs/paper-circle-scheme.dot")).unwrap();
     assert_eq!(dot, docs, "docs/paper-circle-scheme.dot is stale");

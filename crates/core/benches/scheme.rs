@@ -41,8 +41,9 @@ fn vehicle() -> Vehicle {
 }
 
 fn inputs(vehicle: &Vehicle, environment: &Environment) -> (Reference, State) {
-    let circle =
-        Trajectory::Circle(Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"));
+    let circle = Trajectory::Circle(
+        Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"),
+    );
     let state = State::at_rest(
         Vector3::new(3.0, 0.0, 2.0),
         vehicle.hover_speed(environment.gravity()),

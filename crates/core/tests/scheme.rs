@@ -43,8 +43,16 @@ fn circle() -> Trajectory {
 
 fn looping() -> Trajectory {
     Trajectory::Loop(
-        LoopManeuver::new(-PI / 9.0, 1.0, 1.6, 2.0, 1.0, Vector3::new(0.0, 14.0, 12.0), 0.0)
-            .unwrap(),
+        LoopManeuver::new(
+            -PI / 9.0,
+            1.0,
+            1.6,
+            2.0,
+            1.0,
+            Vector3::new(0.0, 14.0, 12.0),
+            0.0,
+        )
+        .unwrap(),
     )
 }
 
@@ -74,7 +82,10 @@ fn one_step_matches_the_cascade_for_paths_and_schedules() {
             for i in 0..20 {
                 let t = 0.25 * f64::from(i);
                 let s = state(i);
-                same(&scheme.compute(t, &circle().reference(t), &s), &cascade.compute(&circle().reference(t), &s));
+                same(
+                    &scheme.compute(t, &circle().reference(t), &s),
+                    &cascade.compute(&circle().reference(t), &s),
+                );
                 if references == References::PathsAndSchedules {
                     let r = looping().reference(t);
                     same(&scheme.compute(t, &r, &s), &cascade.compute(&r, &s));
@@ -87,7 +98,9 @@ fn one_step_matches_the_cascade_for_paths_and_schedules() {
 /// Every sample of a run, flattened.
 fn fly(simulation: &Simulation, initial: State) -> Vec<(f64, State, ControlOutput)> {
     let mut rows = Vec::new();
-    simulation.run(initial, &mut |s: &Sample<'_>| rows.push((s.time, *s.state, *s.control)));
+    simulation.run(initial, &mut |s: &Sample<'_>| {
+        rows.push((s.time, *s.state, *s.control))
+    });
     rows
 }
 

@@ -51,7 +51,10 @@ position = [0.0, 0.0, 2.0]
 "#;
 
 fn line_of(text: &str, needle: &str) -> usize {
-    text.lines().position(|l| l.contains(needle)).unwrap_or_else(|| panic!("{needle}")) + 1
+    text.lines()
+        .position(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("{needle}"))
+        + 1
 }
 
 /// `GOOD` with `from` replaced by `to`: its error, which must be at the
@@ -66,7 +69,10 @@ fn fails(from: &str, to: &str, key: &str, at: &str, says: &[&str]) -> ScenarioEr
     for s in says {
         assert!(e.message.contains(s), "{e} should say {s:?}");
     }
-    assert!(e.to_string().starts_with(&format!("bad.toml:{}:", line_of(&text, at))));
+    assert!(
+        e.to_string()
+            .starts_with(&format!("bad.toml:{}:", line_of(&text, at)))
+    );
     e
 }
 
@@ -77,7 +83,10 @@ fn the_good_scheme_flies_its_constant_voltages_and_probes() {
     s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
         seen.push((x.control.voltages, x.probes.to_vec()));
     });
-    assert_eq!(s.simulation.controller.probe_names(), ["hover.out.1", "hover.out.2", "hover.out.3", "hover.out.4"]);
+    assert_eq!(
+        s.simulation.controller.probe_names(),
+        ["hover.out.1", "hover.out.2", "hover.out.3", "hover.out.4"]
+    );
     assert_eq!(seen.len(), 51);
     for (u, p) in seen {
         assert_eq!(u.as_slice(), [0.7; 4]);
@@ -92,7 +101,12 @@ fn unknown_block_kind() {
         r#"kind = "gian""#,
         "controller.scheme.block[1].kind",
         "gian",
-        &["block `trim`", "unknown block kind `gian`", "expected one of", "gain"],
+        &[
+            "block `trim`",
+            "unknown block kind `gian`",
+            "expected one of",
+            "gain",
+        ],
     );
 }
 
@@ -114,7 +128,10 @@ fn unknown_output_port() {
         r#"inputs = { in = "trim.output" }"#,
         "controller.scheme.block[2].inputs.in",
         "trim.output",
-        &["block `trim` (gain) has no output `output`", "its outputs: out"],
+        &[
+            "block `trim` (gain) has no output `output`",
+            "its outputs: out",
+        ],
     );
 }
 
@@ -136,14 +153,21 @@ fn type_mismatch() {
         r#"inputs = { in = "sensor.attitude" }"#,
         "controller.scheme.block[1].inputs.in",
         "sensor.attitude",
-        &["input `in` of block `trim` (gain)", "but `sensor.attitude` is a quaternion"],
+        &[
+            "input `in` of block `trim` (gain)",
+            "but `sensor.attitude` is a quaternion",
+        ],
     );
     fails(
         r#"voltages = "limit.out""#,
         r#"voltages = "sensor.velocity""#,
         "controller.scheme.output.voltages",
         "sensor.velocity",
-        &["input `voltages` of block `output`", "takes a vector4", "`sensor.velocity` is a vector3"],
+        &[
+            "input `voltages` of block `output`",
+            "takes a vector4",
+            "`sensor.velocity` is a vector3",
+        ],
     );
 }
 
@@ -165,7 +189,9 @@ fn two_wires_into_one_input() {
         "[[controller.scheme.wire]]\nfrom = \"sensor.rotor_speeds\"\nto = \"trim.in\"\n\n[trajectory]",
         "controller.scheme.wire[0]",
         "[[controller.scheme.wire]]",
-        &["input `in` of block `trim` has two wires: from `hover.out` and from `sensor.rotor_speeds`"],
+        &[
+            "input `in` of block `trim` has two wires: from `hover.out` and from `sensor.rotor_speeds`",
+        ],
     );
     assert!(e.to_string().contains("controller.scheme.wire[0]"));
 }
@@ -177,7 +203,11 @@ fn algebraic_loop() {
         r#"inputs = { in = "limit.out" }"#,
         "controller.scheme.block[1].name",
         r#"name = "trim""#,
-        &["algebraic loop through `trim` → `limit` → `trim`", "limit.out → trim.in", "no unit_delay"],
+        &[
+            "algebraic loop through `trim` → `limit` → `trim`",
+            "limit.out → trim.in",
+            "no unit_delay",
+        ],
     );
 }
 
@@ -198,7 +228,10 @@ fn bad_parameters_name_the_parameter() {
         "upper = -1.0",
         "controller.scheme.block[2].upper",
         "upper = -1.0",
-        &["block `limit` (saturation)", "`upper` (-1) must be >= `lower` (0)"],
+        &[
+            "block `limit` (saturation)",
+            "`upper` (-1) must be >= `lower` (0)",
+        ],
     );
     fails(
         "k = 1.0",
@@ -230,7 +263,10 @@ fn bad_endpoints_and_probes() {
         r#"probes = ["hover.value"]"#,
         "controller.scheme.probes[0]",
         "probes",
-        &["probe `hover.value`", "block `hover` (constant) has no output `value`"],
+        &[
+            "probe `hover.value`",
+            "block `hover` (constant) has no output `value`",
+        ],
     );
     fails(
         "[controller.scheme.output]\nvoltages = \"limit.out\"\n",
@@ -251,13 +287,18 @@ fn fly(s: &Scenario, seconds: f64) -> Vec<(f64, State, ControlOutput)> {
     let mut sim = s.simulation.clone();
     sim.clock = quatcopter_core::sim::Clock::new(sim.clock.dt(), seconds, 100.0, None).unwrap();
     let mut rows = Vec::new();
-    sim.run(s.initial, &mut |x: &Sample<'_>| rows.push((x.time, *x.state, *x.control)));
+    sim.run(s.initial, &mut |x: &Sample<'_>| {
+        rows.push((x.time, *x.state, *x.control))
+    });
     rows
 }
 
 #[test]
 fn the_scheme_scenarios_fly_as_the_presets() {
-    for (preset, scheme, seconds) in [("paper-circle", "paper-circle-scheme", 10.0), ("paper-loop", "paper-loop-scheme", 6.0)] {
+    for (preset, scheme, seconds) in [
+        ("paper-circle", "paper-circle-scheme", 10.0),
+        ("paper-loop", "paper-loop-scheme", 6.0),
+    ] {
         let a = fly(&scenario(preset), seconds);
         let b = fly(&scenario(scheme), seconds);
         assert_eq!(a.len(), b.len());

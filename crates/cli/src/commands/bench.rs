@@ -161,7 +161,8 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
     let dynamics = per_s(&timed(repeats, || dynamics_seconds(&s, steps)));
     let cascade = per_s(&timed(repeats, || cascade_seconds(&s, steps)));
     let full = per_s(&timed(repeats, || full_step_seconds(&s)));
-    let scheme_text = crate::builtin::get(SCHEME_SCENARIO).expect("the scheme scenario is built in");
+    let scheme_text =
+        crate::builtin::get(SCHEME_SCENARIO).expect("the scheme scenario is built in");
     let scheme_scenario = quatcopter_scenario::parse(scheme_text, SCHEME_SCENARIO)?;
     let scheme = per_s(&timed(repeats, || {
         scheme_seconds(&scheme_scenario, &s, steps)

@@ -30,9 +30,11 @@ fn label(b: &BlockView<'_>) -> String {
 /// The blocks worth drawing: all but the scheme inputs nothing reads.
 fn drawn<'a>(blocks: &'a [BlockView<'a>]) -> Vec<&'a BlockView<'a>> {
     let read = |name: &str| {
-        blocks
-            .iter()
-            .any(|b| b.inputs.iter().any(|(_, s)| s.is_some_and(|(f, _)| f == name)))
+        blocks.iter().any(|b| {
+            b.inputs
+                .iter()
+                .any(|(_, s)| s.is_some_and(|(f, _)| f == name))
+        })
     };
     blocks
         .iter()
@@ -92,7 +94,9 @@ pub fn text(scheme: &Scheme) -> String {
 }
 
 fn dot_escape(s: &str) -> String {
-    s.replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n")
+    s.replace('\\', "\\\\")
+        .replace('"', "\\\"")
+        .replace('\n', "\\n")
 }
 
 /// Graphviz DOT, left to right: `dot -Tsvg scheme.dot -o scheme.svg`.
@@ -188,7 +192,10 @@ mod tests {
         let s = scheme();
         let d = dot(&s, "paper-circle-scheme");
         assert!(d.starts_with("// paper-circle-scheme"));
-        assert!(d.contains("\"position\" -> \"tilt\" [label=\"acceleration\"];"), "{d}");
+        assert!(
+            d.contains("\"position\" -> \"tilt\" [label=\"acceleration\"];"),
+            "{d}"
+        );
         assert!(d.contains("\"mixer\" -> \"actuator\" [label=\"rotor_speeds → rotor_speeds_d\"];"));
         assert!(!d.contains("\"clock\""), "unused inputs are not drawn");
         let m = mermaid(&s);

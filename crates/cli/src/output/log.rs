@@ -143,7 +143,12 @@ impl LogWriter {
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
         let mut writer = csv::Writer::from_writer(BufWriter::with_capacity(1 << 16, file));
         writer
-            .write_record(COLUMNS.iter().copied().chain(probes.iter().map(String::as_str)))
+            .write_record(
+                COLUMNS
+                    .iter()
+                    .copied()
+                    .chain(probes.iter().map(String::as_str)),
+            )
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
         Ok(Self {
             writer,

@@ -8,6 +8,10 @@ use crate::trajectory::Reference;
 /// The controller: the paper's cascade composed in code (the fast default),
 /// or a block-diagram [`Scheme`] read from the scenario.
 #[derive(Debug, Clone, PartialEq)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "the preset, the fast default, stays inline: no indirection on its step"
+)]
 pub enum Controller {
     /// [`Cascade`] (stateless).
     Preset(Cascade),

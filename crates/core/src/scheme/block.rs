@@ -167,7 +167,9 @@ pub const SENSOR_PORTS: [(&str, PortType); 5] = [
 ];
 
 fn numbered(prefix: &str, n: usize, kind: PortKind) -> Vec<Port> {
-    (1..=n).map(|i| port(&format!("{prefix}{i}"), kind)).collect()
+    (1..=n)
+        .map(|i| port(&format!("{prefix}{i}"), kind))
+        .collect()
 }
 
 impl Block {
@@ -358,7 +360,11 @@ impl Block {
                             _ => got == V4 || got == Q,
                         };
                         if !ok {
-                            let want = if *n == 3 { "vector3" } else { "vector4 or quaternion" };
+                            let want = if *n == 3 {
+                                "vector3"
+                            } else {
+                                "vector4 or quaternion"
+                            };
                             return Err((i, want.into()));
                         }
                     } else if Some(got) != signal {

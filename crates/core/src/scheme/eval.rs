@@ -2,10 +2,10 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use super::Scheme;
 use super::block::Block;
 use super::library::math::sum;
 use super::types::{get1, get3, get4, getq, put3, put4, putq};
-use super::Scheme;
 use crate::control::ControlOutput;
 use crate::dynamics::State;
 use crate::math::EulerZyx;
@@ -77,8 +77,12 @@ impl Scheme {
                     putq(s, o[0], &q);
                 }
                 Block::AttitudeControl(b) => {
-                    let (e, tau) =
-                        b.output(&getq(s, i[0]), &get3(s, i[1]), &getq(s, i[2]), &get3(s, i[3]));
+                    let (e, tau) = b.output(
+                        &getq(s, i[0]),
+                        &get3(s, i[1]),
+                        &getq(s, i[2]),
+                        &get3(s, i[3]),
+                    );
                     put3(s, o[0], &e);
                     put3(s, o[1], &tau);
                 }

@@ -76,6 +76,9 @@ fn names(ports: &[Port]) -> String {
         .join(", ")
 }
 
+/// What feeds an input: `(source node, its output port, the wire's index)`.
+type Source = (usize, usize, usize);
+
 /// Slots `0..4` always hold zero: where an unconnected optional input reads.
 const ZERO: usize = 0;
 
@@ -137,13 +140,16 @@ impl Scheme {
         let out_ports: Vec<Vec<Port>> = blocks.iter().map(|b| b.1.outputs()).collect();
 
         // Wires: (source node, source port) for each input, and which wire.
-        let mut sources: Vec<Vec<Option<(usize, usize, usize)>>> =
+        let mut sources: Vec<Vec<Option<Source>>> =
             in_ports.iter().map(|p| vec![None; p.len()]).collect();
         for (w, wire) in spec.wires.iter().enumerate() {
             let at = Place::Wire(w);
             let find = |name: &str| {
                 index.get(name).copied().ok_or_else(|| {
-                    SchemeError::new(at, format!("no block named `{name}` (wire {} → {})", wire.from, wire.to))
+                    SchemeError::new(
+                        at,
+                        format!("no block named `{name}` (wire {} → {})", wire.from, wire.to),
+                    )
                 })
             };
             let to = find(&wire.to.block)?;
@@ -158,7 +164,11 @@ impl Scheme {
                             wire.to.block,
                             blocks[to].1.kind_name(),
                             wire.to.port,
-                            if in_ports[to].is_empty() { "none".into() } else { names(&in_ports[to]) }
+                            if in_ports[to].is_empty() {
+                                "none".into()
+                            } else {
+                                names(&in_ports[to])
+                            }
                         ),
                     )
                 })?;
@@ -174,7 +184,11 @@ impl Scheme {
                             wire.from.block,
                             blocks[from].1.kind_name(),
                             wire.from.port,
-                            if out_ports[from].is_empty() { "none".into() } else { names(&out_ports[from]) }
+                            if out_ports[from].is_empty() {
+                                "none".into()
+                            } else {
+                                names(&out_ports[from])
+                            }
                         ),
                     )
                 })?;
@@ -233,26 +247,32 @@ impl Scheme {
                 .iter()
                 .map(|s| s.and_then(|(f, fp, _)| types[f].as_ref().map(|t| t[fp])))
                 .collect();
-            if skip_missing && ins.iter().zip(&sources[n]).any(|(t, s)| t.is_none() && s.is_some()) {
+            if skip_missing
+                && ins
+                    .iter()
+                    .zip(&sources[n])
+                    .any(|(t, s)| t.is_none() && s.is_some())
+            {
                 return blocks[n].1.resolve(&vec![None; ins.len()]);
             }
             blocks[n].1.resolve(&ins)
         };
-        let mismatch = |n: usize, (i, want): (usize, String), types: &Vec<Option<Vec<PortType>>>| {
-            let (f, fp, w) = sources[n][i].expect("typed inputs are connected");
-            let got = types[f].as_ref().map_or(PortType::Scalar, |t| t[fp]);
-            SchemeError::new(
-                Place::Wire(w),
-                format!(
-                    "input `{}` of block `{}` ({}) takes a {want}, but `{}.{}` is a {got}",
-                    in_ports[n][i].name,
-                    blocks[n].0,
-                    blocks[n].1.kind_name(),
-                    blocks[f].0,
-                    out_ports[f][fp].name
-                ),
-            )
-        };
+        let mismatch =
+            |n: usize, (i, want): (usize, String), types: &Vec<Option<Vec<PortType>>>| {
+                let (f, fp, w) = sources[n][i].expect("typed inputs are connected");
+                let got = types[f].as_ref().map_or(PortType::Scalar, |t| t[fp]);
+                SchemeError::new(
+                    Place::Wire(w),
+                    format!(
+                        "input `{}` of block `{}` ({}) takes a {want}, but `{}.{}` is a {got}",
+                        in_ports[n][i].name,
+                        blocks[n].0,
+                        blocks[n].1.kind_name(),
+                        blocks[f].0,
+                        out_ports[f][fp].name
+                    ),
+                )
+            };
         for &n in &order {
             let delay = blocks[n].1.breaks_loops();
             let t = check(n, &types, delay).map_err(|e| mismatch(n, e, &types))?;
@@ -300,9 +320,13 @@ impl Scheme {
                 .collect();
             let scalar_in = core::array::from_fn(|k| {
                 width > 1
-                    && sources[n].get(k).copied().flatten().is_some_and(|(f, fp, _)| {
-                        types[f].as_ref().expect("typed")[fp] == PortType::Scalar
-                    })
+                    && sources[n]
+                        .get(k)
+                        .copied()
+                        .flatten()
+                        .is_some_and(|(f, fp, _)| {
+                            types[f].as_ref().expect("typed")[fp] == PortType::Scalar
+                        })
             });
             nodes.push(Node {
                 name: name.clone(),
@@ -330,21 +354,24 @@ impl Scheme {
         let mut probe_names = Vec::new();
         for (i, p) in spec.probes.iter().enumerate() {
             let at = Place::Probe(i);
-            let n = *index
-                .get(&p.block)
-                .ok_or_else(|| SchemeError::new(at, format!("probe `{p}`: no block named `{}`", p.block)))?;
-            let fp = out_ports[n].iter().position(|o| o.name == p.port).ok_or_else(|| {
-                SchemeError::new(
-                    at,
-                    format!(
-                        "probe `{p}`: block `{}` ({}) has no output `{}`; its outputs: {}",
-                        p.block,
-                        blocks[n].1.kind_name(),
-                        p.port,
-                        names(&out_ports[n])
-                    ),
-                )
+            let n = *index.get(&p.block).ok_or_else(|| {
+                SchemeError::new(at, format!("probe `{p}`: no block named `{}`", p.block))
             })?;
+            let fp = out_ports[n]
+                .iter()
+                .position(|o| o.name == p.port)
+                .ok_or_else(|| {
+                    SchemeError::new(
+                        at,
+                        format!(
+                            "probe `{p}`: block `{}` ({}) has no output `{}`; its outputs: {}",
+                            p.block,
+                            blocks[n].1.kind_name(),
+                            p.port,
+                            names(&out_ports[n])
+                        ),
+                    )
+                })?;
             let ty = types[n].as_ref().expect("typed")[fp];
             probes.push((offsets[n][fp], ty.width()));
             for c in ty.components() {
@@ -375,7 +402,7 @@ impl Scheme {
 /// and wires of one cycle: `(node, wire into the next node)`.
 fn topological_order(
     blocks: &[(String, Block, Option<usize>)],
-    sources: &[Vec<Option<(usize, usize, usize)>>],
+    sources: &[Vec<Option<Source>>],
 ) -> Result<Vec<usize>, Vec<(usize, usize)>> {
     let n = blocks.len();
     let mut indegree = vec![0usize; n];
@@ -421,9 +448,8 @@ fn topological_order(
             // Forward: node[i+1] → node[i] in backward walk; after reverse,
             // wire i feeds node i from node i−1.
             let len = nodes.len();
-            let mut out: Vec<(usize, usize)> = (0..len)
-                .map(|i| (nodes[i], wires[(i + 1) % len]))
-                .collect();
+            let mut out: Vec<(usize, usize)> =
+                (0..len).map(|i| (nodes[i], wires[(i + 1) % len])).collect();
             // Start at the block declared first.
             let first = (0..len).min_by_key(|&i| out[i].0).unwrap_or(0);
             out.rotate_left(first);

@@ -109,11 +109,41 @@ pub fn cascade_spec(
     }
     // The signals a schedule may replace: (name, from the path, from the schedule).
     let switched = [
-        ("thrust", "tilt.thrust", "schedule_thrust.thrust", "output.thrust_d", "mixer.thrust"),
-        ("attitude_d", "q_d.attitude", "trajectory.attitude", "output.attitude_d", "attitude.attitude_d"),
-        ("rates_d", "no_rate.out", "trajectory.rates", "output.rates_d", "attitude.rates_d"),
-        ("roll_d", "tilt.roll", "trajectory.roll", "output.roll_d", ""),
-        ("pitch_d", "tilt.pitch", "trajectory.pitch", "output.pitch_d", ""),
+        (
+            "thrust",
+            "tilt.thrust",
+            "schedule_thrust.thrust",
+            "output.thrust_d",
+            "mixer.thrust",
+        ),
+        (
+            "attitude_d",
+            "q_d.attitude",
+            "trajectory.attitude",
+            "output.attitude_d",
+            "attitude.attitude_d",
+        ),
+        (
+            "rates_d",
+            "no_rate.out",
+            "trajectory.rates",
+            "output.rates_d",
+            "attitude.rates_d",
+        ),
+        (
+            "roll_d",
+            "tilt.roll",
+            "trajectory.roll",
+            "output.roll_d",
+            "",
+        ),
+        (
+            "pitch_d",
+            "tilt.pitch",
+            "trajectory.pitch",
+            "output.pitch_d",
+            "",
+        ),
     ];
     match references {
         References::Paths => {

@@ -112,7 +112,11 @@ fn a_loop_through_a_delay_integrates() {
     };
     let mut s = Scheme::build(&spec).unwrap();
     let first = s.compute(0.0, &hold(), &state()).voltages;
-    assert_eq!((first[0], first[1]), (11.0, 10.0), "the delay's initial value");
+    assert_eq!(
+        (first[0], first[1]),
+        (11.0, 10.0),
+        "the delay's initial value"
+    );
     let second = s.compute(0.001, &hold(), &state()).voltages;
     assert_eq!((second[0], second[1]), (12.0, 11.0));
 }
@@ -156,11 +160,18 @@ fn unknown_ports_and_blocks_are_named() {
     spec.wires[2] = wire("err.out", "k.input");
     let e = err(&spec);
     assert_eq!(e.place, Place::Wire(2));
-    assert!(e.message.contains("block `k` (gain) has no input `input`"), "{e}");
+    assert!(
+        e.message.contains("block `k` (gain) has no input `input`"),
+        "{e}"
+    );
     let mut spec = toy(1.0);
     spec.wires[2] = wire("err.output", "k.in");
     let e = err(&spec);
-    assert!(e.message.contains("block `err` (sum) has no output `output`"), "{e}");
+    assert!(
+        e.message
+            .contains("block `err` (sum) has no output `output`"),
+        "{e}"
+    );
     let mut spec = toy(1.0);
     spec.wires[2] = wire("eror.out", "k.in");
     assert!(err(&spec).message.contains("no block named `eror`"));
@@ -173,8 +184,9 @@ fn two_wires_into_one_input_are_rejected() {
     let e = err(&spec);
     assert_eq!(e.place, Place::Wire(9));
     assert!(
-        e.message
-            .contains("input `in` of block `k` has two wires: from `err.out` and from `sensor.velocity`"),
+        e.message.contains(
+            "input `in` of block `k` has two wires: from `err.out` and from `sensor.velocity`"
+        ),
         "{e}"
     );
 }
@@ -185,7 +197,11 @@ fn unconnected_inputs_are_rejected() {
     spec.wires.remove(1);
     let e = err(&spec);
     assert_eq!(e.place, Place::Block(0));
-    assert!(e.message.contains("input `in2` of block `err` (sum) is not connected"), "{e}");
+    assert!(
+        e.message
+            .contains("input `in2` of block `err` (sum) is not connected"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -207,8 +223,15 @@ fn algebraic_loops_are_rejected_and_delays_break_them() {
     // err.in2 ← k.out: err → k → err with no delay.
     spec.wires[1] = wire("k.out", "err.in2");
     let e = err(&spec);
-    assert!(e.message.contains("algebraic loop through `err` → `k` → `err`"), "{e}");
-    assert!(e.message.contains("(err.out → k.in, k.out → err.in2)"), "{e}");
+    assert!(
+        e.message
+            .contains("algebraic loop through `err` → `k` → `err`"),
+        "{e}"
+    );
+    assert!(
+        e.message.contains("(err.out → k.in, k.out → err.in2)"),
+        "{e}"
+    );
     assert_eq!(e.place, Place::Block(0), "the block declared first");
     // The same loop through a unit delay builds.
     spec.blocks.push(block(
@@ -239,5 +262,238 @@ fn probes_of_unknown_outputs_are_rejected() {
     spec.probes = vec![Endpoint::parse("k.y").unwrap()];
     let e = err(&spec);
     assert_eq!(e.place, Place::Probe(0));
-    assert!(e.message.contains("block `k` (gain) has no output `y`"), "{e}");
+    assert!(
+        e.message.contains("block `k` (gain) has no output `y`"),
+        "{e}"
+    );
+}
+
+/// Builds `blocks` with `wires`, the output's voltages from `mux.out`, and
+/// evaluates once at `t` on `reference`; returns the scheme.
+fn eval_at(
+    mut blocks: Vec<BlockSpec>,
+    mut wires: Vec<Wire>,
+    probes: &[&str],
+    t: f64,
+    reference: &Reference,
+) -> Scheme {
+    blocks.push(block(
+        "fill",
+        Block::Constant(Value {
+            ty: PortType::Vector4,
+            data: [0.0; 4],
+        }),
+    ));
+    blocks.push(block("output", Block::Output));
+    wires.push(wire("fill.out", "output.voltages"));
+    let spec = SchemeSpec {
+        blocks,
+        wires,
+        probes: probes.iter().map(|p| Endpoint::parse(p).unwrap()).collect(),
+    };
+    let mut s = Scheme::build(&spec).unwrap();
+    let _ = s.compute(t, reference, &state());
+    s
+}
+
+#[test]
+fn gain_constant_mux_and_demux() {
+    let s = eval_at(
+        vec![
+            block(
+                "c",
+                Block::Constant(Value {
+                    ty: PortType::Vector3,
+                    data: [1.0, -2.0, 3.0, 0.0],
+                }),
+            ),
+            block("g", Block::Gain(-0.5)),
+            block("d", Block::Demux(3)),
+            block("m", Block::Mux(PortType::Vector4)),
+        ],
+        vec![
+            wire("c.out", "g.in"),
+            wire("g.out", "d.in"),
+            wire("d.out3", "m.in1"),
+            wire("d.out2", "m.in2"),
+            wire("d.out1", "m.in3"),
+            wire("clock.time", "m.in4"),
+        ],
+        &["m.out"],
+        0.25,
+        &hold(),
+    );
+    assert_eq!(s.probe_values(), [-1.5, 1.0, -0.5, 0.25]);
+    assert_eq!(
+        s.probe_names(),
+        ["m.out.1", "m.out.2", "m.out.3", "m.out.4"]
+    );
+}
+
+#[test]
+fn quaternion_from_euler_and_quaternion_error() {
+    let yaw = Block::Constant(Value::scalar(0.4));
+    let zero = Block::Constant(Value::scalar(0.0));
+    let s = eval_at(
+        vec![
+            block("yaw", yaw),
+            block("zero", zero),
+            block("q", Block::DesiredAttitude),
+            block(
+                "q0",
+                Block::Constant(Value {
+                    ty: PortType::Quaternion,
+                    data: [(0.05f64).cos(), 0.0, 0.0, (0.05f64).sin()],
+                }),
+            ),
+            block(
+                "e",
+                Block::QuaternionError(crate::control::AttitudeError::Geodesic),
+            ),
+            block("demux", Block::Demux(4)),
+        ],
+        vec![
+            wire("zero.out", "q.roll"),
+            wire("zero.out", "q.pitch"),
+            wire("yaw.out", "q.yaw"),
+            wire("q.attitude", "e.attitude"),
+            wire("q0.out", "e.attitude_d"),
+            wire("q.attitude", "demux.in"),
+        ],
+        &["q.attitude", "e.error", "demux.out4"],
+        0.0,
+        &hold(),
+    );
+    let v = s.probe_values();
+    assert_eq!(
+        s.probe_names()[..4],
+        [
+            "q.attitude.w",
+            "q.attitude.x",
+            "q.attitude.y",
+            "q.attitude.z"
+        ]
+    );
+    assert!((v[0] - 0.2f64.cos()).abs() < 1e-15 && (v[3] - 0.2f64.sin()).abs() < 1e-15);
+    assert_eq!((v[1], v[2]), (0.0, 0.0));
+    // Yaw 0.4 measured from yaw 0.1: 0.3 about z.
+    assert!((v[4]).abs() < 1e-15 && (v[5]).abs() < 1e-15 && (v[6] - 0.3).abs() < 1e-12);
+    assert_eq!(v[7], v[3], "demux of a quaternion: out4 is z");
+}
+
+#[test]
+fn mixer_block_at_hover_gives_the_hover_speed() {
+    use crate::control::{Allocation, Mixer};
+    use crate::vehicle::RotorGeometry;
+    let geometry = RotorGeometry::new(0.17, 0.17, 5.0e-6, 1.0e-7).unwrap();
+    let s = eval_at(
+        vec![
+            block("f", Block::Constant(Value::scalar(9.8))),
+            block(
+                "tau",
+                Block::Constant(Value {
+                    ty: PortType::Vector3,
+                    data: [0.0; 4],
+                }),
+            ),
+            block(
+                "mix",
+                Block::Mixer(Mixer::new(geometry, 1000.0, Allocation::Clamp)),
+            ),
+        ],
+        vec![wire("f.out", "mix.thrust"), wire("tau.out", "mix.torque")],
+        &["mix.rotor_speeds", "mix.saturated"],
+        0.0,
+        &hold(),
+    );
+    let hover = (9.8f64 / (4.0 * 5.0e-6)).sqrt();
+    for v in &s.probe_values()[..4] {
+        assert!((v - hover).abs() < 1e-9, "{v}");
+    }
+    assert_eq!(s.probe_values()[4], 0.0, "not saturated");
+}
+
+#[test]
+fn switches_in_a_scheme_by_condition_and_at_the_exact_tick() {
+    use super::library::routing::{Criterion, Switch, Tie, TimeSwitch};
+    let blocks = || {
+        vec![
+            block("a", Block::Constant(Value::scalar(1.0))),
+            block("b", Block::Constant(Value::scalar(2.0))),
+            block(
+                "path",
+                Block::Switch(Switch {
+                    criterion: Criterion::NonZero,
+                }),
+            ),
+            block(
+                "ts",
+                Block::TimeSwitch(TimeSwitch {
+                    at: 2.0,
+                    tie: Tie::Before,
+                }),
+            ),
+        ]
+    };
+    let wires = || {
+        vec![
+            wire("a.out", "path.on"),
+            wire("b.out", "path.off"),
+            wire("trajectory.is_path", "path.control"),
+            wire("a.out", "ts.before"),
+            wire("b.out", "ts.after"),
+        ]
+    };
+    let schedule = Reference::Attitude(crate::trajectory::AttitudePoint {
+        attitude: UnitQuaternion::from_euler_angles(0.3, 0.0, 0.0),
+        rates_b: Vector3::new(1.0, 0.0, 0.0),
+        thrust_to_weight: 1.2,
+        euler: None,
+    });
+    let at = |t: f64, r: &Reference| {
+        eval_at(blocks(), wires(), &["path.out", "ts.out"], t, r)
+            .probe_values()
+            .to_vec()
+    };
+    assert_eq!(
+        at(2000.0 * 0.001, &hold()),
+        [1.0, 1.0],
+        "a path; the tick at t = 2 still before"
+    );
+    assert_eq!(
+        at(2001.0 * 0.001, &schedule),
+        [2.0, 2.0],
+        "a schedule; after t = 2"
+    );
+}
+
+#[test]
+fn the_trajectory_block_exposes_paths_and_schedules() {
+    let names = [
+        "trajectory.yaw",
+        "trajectory.is_path",
+        "trajectory.thrust_ratio",
+        "trajectory.rates",
+        "trajectory.position",
+    ];
+    let s = eval_at(vec![], vec![], &names, 0.0, &hold());
+    assert_eq!(
+        s.probe_values(),
+        [0.5, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
+    );
+    let schedule = Reference::Attitude(crate::trajectory::AttitudePoint {
+        attitude: UnitQuaternion::identity(),
+        rates_b: Vector3::new(1.0, 0.0, 0.0),
+        thrust_to_weight: 1.2,
+        euler: Some(crate::math::EulerZyx {
+            roll: 0.1,
+            pitch: 0.0,
+            yaw: 0.7,
+        }),
+    });
+    let s = eval_at(vec![], vec![], &names, 0.0, &schedule);
+    assert_eq!(
+        s.probe_values(),
+        [0.7, 0.0, 1.2, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    );
 }

@@ -70,11 +70,18 @@ fn gains(p: &mut Params<'_>) -> Result<Gains, ParamIssue> {
     })
 }
 
-fn ordered(p: &mut Params<'_>, lo: &'static str, hi: &'static str) -> Result<(f64, f64), ParamIssue> {
+fn ordered(
+    p: &mut Params<'_>,
+    lo: &'static str,
+    hi: &'static str,
+) -> Result<(f64, f64), ParamIssue> {
     let lower = p.f64(lo, None)?;
     let upper = p.f64(hi, None)?;
     if lower > upper {
-        return Err((Some(hi.into()), format!("`{hi}` ({upper}) must be >= `{lo}` ({lower})")));
+        return Err((
+            Some(hi.into()),
+            format!("`{hi}` ({upper}) must be >= `{lo}` ({lower})"),
+        ));
     }
     Ok((lower, upper))
 }
@@ -133,10 +140,17 @@ pub(crate) fn block(
                 if signs.len() < 2 || !signs.chars().all(|c| c == '+' || c == '-') {
                     return Err((
                         Some("signs".into()),
-                        format!("expected two or more of + and - (one per input, \"+-\" is in1 − in2), got \"{signs}\""),
+                        format!(
+                            "expected two or more of + and - (one per input, \"+-\" is in1 − in2), got \"{signs}\""
+                        ),
                     ));
                 }
-                Block::Sum(signs.chars().map(|c| if c == '+' { 1.0 } else { -1.0 }).collect())
+                Block::Sum(
+                    signs
+                        .chars()
+                        .map(|c| if c == '+' { 1.0 } else { -1.0 })
+                        .collect(),
+                )
             }
             "product" => Block::Product,
             "saturation" => {
@@ -169,7 +183,10 @@ pub(crate) fn block(
                 let lower = p.limit("lower", f64::NEG_INFINITY)?;
                 let upper = p.limit("upper", f64::INFINITY)?;
                 if lower > upper {
-                    return Err((Some("upper".into()), format!("`upper` ({upper}) must be >= `lower` ({lower})")));
+                    return Err((
+                        Some("upper".into()),
+                        format!("`upper` ({upper}) must be >= `lower` ({lower})"),
+                    ));
                 }
                 Block::Pid(Pid::new(kp, ki, kd, lower, upper, cx.dt))
             }
@@ -210,7 +227,11 @@ pub(crate) fn block(
                 if times.is_empty() || times.len() != values.len() {
                     return Err((
                         Some("values".into()),
-                        format!("needs one value per time ({} times, {} values)", times.len(), values.len()),
+                        format!(
+                            "needs one value per time ({} times, {} values)",
+                            times.len(),
+                            values.len()
+                        ),
                     ));
                 }
                 if times.windows(2).any(|w| w[1] <= w[0]) {

@@ -44,10 +44,17 @@ impl<'a> Params<'a> {
     }
 
     /// A finite number, `default` when absent (`None`: required).
-    pub(crate) fn f64(&mut self, name: &'static str, default: Option<f64>) -> Result<f64, ParamIssue> {
+    pub(crate) fn f64(
+        &mut self,
+        name: &'static str,
+        default: Option<f64>,
+    ) -> Result<f64, ParamIssue> {
         match self.get(name) {
             None => default.ok_or_else(|| {
-                (None, format!("missing parameter `{name}` of a {} block", self.kind))
+                (
+                    None,
+                    format!("missing parameter `{name}` of a {} block", self.kind),
+                )
             }),
             Some(v) => match number(v) {
                 Some(x) if x.is_finite() => Ok(x),
@@ -58,7 +65,11 @@ impl<'a> Params<'a> {
     }
 
     /// A number that is finite and > 0.
-    pub(crate) fn positive(&mut self, name: &'static str, default: Option<f64>) -> Result<f64, ParamIssue> {
+    pub(crate) fn positive(
+        &mut self,
+        name: &'static str,
+        default: Option<f64>,
+    ) -> Result<f64, ParamIssue> {
         let v = self.f64(name, default)?;
         if v > 0.0 {
             Ok(v)
@@ -81,9 +92,12 @@ impl<'a> Params<'a> {
     /// A per-axis gain: one number for the three axes, or `[x, y, z]`,
     /// each finite and > 0.
     pub(crate) fn axes(&mut self, name: &'static str) -> Result<[f64; 3], ParamIssue> {
-        let v = self
-            .get(name)
-            .ok_or_else(|| (None, format!("missing parameter `{name}` of a {} block", self.kind)))?;
+        let v = self.get(name).ok_or_else(|| {
+            (
+                None,
+                format!("missing parameter `{name}` of a {} block", self.kind),
+            )
+        })?;
         let values = match v {
             Toml::Array(a) if a.len() == 3 => {
                 let n: Option<Vec<f64>> = a.iter().map(number).collect();
@@ -95,7 +109,10 @@ impl<'a> Params<'a> {
         if values.iter().all(|x| x.is_finite() && *x > 0.0) {
             Ok(values)
         } else {
-            Err(issue(name, format!("gains must be finite numbers > 0, got {values:?}")))
+            Err(issue(
+                name,
+                format!("gains must be finite numbers > 0, got {values:?}"),
+            ))
         }
     }
 
@@ -122,12 +139,19 @@ impl<'a> Params<'a> {
                     format!("unknown value `{s}`, expected one of {}", quoted(choices)),
                 )
             }),
-            Some(_) => Err(issue(name, format!("must be a string, one of {}", quoted(choices)))),
+            Some(_) => Err(issue(
+                name,
+                format!("must be a string, one of {}", quoted(choices)),
+            )),
         }
     }
 
     /// An integer among `choices`, `choices[0]` when absent.
-    pub(crate) fn size(&mut self, name: &'static str, choices: &[i64]) -> Result<usize, ParamIssue> {
+    pub(crate) fn size(
+        &mut self,
+        name: &'static str,
+        choices: &[i64],
+    ) -> Result<usize, ParamIssue> {
         match self.get(name) {
             None => Ok(choices[0] as usize),
             Some(Toml::Integer(i)) if choices.contains(i) => Ok(*i as usize),
@@ -138,10 +162,19 @@ impl<'a> Params<'a> {
     /// Components of a typed value: a number (scalar), `[x, y, z]`
     /// (vector3) or `[a, b, c, d]` (vector4).
     fn components(name: &str, v: &Toml) -> Result<Value, ParamIssue> {
-        let bad = || issue(name, "expected a number, [x, y, z] or [u1, u2, u3, u4] (finite)");
+        let bad = || {
+            issue(
+                name,
+                "expected a number, [x, y, z] or [u1, u2, u3, u4] (finite)",
+            )
+        };
         let (ty, values): (PortType, Vec<f64>) = match v {
             Toml::Array(a) => {
-                let n: Vec<f64> = a.iter().map(number).collect::<Option<_>>().ok_or_else(bad)?;
+                let n: Vec<f64> = a
+                    .iter()
+                    .map(number)
+                    .collect::<Option<_>>()
+                    .ok_or_else(bad)?;
                 match n.len() {
                     3 => (PortType::Vector3, n),
                     4 => (PortType::Vector4, n),
@@ -161,7 +194,11 @@ impl<'a> Params<'a> {
     /// A typed value from `name` (see `components`) or from `quaternion`
     /// (`[w, x, y, z]`, normalised, not zero). `default` when both absent
     /// (`None`: required).
-    pub(crate) fn value(&mut self, name: &'static str, default: Option<Value>) -> Result<Value, ParamIssue> {
+    pub(crate) fn value(
+        &mut self,
+        name: &'static str,
+        default: Option<Value>,
+    ) -> Result<Value, ParamIssue> {
         let plain = self.get(name);
         let quat = self.get("quaternion");
         match (plain, quat) {
@@ -187,7 +224,10 @@ impl<'a> Params<'a> {
             (None, None) => default.ok_or_else(|| {
                 (
                     None,
-                    format!("missing parameter `{name}` (or `quaternion`) of a {} block", self.kind),
+                    format!(
+                        "missing parameter `{name}` (or `quaternion`) of a {} block",
+                        self.kind
+                    ),
                 )
             }),
         }
@@ -212,7 +252,10 @@ impl<'a> Params<'a> {
     /// An array of finite numbers.
     pub(crate) fn numbers(&mut self, name: &'static str) -> Result<Vec<f64>, ParamIssue> {
         match self.get(name) {
-            None => Err((None, format!("missing parameter `{name}` of a {} block", self.kind))),
+            None => Err((
+                None,
+                format!("missing parameter `{name}` of a {} block", self.kind),
+            )),
             Some(Toml::Array(a)) => a
                 .iter()
                 .map(|v| number(v).filter(|x| x.is_finite()))
@@ -235,13 +278,20 @@ impl<'a> Params<'a> {
                 }
                 Ok(v)
             }
-            None => Err((None, format!("missing parameter `{name}` of a {} block", self.kind))),
+            None => Err((
+                None,
+                format!("missing parameter `{name}` of a {} block", self.kind),
+            )),
             Some(_) => Err(issue(name, "must be a non-empty array")),
         }
     }
 
     /// A string.
-    pub(crate) fn string(&mut self, name: &'static str, default: &'static str) -> Result<&'a str, ParamIssue> {
+    pub(crate) fn string(
+        &mut self,
+        name: &'static str,
+        default: &'static str,
+    ) -> Result<&'a str, ParamIssue> {
         match self.get(name) {
             None => Ok(default),
             Some(Toml::String(s)) => Ok(s.as_str()),
@@ -259,7 +309,10 @@ impl<'a> Params<'a> {
             };
             return Err(issue(
                 k,
-                format!("unknown parameter `{k}` of a {} block (it takes: {takes})", self.kind),
+                format!(
+                    "unknown parameter `{k}` of a {} block (it takes: {takes})",
+                    self.kind
+                ),
             ));
         }
         Ok(())

@@ -222,7 +222,11 @@ mod tests {
         for k in 1..=100 {
             f.step(&[1.0], &mut y);
             let exact = 1.0 - (-(k as f64) * dt / tau).exp();
-            assert!((y[0] - exact).abs() < 1e-12, "step {k}: {} vs {exact}", y[0]);
+            assert!(
+                (y[0] - exact).abs() < 1e-12,
+                "step {k}: {} vs {exact}",
+                y[0]
+            );
         }
     }
 

@@ -37,7 +37,13 @@ impl PositionControl {
             acceleration: acceleration_d,
             yaw: 0.0,
         };
-        acceleration_command(&self.gains, position, velocity, &reference, self.feedforward)
+        acceleration_command(
+            &self.gains,
+            position,
+            velocity,
+            &reference,
+            self.feedforward,
+        )
     }
 }
 

@@ -18,7 +18,11 @@ impl Step {
     #[must_use]
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
-        if t < self.time { self.before } else { self.after }
+        if t < self.time {
+            self.before
+        } else {
+            self.after
+        }
     }
 }
 
