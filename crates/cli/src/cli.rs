@@ -59,7 +59,8 @@ pub enum Command {
     /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
     /// Graphviz, scheme.md with a Mermaid diagram).
     Scheme {
-        /// A scenario file with a [controller.scheme], or a built-in name.
+        /// A scenario file or a built-in name (a preset cascade is drawn as
+        /// the scheme that computes the same).
         scenario: String,
         /// Output folder [default: runs/<scenario name>].
         #[arg(long)]

@@ -27,7 +27,7 @@ pub enum CliError {
     /// Plotting failed.
     #[error("cannot plot: {0}")]
     Plot(String),
-    /// `quatcopter scheme` on a scenario that flies the preset cascade.
+    /// The preset cascade could not be drawn as a scheme (a bug).
     #[error("{0}")]
     NotAScheme(String),
     /// The run stopped early; its output was written.

@@ -129,16 +129,26 @@ fn scheme_prints_and_draws_the_diagram() {
 }
 
 #[test]
-fn scheme_of_a_preset_scenario_says_so() {
+fn scheme_of_a_preset_scenario_draws_the_equivalent_scheme() {
     let dir = scratch("preset");
-    let out = quatcopter(&["scheme", "paper-circle", "--out", dir.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let out = quatcopter(&["scheme", "paper-loop", "--out", dir.to_str().unwrap()]);
     assert!(
-        stderr.contains("the preset cascade, not a scheme"),
-        "{stderr}"
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
-    assert!(!dir.exists());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("the preset cascade, drawn as the scheme"),
+        "{stdout}"
+    );
+    // The switches that pick the schedule when the trajectory gives one.
+    assert!(
+        stdout.contains("in  control          ← trajectory.is_path"),
+        "{stdout}"
+    );
+    assert!(dir.join("scheme.dot").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -193,5 +203,15 @@ fn the_readme_and_docs_show_the_diagram_the_command_draws() {
     let dot = std::fs::read_to_string(dir.join("scheme.dot")).unwrap();
     let docs = std::fs::read_to_string(format!("{root}/docs/paper-circle-scheme.dot")).unwrap();
     assert_eq!(dot, docs, "docs/paper-circle-scheme.dot is stale");
+    let out = quatcopter(&[
+        "scheme",
+        "paper-loop-scheme",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let dot = std::fs::read_to_string(dir.join("scheme.dot")).unwrap();
+    let docs = std::fs::read_to_string(format!("{root}/docs/paper-loop-scheme.dot")).unwrap();
+    assert_eq!(dot, docs, "docs/paper-loop-scheme.dot is stale");
     let _ = std::fs::remove_dir_all(&dir);
 }

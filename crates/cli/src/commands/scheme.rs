@@ -1,7 +1,12 @@
-//! `quatcopter scheme`: show a scenario's block diagram.
+//! `quatcopter scheme`: show a scenario's block diagram (a preset cascade
+//! as the equivalent scheme of `quatcopter_core::scheme::preset`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use quatcopter_core::control::Controller;
+use quatcopter_core::scheme::Scheme;
+use quatcopter_core::scheme::preset::{References, cascade_spec};
 
 use crate::error::CliError;
 use crate::output::diagram;
@@ -10,13 +15,26 @@ use crate::output::write_atomic;
 pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
-    let Some(scheme) = s.simulation.controller.scheme() else {
-        return Err(CliError::NotAScheme(format!(
-            "{}: the controller is the preset cascade, not a scheme; \
-             `quatcopter scheme paper-circle-scheme` shows the same cascade drawn as blocks",
-            source.label
-        )));
+    let sim = &s.simulation;
+    let (scheme, note) = match &sim.controller {
+        Controller::Scheme(scheme) => ((**scheme).clone(), ""),
+        Controller::Preset(cascade) => {
+            let spec = cascade_spec(
+                cascade.config(),
+                &sim.vehicle,
+                &sim.environment,
+                References::PathsAndSchedules,
+            );
+            let scheme = Scheme::build(&spec).map_err(|e| {
+                CliError::NotAScheme(format!("{}: the preset as a scheme: {e}", source.label))
+            })?;
+            (
+                scheme,
+                " (the preset cascade, drawn as the scheme that computes the same)",
+            )
+        }
     };
+    let scheme = &scheme;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
     let title = format!("{} ({} blocks)", source.name, scheme.blocks().len());
@@ -28,7 +46,7 @@ pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> 
     );
     write_atomic(&dir, "scheme.md", md.as_bytes())?;
     println!(
-        "{}: a scheme of {} blocks, in evaluation order:",
+        "{}: a scheme of {} blocks{note}, in evaluation order:",
         source.label,
         scheme.blocks().len()
     );
