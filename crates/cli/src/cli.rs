@@ -11,6 +11,7 @@ Getting started:
   quatcopter run scenarios/paper-loop.toml   fly a scenario file
   quatcopter check my.toml                   validate a file, print every default
   quatcopter sweep paper-circle --runs 100   a Monte Carlo study on every core
+  quatcopter scheme paper-circle-scheme      print and draw a block-diagram controller
 
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
@@ -74,6 +75,16 @@ pub enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
+    /// Graphviz, scheme.md with a Mermaid diagram).
+    Scheme {
+        /// A scenario file or a built-in name (a preset cascade is drawn as
+        /// the scheme that computes the same).
+        scenario: String,
+        /// Output folder [default: runs/<scenario name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
     Bench {

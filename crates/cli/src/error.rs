@@ -30,6 +30,9 @@ pub enum CliError {
     /// A sweep's specs or one of its runs' scenarios are wrong.
     #[error("{0}")]
     Sweep(String),
+    /// The preset cascade could not be drawn as a scheme (a bug).
+    #[error("{0}")]
+    NotAScheme(String),
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),

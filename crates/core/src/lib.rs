@@ -18,6 +18,7 @@
 //! | [`trajectory`] | references: hover, circle, loop, waypoints |
 //! | [`sensors`] | virtual sensors: IMU, position, barometer, magnetometer |
 //! | [`estimation`] | the error-state EKF that turns them back into a state |
+//! | [`scheme`] | block-diagram schemes: typed blocks and wires, evaluated in an order computed once |
 //! | [`sim`] | the fixed-step simulation loop, its samples and its summary |
 //!
 //! Conventions (SI units, z-up inertial frame, Hamilton quaternions rotating
@@ -28,6 +29,7 @@ pub mod dynamics;
 pub mod environment;
 pub mod estimation;
 pub mod math;
+pub mod scheme;
 pub mod sensors;
 pub mod sim;
 pub mod trajectory;

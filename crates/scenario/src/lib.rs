@@ -36,12 +36,14 @@ mod error;
 mod locate;
 mod raw;
 mod raw_sensors;
+mod scheme;
 mod validate;
 mod validate_sensors;
 
 pub use error::ScenarioError;
 pub use raw::RawScenario;
 pub use raw_sensors::{RawEstimator, RawSensors};
+pub use scheme::{KINDS as SCHEME_BLOCK_KINDS, RawBlock, RawScheme, RawWire};
 pub use validate::{Scenario, SceneObject};
 
 /// Parses and validates a scenario. `file` names the source in errors.

@@ -5,6 +5,7 @@ mod check;
 mod plot;
 mod run;
 mod scenarios;
+mod scheme;
 mod sweep;
 
 use std::path::Path;
@@ -32,6 +33,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             quiet,
         } => sweep::sweep(&scenario, runs, &vary, out.as_deref(), quiet),
         Command::Bench { json } => bench::bench(json),
+        Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
     }
 }

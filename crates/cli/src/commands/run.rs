@@ -7,7 +7,7 @@ use std::time::Instant;
 use quatcopter_core::sim::Sample;
 
 use crate::error::CliError;
-use crate::output::log::LogWriter;
+use crate::output::log::{self, LogWriter};
 use crate::output::replay::ReplayCollector;
 use crate::output::summary::SummaryFile;
 use crate::output::write_atomic;
@@ -26,7 +26,7 @@ pub fn run(
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
     let clock = s.simulation.clock;
-    let mut log = LogWriter::create_with(&dir, s.simulation.sensing.is_some())?;
+    let mut log = LogWriter::create(&dir, &log::columns(&s.simulation))?;
     let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
     let mut progress = Progress::new(clock.steps(), quiet);
     let start = Instant::now();

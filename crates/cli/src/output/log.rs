@@ -5,8 +5,11 @@
 //! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
-//! omega1_d..omega4_d, saturated`, and when sensors fly the estimated state
-//! the controller read: `x_est .. wz_est` ([`ESTIMATE_COLUMNS`]). A value that does not exist at that
+//! omega1_d..omega4_d, saturated`; then, when sensors fly, the estimated
+//! state the controller read: `x_est .. wz_est` ([`ESTIMATE_COLUMNS`]); then
+//! the probes of a scheme (`block.port`, with `.x .y .z` / `.1 .. .4` /
+//! `.w .x .y .z` per component). [`columns`] lists them for a simulation.
+//! A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
 //! empty field. Numbers are written in the shortest form that reads back to
 //! the same `f64`, so the file is byte-identical run to run.
@@ -17,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
-use quatcopter_core::sim::Sample;
+use quatcopter_core::sim::{Sample, Simulation};
 use quatcopter_core::trajectory::Reference;
 
 use crate::error::CliError;
@@ -86,6 +89,18 @@ pub const ESTIMATE_COLUMNS: [&str; 13] = [
     "qz_est", "wx_est", "wy_est", "wz_est",
 ];
 
+/// The columns of `simulation`'s log, in order: [`COLUMNS`], the
+/// [`ESTIMATE_COLUMNS`] when it has sensors, its scheme's probes.
+#[must_use]
+pub fn columns(simulation: &Simulation) -> Vec<String> {
+    let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
+    if simulation.sensing.is_some() {
+        names.extend(ESTIMATE_COLUMNS.iter().map(|c| (*c).to_owned()));
+    }
+    names.extend(simulation.controller.probe_names().iter().cloned());
+    names
+}
+
 /// The values of one row, `None` for an empty field.
 pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.clear();
@@ -117,7 +132,6 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(c.torque_d.iter().map(|v| Some(*v)));
     out.extend(c.rotor_speeds_d.iter().map(|v| Some(*v)));
     out.push(Some(if c.saturated { 1.0 } else { 0.0 }));
-    debug_assert_eq!(out.len(), COLUMNS.len());
     if let Some(e) = s.estimate {
         let q = e.attitude_ib.quaternion();
         out.extend(e.position_i.iter().map(|v| Some(*v)));
@@ -125,6 +139,7 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
         out.extend([q.w, q.i, q.j, q.k].map(Some));
         out.extend(e.rates_b.iter().map(|v| Some(*v)));
     }
+    out.extend(s.probes.iter().map(|v| Some(*v)));
 }
 
 fn push3(out: &mut Vec<Option<f64>>, v: Option<&quatcopter_core::nalgebra::Vector3<f64>>) {
@@ -161,23 +176,18 @@ pub struct LogWriter {
 }
 
 impl LogWriter {
-    pub fn create(dir: &Path) -> Result<Self, CliError> {
-        Self::create_with(dir, false)
-    }
-
-    /// As [`LogWriter::create`], with the [`ESTIMATE_COLUMNS`] when `estimate`.
-    pub fn create_with(dir: &Path, estimate: bool) -> Result<Self, CliError> {
+    /// A log with the `header` columns ([`columns`] of the simulation).
+    pub fn create(dir: &Path, header: &[String]) -> Result<Self, CliError> {
         let tmp = super::partial_path(dir, "log.csv");
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
-        let extra: &[&str] = if estimate { &ESTIMATE_COLUMNS } else { &[] };
-        let mut header = csv::Writer::from_writer(Vec::new());
-        header
-            .write_record(COLUMNS.iter().chain(extra))
+        let width = header.len();
+        let mut header_csv = csv::Writer::from_writer(Vec::new());
+        header_csv
+            .write_record(header)
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
-        let header = header
+        let header = header_csv
             .into_inner()
             .map_err(|e| CliError::write(&tmp)(e.into_error()))?;
-        let width = COLUMNS.len() + extra.len();
         let (to_writer, chunks) = sync_channel::<Chunk>(4);
         let (give_back, spare) = sync_channel::<Chunk>(8);
         let thread = std::thread::Builder::new()
