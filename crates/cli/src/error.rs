@@ -30,6 +30,9 @@ pub enum CliError {
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),
+    /// The run ended in a crash on the ground; its output was written.
+    #[error("{0}")]
+    Crashed(String),
 }
 
 impl CliError {
@@ -38,10 +41,12 @@ impl CliError {
         move |source| Self::Write { path, source }
     }
 
-    /// 1 for bad input and I/O, 3 for a run that went non-finite or diverged.
+    /// 1 for bad input and I/O, 3 for a run that went non-finite or
+    /// diverged, 4 for a run that crashed on the ground.
     pub fn exit_code(&self) -> ExitCode {
         match self {
             Self::RunFailed(_) => ExitCode::from(3),
+            Self::Crashed(_) => ExitCode::from(4),
             _ => ExitCode::from(1),
         }
     }

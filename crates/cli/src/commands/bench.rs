@@ -248,7 +248,7 @@ struct EndToEnd {
 fn end_to_end(text: &str, label: &str, dir: &Path) -> Result<EndToEnd, CliError> {
     let start = Instant::now();
     let s = quatcopter_scenario::parse(black_box(text), label)?;
-    let mut log = LogWriter::create(dir)?;
+    let mut log = LogWriter::create(dir, s.simulation.environment.wind().is_some())?;
     let loop_start = Instant::now();
     let outcome = s
         .simulation

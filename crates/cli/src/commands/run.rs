@@ -26,7 +26,7 @@ pub fn run(
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
     let clock = s.simulation.clock;
-    let mut log = LogWriter::create(&dir)?;
+    let mut log = LogWriter::create(&dir, s.simulation.environment.wind().is_some())?;
     let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
     let mut progress = Progress::new(clock.steps(), quiet);
     let start = Instant::now();
@@ -88,11 +88,17 @@ pub fn run(
     }
     match summary.stop_reason {
         None => Ok(ExitCode::SUCCESS),
-        Some(reason) => Err(CliError::RunFailed(format!(
-            "{}: run {}: {reason}; the output up to that point is in {}",
-            source.label,
-            outcome.status.name(),
-            dir.display()
-        ))),
+        Some(reason) => {
+            let message = format!(
+                "{}: run {}: {reason}; the output up to that point is in {}",
+                source.label,
+                outcome.status.name(),
+                dir.display()
+            );
+            Err(match outcome.status {
+                quatcopter_core::sim::Status::Crashed { .. } => CliError::Crashed(message),
+                _ => CliError::RunFailed(message),
+            })
+        }
     }
 }

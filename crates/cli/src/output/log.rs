@@ -5,7 +5,8 @@
 //! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
-//! omega1_d..omega4_d, saturated`. A value that does not exist at that
+//! omega1_d..omega4_d, saturated`, and, when the scenario has `[wind]`,
+//! `wind_x, wind_y, wind_z` ([`WIND_COLUMNS`]). A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
 //! empty field. Numbers are written in the shortest form that reads back to
 //! the same `f64`, so the file is byte-identical run to run.
@@ -76,6 +77,10 @@ pub const COLUMNS: [&str; 53] = [
     "saturated",
 ];
 
+/// The wind columns, last, present when the scenario has wind: the wind at
+/// the vehicle held over the step, m/s, inertial.
+pub const WIND_COLUMNS: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
+
 /// The values of one row, `None` for an empty field.
 pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.clear();
@@ -108,6 +113,9 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(c.rotor_speeds_d.iter().map(|v| Some(*v)));
     out.push(Some(if c.saturated { 1.0 } else { 0.0 }));
     debug_assert_eq!(out.len(), COLUMNS.len());
+    if let Some(w) = &s.wind_i {
+        out.extend(w.iter().map(|v| Some(*v)));
+    }
 }
 
 fn push3(out: &mut Vec<Option<f64>>, v: Option<&quatcopter_core::nalgebra::Vector3<f64>>) {
@@ -129,12 +137,16 @@ pub struct LogWriter {
 }
 
 impl LogWriter {
-    pub fn create(dir: &Path) -> Result<Self, CliError> {
+    /// `wind`: whether the run has wind (and its rows the wind columns).
+    pub fn create(dir: &Path, wind: bool) -> Result<Self, CliError> {
         let tmp = super::partial_path(dir, "log.csv");
         let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
         let mut writer = csv::Writer::from_writer(BufWriter::with_capacity(1 << 16, file));
+        let header = COLUMNS
+            .iter()
+            .chain(if wind { &WIND_COLUMNS[..] } else { &[] });
         writer
-            .write_record(COLUMNS)
+            .write_record(header)
             .map_err(|e| CliError::write(&tmp)(e.into()))?;
         Ok(Self {
             writer,

@@ -25,6 +25,11 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
                 .chain((0..6).map(|k| t1 + f64::from(k) * (t2 - t1) / 5.0))
                 .collect()
         }
+        Trajectory::Mission(m) => {
+            let offset = m.path_offset();
+            return paper_ghost_times(m.path(), duration - offset)
+                .map(|t| t.into_iter().map(|t| t + offset).collect());
+        }
         Trajectory::Hover(_) | Trajectory::Waypoints(_) => return None,
     };
     Some(times.into_iter().filter(|&t| t <= duration).collect())
@@ -90,6 +95,9 @@ impl ReplayCollector {
         r.attitude.push([q.w, q.i, q.j, q.k]);
         r.rotor_speeds.push(st.rotor_speeds.into());
         r.desired_position.push(desired);
+        if let Some(w) = s.wind_i {
+            r.wind.get_or_insert_with(Vec::new).push(w.into());
+        }
     }
 
     /// The page, with ghost snapshots at the paper's numbered positions (or

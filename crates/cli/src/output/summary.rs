@@ -9,7 +9,7 @@ use serde::Serialize;
 pub struct SummaryFile<'a> {
     /// The scenario's name or file.
     pub scenario: &'a str,
-    /// `"ok"`, `"nonfinite"` or `"diverged"`.
+    /// `"ok"`, `"nonfinite"`, `"diverged"` or `"crashed"`.
     pub status: &'static str,
     /// Why the run stopped early, in words; absent when it completed.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -20,7 +20,8 @@ pub struct SummaryFile<'a> {
     /// `final_position_error` (m, `null` when no step had a desired position),
     /// `max_tilt`, `final_tilt` (rad), `total_rotation` (rad, body x, y, z),
     /// `min_altitude` (m), `max_speed`, `final_speed` (m/s), `max_rotor_speed`
-    /// (rad/s), `saturated_fraction`, `steps`, `simulated_time` (s).
+    /// (rad/s), `saturated_fraction`, `touchdown_speed` (m/s), `touchdown_time`
+    /// (s) (both `null` without a touchdown), `steps`, `simulated_time` (s).
     #[serde(flatten)]
     pub summary: &'a Summary,
     /// Rows in log.csv.
@@ -55,6 +56,16 @@ impl<'a> SummaryFile<'a> {
             } => Some(format!(
                 "position error {position_error:.3} m exceeded sim.divergence_distance at t = {time} s"
             )),
+            Status::Crashed { time, speed, tilt } => Some(match speed {
+                Some(v) => format!(
+                    "crashed into the ground at t = {time} s: touchdown at {v:.3} m/s, tilt {:.1} deg (limits ground.crash_speed, ground.crash_tilt)",
+                    tilt.to_degrees()
+                ),
+                None => format!(
+                    "tipped over on the ground at t = {time} s: tilt {:.1} deg above ground.crash_tilt",
+                    tilt.to_degrees()
+                ),
+            }),
         };
         Self {
             scenario,

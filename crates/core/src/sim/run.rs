@@ -1,10 +1,13 @@
 //! The simulation loop and what it reports.
 
+use nalgebra::Vector3;
+
 use super::Clock;
 use super::summary::{Accumulator, Summary};
 use crate::control::{Cascade, ControlOutput};
-use crate::dynamics::{Input, State, derivative, rk4_step};
-use crate::environment::Environment;
+use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with, rk4_step};
+use crate::environment::wind::Wind;
+use crate::environment::{Environment, Loads};
 use crate::math::quaternion::body_z_up_component;
 use crate::trajectory::{Reference, Trajectory};
 use crate::vehicle::Vehicle;
@@ -28,16 +31,28 @@ pub enum Status {
         /// `‖r − r_d‖` then, m.
         position_error: f64,
     },
+    /// The vehicle hit the ground too fast or too tilted at `time` [s]
+    /// (limits in [`Ground`](crate::dynamics::Ground)); the run stopped there.
+    Crashed {
+        /// s.
+        time: f64,
+        /// Touchdown speed, m/s (`None`: it was already on the ground).
+        speed: Option<f64>,
+        /// Tilt at contact, rad.
+        tilt: f64,
+    },
 }
 
 impl Status {
-    /// The status as the files name it: `ok`, `nonfinite`, `diverged`.
+    /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
+    /// `crashed`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         match self {
             Self::Completed => "ok",
             Self::NonFinite { .. } => "nonfinite",
             Self::Diverged { .. } => "diverged",
+            Self::Crashed { .. } => "crashed",
         }
     }
 
@@ -62,6 +77,9 @@ pub struct Sample<'a> {
     pub reference: &'a Reference,
     /// The controller's signals, held over this step.
     pub control: &'a ControlOutput,
+    /// The wind at the vehicle, held over this step, m/s, inertial; `None`
+    /// when the run has no wind.
+    pub wind_i: Option<Vector3<f64>>,
 }
 
 /// Sees every logged sample of a run (the log writer, a test, a plot).
@@ -124,8 +142,18 @@ impl Simulation {
         let mut control = self.cascade.compute(&reference, &state);
         let mut status = Status::Completed;
         let mut tick: u64 = 0;
+        let environment = &self.environment;
+        let mut wind = environment.wind().map(Wind::new);
+        let ground = environment.ground();
+        // The paper's plant alone: no air-relative term, no external load.
+        let plain = wind.is_none()
+            && self.vehicle.aero().is_none()
+            && environment.disturbances().is_empty();
         loop {
-            if tick.is_multiple_of(clock.control_every()) {
+            let wind_i = wind
+                .as_ref()
+                .map(|w| w.velocity(clock.time(tick), state.position_i.z));
+            if status.is_ok() && tick.is_multiple_of(clock.control_every()) {
                 reference = self.trajectory.reference(clock.time(tick));
                 control = self.cascade.compute(&reference, &state);
                 let error = reference.position().map(|p| (state.position_i - p).norm());
@@ -153,6 +181,7 @@ impl Simulation {
                     state: &state,
                     reference: &reference,
                     control: &control,
+                    wind_i,
                 });
             }
             if last {
@@ -161,9 +190,36 @@ impl Simulation {
             let input = Input {
                 voltages: control.voltages,
             };
-            let next = rk4_step(&state, dt, |s| {
-                derivative(s, &input, &self.vehicle, &self.environment)
-            });
+            let mut next = if plain {
+                rk4_step(&state, dt, |s| {
+                    derivative(s, &input, &self.vehicle, environment)
+                })
+            } else {
+                let exogenous = Exogenous {
+                    wind_i: wind_i.unwrap_or_else(Vector3::zeros),
+                    loads: Loads::at(environment.disturbances(), clock.time(tick), dt),
+                };
+                rk4_step(&state, dt, |s| {
+                    derivative_with(s, &input, &self.vehicle, environment, &exogenous)
+                })
+            };
+            if let Some(w) = &mut wind {
+                w.advance(dt, state.position_i.z);
+            }
+            if let Some(g) = ground
+                && let Some(contact) = g.constrain(&state, &mut next)
+            {
+                if let Some(speed) = contact.touchdown_speed {
+                    acc.touchdown(speed, clock.time(tick + 1));
+                }
+                if g.crashed(&contact) {
+                    status = Status::Crashed {
+                        time: clock.time(tick + 1),
+                        speed: contact.touchdown_speed,
+                        tilt: contact.tilt,
+                    };
+                }
+            }
             if !next.is_finite() {
                 status = Status::NonFinite {
                     time: clock.time(tick + 1),

@@ -30,6 +30,11 @@ pub struct Summary {
     pub max_rotor_speed: f64,
     /// Share of control steps at which the mixer had to limit the rotors.
     pub saturated_fraction: f64,
+    /// Speed of the hardest touchdown on the ground plane, m/s; `None` when
+    /// the run had no ground or never came down onto it.
+    pub touchdown_speed: Option<f64>,
+    /// When that touchdown happened, s.
+    pub touchdown_time: Option<f64>,
     /// Physics steps taken.
     pub steps: u64,
     /// Simulated time reached, s.
@@ -50,6 +55,7 @@ pub(crate) struct Accumulator {
     max_rotor: f64,
     control_steps: u64,
     saturated_steps: u64,
+    touchdown: Option<(f64, f64)>,
 }
 
 impl Accumulator {
@@ -66,6 +72,7 @@ impl Accumulator {
             max_rotor: 0.0,
             control_steps: 0,
             saturated_steps: 0,
+            touchdown: None,
         }
     }
 
@@ -97,6 +104,13 @@ impl Accumulator {
         self.rotation += (before + after) * (0.5 * dt);
     }
 
+    /// A touchdown at `speed` [m/s] at `time` [s]: the hardest is kept.
+    pub(crate) fn touchdown(&mut self, speed: f64, time: f64) {
+        if self.touchdown.is_none_or(|(s, _)| speed > s) {
+            self.touchdown = Some((speed, time));
+        }
+    }
+
     pub(crate) fn finish(
         &self,
         steps: u64,
@@ -121,6 +135,8 @@ impl Accumulator {
             } else {
                 self.saturated_steps as f64 / self.control_steps as f64
             },
+            touchdown_speed: self.touchdown.map(|(s, _)| s),
+            touchdown_time: self.touchdown.map(|(_, t)| t),
             steps,
             simulated_time,
         }

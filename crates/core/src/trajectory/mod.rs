@@ -8,11 +8,13 @@
 mod circle;
 mod hover;
 mod loop_maneuver;
+mod mission;
 mod waypoints;
 
 pub use circle::{Circle, Yaw};
 pub use hover::Hover;
 pub use loop_maneuver::LoopManeuver;
+pub use mission::Mission;
 pub use waypoints::{Waypoint, Waypoints};
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -90,6 +92,8 @@ pub enum Trajectory {
     Loop(LoopManeuver),
     /// Minimum-jerk segments through timed waypoints.
     Waypoints(Waypoints),
+    /// A path between a take-off from and a landing on the ground.
+    Mission(Box<Mission>),
 }
 
 impl Trajectory {
@@ -102,6 +106,7 @@ impl Trajectory {
             Self::Circle(c) => Reference::Path(c.sample(t)),
             Self::Loop(l) => l.sample(t),
             Self::Waypoints(w) => Reference::Path(w.sample(t)),
+            Self::Mission(m) => m.sample(t),
         }
     }
 }

@@ -12,6 +12,8 @@ pub use rotors::{RotorGeometry, Wrench};
 
 use nalgebra::Vector3;
 
+use crate::dynamics::Aero;
+
 /// A parameter that is out of its physical range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field}: {reason}")]
@@ -51,6 +53,7 @@ pub struct Vehicle {
     inverse_inertia: Vector3<f64>,
     rotors: RotorGeometry,
     motor: Motor,
+    aero: Option<Aero>,
 }
 
 impl Vehicle {
@@ -88,7 +91,22 @@ impl Vehicle {
             inverse_inertia: inertia.map(|v| 1.0 / v),
             rotors,
             motor,
+            aero: None,
         })
+    }
+
+    /// With aerodynamic loads beyond eq. (3) (body and rotor drag, rotor
+    /// inertia); off by default.
+    #[must_use]
+    pub fn with_aero(mut self, aero: Aero) -> Self {
+        self.aero = Some(aero);
+        self
+    }
+
+    /// The aerodynamic coefficients, when the vehicle has them.
+    #[must_use]
+    pub fn aero(&self) -> Option<&Aero> {
+        self.aero.as_ref()
     }
 
     /// Mass `m`, kg.
