@@ -15,6 +15,18 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "waypoints",
         include_str!("../../../scenarios/waypoints.toml"),
     ),
+    (
+        "gust-rejection",
+        include_str!("../../../scenarios/gust-rejection.toml"),
+    ),
+    (
+        "takeoff-circle-land",
+        include_str!("../../../scenarios/takeoff-circle-land.toml"),
+    ),
+    (
+        "paper-circle-turbulence",
+        include_str!("../../../scenarios/paper-circle-turbulence.toml"),
+    ),
 ];
 
 /// The text of built-in scenario `name`.

@@ -35,10 +35,13 @@
 mod error;
 mod locate;
 mod raw;
+mod raw_world;
 mod validate;
+mod validate_world;
 
 pub use error::ScenarioError;
 pub use raw::RawScenario;
+pub use raw_world::{RawAero, RawDisturbance, RawDryden, RawGround, RawGust, RawMission, RawWind};
 pub use validate::{Scenario, SceneObject};
 
 /// Parses and validates a scenario. `file` names the source in errors.

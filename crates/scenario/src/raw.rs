@@ -6,6 +6,7 @@ use core::f64::consts::PI;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::ScenarioError;
+use crate::raw_world::{RawAero, RawDisturbance, RawGround, RawMission, RawWind};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -22,6 +23,21 @@ pub struct RawScenario {
     pub trajectory: RawTrajectory,
     /// `[initial]`.
     pub initial: RawInitial,
+    /// `[wind]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind: Option<RawWind>,
+    /// `[aero]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aero: Option<RawAero>,
+    /// `[ground]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground: Option<RawGround>,
+    /// `[[disturbance]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub disturbance: Vec<RawDisturbance>,
+    /// `[mission]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mission: Option<RawMission>,
 }
 
 /// `[sim]`.
@@ -404,6 +420,12 @@ struct Rest {
     controller: RawController,
     #[serde(default)]
     initial: RawInitial,
+    wind: Option<RawWind>,
+    aero: Option<RawAero>,
+    ground: Option<RawGround>,
+    #[serde(default)]
+    disturbance: Vec<RawDisturbance>,
+    mission: Option<RawMission>,
 }
 
 impl RawScenario {
@@ -494,6 +516,11 @@ impl RawScenario {
             controller: rest.controller,
             trajectory,
             initial: rest.initial,
+            wind: rest.wind,
+            aero: rest.aero,
+            ground: rest.ground,
+            disturbance: rest.disturbance,
+            mission: rest.mission,
         })
     }
 

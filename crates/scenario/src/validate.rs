@@ -50,13 +50,13 @@ pub struct Scenario {
 }
 
 /// Turns a [`ParamError`] into a [`ScenarioError`] at the key `prefix.field`.
-struct Ctx<'a> {
+pub(crate) struct Ctx<'a> {
     text: &'a str,
     file: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err(&self, prefix: &str, e: ParamError) -> ScenarioError {
+    pub(crate) fn err(&self, prefix: &str, e: ParamError) -> ScenarioError {
         let key = if prefix.is_empty() {
             e.field.to_owned()
         } else {
@@ -65,7 +65,7 @@ impl Ctx<'_> {
         self.error(key, e.reason)
     }
 
-    fn error(&self, key: String, message: impl Into<String>) -> ScenarioError {
+    pub(crate) fn error(&self, key: String, message: impl Into<String>) -> ScenarioError {
         let span = span_of(self.text, &key);
         ScenarioError::at(self.text, self.file, Some(key), span, message)
     }
@@ -104,10 +104,14 @@ pub(crate) fn validate(
     if let RawTrajectory::Loop(l) = &mut raw.trajectory {
         l.approach_thrust.get_or_insert(1.0 / l.approach_roll.cos());
     }
+    let environment = crate::validate_world::environment(&mut raw, &cx, environment)?;
     let vehicle = vehicle(&raw, &cx)?;
+    let vehicle = crate::validate_world::aero(&mut raw, &cx, vehicle)?;
     let cascade = cascade(&raw, &cx, &vehicle, &environment)?;
     let (trajectory, objects) = trajectory(&raw.trajectory, &cx)?;
+    let trajectory = crate::validate_world::mission(&raw, &cx, trajectory)?;
     let initial = initial(&mut raw, &cx, &vehicle, &environment, &trajectory)?;
+    crate::validate_world::check_initial(&raw, &cx, &initial)?;
 
     Ok(Scenario {
         seed: raw.sim.seed,

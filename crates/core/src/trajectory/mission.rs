@@ -6,6 +6,17 @@ use nalgebra::Vector3;
 use super::{Reference, Trajectory, Waypoint, Waypoints};
 use crate::vehicle::{ParamError, positive};
 
+/// When and how a [`Mission`] lands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Landing {
+    /// `t_l`, s of simulated time.
+    pub at: f64,
+    /// Descent time, s.
+    pub duration: f64,
+    /// How far below the plane the descent aims, m (≥ 0).
+    pub depth: f64,
+}
+
 /// A path trajectory between a take-off and a landing, each a rest-to-rest
 /// minimum-jerk segment (as [`Waypoints`]):
 ///
@@ -13,8 +24,12 @@ use crate::vehicle::{ParamError, positive};
 ///   start, `(x₀, y₀, 0)`, up to the path's start; the path's own clock
 ///   starts at `T_to` (it is flown at `t − T_to`);
 /// - landing (from `land_at` = `t_l` s, for `landing` s): from where the
-///   path's reference is at `t_l` straight down to the ground below it,
-///   `z = 0`, then held there.
+///   path's reference is at `t_l` straight down to `depth` m below the
+///   ground under it, `z = −depth`, then held there. Aiming a little below
+///   the plane makes the position loop ask for less than the weight once
+///   the vehicle is down, so it settles and stays pressed on the ground
+///   (with `depth = 0` it would hover millimetres above it); with the
+///   paper's `K_pt = 0.2` a depth of 0.1 m asks for 0.98 m g.
 ///
 /// The yaw is held at the path's through both.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,7 +47,7 @@ impl Mission {
     pub fn new(
         path: Trajectory,
         takeoff: Option<f64>,
-        landing: Option<(f64, f64)>,
+        landing: Option<Landing>,
     ) -> Result<Self, ParamError> {
         let start = match path.reference(0.0) {
             Reference::Path(p) => p,
@@ -54,8 +69,18 @@ impl Mission {
         let offset = takeoff.as_ref().map_or(0.0, |(d, _)| *d);
         let landing = match landing {
             None => None,
-            Some((at, d)) => {
+            Some(Landing {
+                at,
+                duration: d,
+                depth,
+            }) => {
                 positive("mission.landing", d)?;
+                if !(depth.is_finite() && depth >= 0.0) {
+                    return Err(ParamError::new(
+                        "mission.landing_depth",
+                        format!("must be a finite distance >= 0 m, got {depth}"),
+                    ));
+                }
                 if !(at.is_finite() && at >= offset) {
                     return Err(ParamError::new(
                         "mission.land_at",
@@ -68,7 +93,7 @@ impl Mission {
                         "landing needs a path, not an attitude schedule",
                     ));
                 };
-                let ground = Vector3::new(from.position.x, from.position.y, 0.0);
+                let ground = Vector3::new(from.position.x, from.position.y, -depth);
                 Some((at, segment(from.position, ground, from.yaw, at, at + d)?))
             }
         };

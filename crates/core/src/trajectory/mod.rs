@@ -14,7 +14,7 @@ mod waypoints;
 pub use circle::{Circle, Yaw};
 pub use hover::Hover;
 pub use loop_maneuver::LoopManeuver;
-pub use mission::Mission;
+pub use mission::{Landing, Mission};
 pub use waypoints::{Waypoint, Waypoints};
 
 use nalgebra::{UnitQuaternion, Vector3};
