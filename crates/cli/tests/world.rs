@@ -1,7 +1,7 @@
 //! Wind, ground and crashes through the command line: wind columns, the
 //! touchdown keys, the crashed exit code, byte-identical turbulent logs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn quatcopter(args: &[&str]) -> Output {
@@ -21,11 +21,11 @@ fn scenario(name: &str) -> String {
     format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn run(file: &str, dir: &PathBuf) -> Output {
+fn run(file: &str, dir: &Path) -> Output {
     quatcopter(&["run", file, "--out", dir.to_str().unwrap(), "--quiet"])
 }
 
-fn summary(dir: &PathBuf) -> serde_json::Value {
+fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
@@ -41,11 +41,20 @@ fn turbulence_logs_wind_columns_and_is_byte_identical_per_seed() {
     std::fs::write(&other, text.replace("seed = 1 ", "seed = 2 ")).unwrap();
     for dir in [&a, &b] {
         let out = run(file.to_str().unwrap(), dir);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let log = std::fs::read_to_string(a.join("log.csv")).unwrap();
     assert_eq!(log, std::fs::read_to_string(b.join("log.csv")).unwrap());
-    assert!(log.lines().next().unwrap().ends_with(",saturated,wind_x,wind_y,wind_z"));
+    assert!(
+        log.lines()
+            .next()
+            .unwrap()
+            .ends_with(",saturated,wind_x,wind_y,wind_z")
+    );
     let c = scratch("turb-c");
     assert!(run(other.to_str().unwrap(), &c).status.success());
     let log_c = std::fs::read_to_string(c.join("log.csv")).unwrap();
@@ -57,7 +66,10 @@ fn turbulence_logs_wind_columns_and_is_byte_identical_per_seed() {
     };
     let (wa, wc) = (wind(&log), wind(&log_c));
     assert_eq!(wa.len(), 501);
-    assert!(wa.iter().zip(&wc).all(|(x, y)| x != y), "seeds 1 and 2 share a wind row");
+    assert!(
+        wa.iter().zip(&wc).all(|(x, y)| x != y),
+        "seeds 1 and 2 share a wind row"
+    );
     // The replay draws the wind.
     let html = std::fs::read_to_string(a.join("replay.html")).unwrap();
     assert!(html.contains("\"wind\":\""), "no wind column in the replay");
@@ -89,7 +101,11 @@ fn without_wind_there_are_no_wind_columns() {
 fn takeoff_circle_land_reports_its_touchdown() {
     let dir = scratch("tcl");
     let out = run("takeoff-circle-land", &dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let s = summary(&dir);
     assert_eq!(s["status"], "ok");
     let v = s["touchdown_speed"].as_f64().unwrap();
@@ -104,7 +120,13 @@ fn takeoff_circle_land_reports_its_touchdown() {
     // Resting on the ground at the end: the last rows do not move.
     let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     let rows: Vec<&str> = log.lines().collect();
-    let xyz = |r: &str| r.split(',').skip(1).take(3).map(str::to_owned).collect::<Vec<_>>();
+    let xyz = |r: &str| {
+        r.split(',')
+            .skip(1)
+            .take(3)
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
     assert_eq!(xyz(rows[rows.len() - 1]), xyz(rows[rows.len() - 500]));
     assert_eq!(xyz(rows[rows.len() - 1])[2], "0.0");
     let _ = std::fs::remove_dir_all(&dir);
@@ -118,12 +140,20 @@ fn a_crash_stops_the_run_with_exit_code_4() {
     let text = std::fs::read_to_string(scenario("hover"))
         .unwrap()
         .replace("duration = 30.0", "duration = 5.0")
-        .replace("position = [0.0, 0.0, 2.0]", "position = [0.0, 0.0, 1.0]\nrotor_speeds = [0.0, 0.0, 0.0, 0.0]")
+        .replace(
+            "position = [0.0, 0.0, 2.0]",
+            "position = [0.0, 0.0, 1.0]\nrotor_speeds = [0.0, 0.0, 0.0, 0.0]",
+        )
         + "\n[controller]\nmotor_gain = 0.001\n\n[ground]\n";
     let file = scratch("crash.toml");
     std::fs::write(&file, text).unwrap();
     let out = run(file.to_str().unwrap(), &dir);
-    assert_eq!(out.status.code(), Some(4), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("crashed"));
     let s = summary(&dir);
     assert_eq!(s["status"], "crashed");

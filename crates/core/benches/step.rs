@@ -11,6 +11,9 @@
 //! - `derivative`: the plant derivative `f(x, u)` alone (eqs. 3–6).
 //! - `rk4_plant_step`: one RK4 step of the plant (four derivatives) with the
 //!   voltages held.
+//! - `derivative_loaded`: the derivative with wind, body and rotor drag,
+//!   rotor gyroscopic and reaction torques and a disturbance (every term of
+//!   `derivative_with` on), for comparison with `derivative_alone`.
 //! - `reference`: the circle reference at one instant.
 //! - `cascade_compute`: the whole cascade (eqs. 7–13) for one control step.
 //! - `simulation_run_1s`: `Simulation::run` with a `()` observer over 1 s
@@ -113,6 +116,39 @@ fn derivative_alone(bencher: Bencher<'_, '_>) {
             divan::black_box(&input),
             &vehicle,
             &environment,
+        )
+    });
+}
+
+#[divan::bench]
+fn derivative_loaded(bencher: Bencher<'_, '_>) {
+    use quatcopter_core::dynamics::{Aero, Exogenous, derivative_with};
+    use quatcopter_core::environment::Loads;
+    let vehicle = vehicle().with_aero(Aero {
+        body_drag_linear: Vector3::repeat(0.01),
+        body_drag_quadratic: Vector3::repeat(0.01),
+        rotor_drag: 1.19e-4,
+        rotor_drag_axial: 2.32e-4,
+        gyroscopic_inertia: Some(2.0e-5),
+        reaction_inertia: Some(2.0e-5),
+    });
+    let environment = Environment::default();
+    let state = flying_state(&vehicle, &environment);
+    let input = hover_input(&vehicle, &environment);
+    let exogenous = Exogenous {
+        wind_i: Vector3::new(3.0, -1.0, 0.2),
+        loads: Loads {
+            force_b: Vector3::new(0.1, 0.0, 0.0),
+            ..Loads::default()
+        },
+    };
+    bencher.bench_local(|| {
+        derivative_with(
+            divan::black_box(&state),
+            divan::black_box(&input),
+            &vehicle,
+            &environment,
+            divan::black_box(&exogenous),
         )
     });
 }

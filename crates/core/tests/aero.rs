@@ -106,7 +106,11 @@ fn rotor_drag_is_minus_kd_sum_omega_times_the_in_plane_air_velocity() {
     // At rest, level: air velocity −w; H = k_d ΣΩ (w_x, w_y, 0), no moment
     // (equal forces at rotors symmetric about the centre).
     let expected = Vector3::new(wind.x, wind.y, 0.0) * (kd * 4.0 * hover / v.mass());
-    assert!((d.acceleration_i - expected).norm() < 1e-12, "{:?}", d.acceleration_i);
+    assert!(
+        (d.acceleration_i - expected).norm() < 1e-12,
+        "{:?}",
+        d.acceleration_i
+    );
     assert!(d.angular_acceleration_b.norm() < 1e-12);
 }
 

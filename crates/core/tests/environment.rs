@@ -37,7 +37,11 @@ fn series(seed: u64, n: usize) -> [Vec<f64>; 3] {
     let cfg = config(seed);
     let mut d = Dryden::new(&cfg);
     let (s, c) = cfg.direction().sin_cos();
-    let mut out = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+    let mut out = [
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    ];
     for _ in 0..n {
         let w = d.velocity(ALTITUDE);
         out[0].push(w.x * c + w.y * s);
@@ -72,8 +76,7 @@ fn dryden_matches_its_intensities_and_spectrum() {
     let scales = DrydenScales::low_altitude(ALTITUDE, W20);
 
     // Standard deviations over 41 943 s (4800 times T_u).
-    for axis in 0..3 {
-        let s = &x[axis];
+    for (axis, s) in x.iter().enumerate() {
         let mean = s.iter().sum::<f64>() / n as f64;
         let var = s.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64;
         let ratio = var.sqrt() / scales.sigma[axis];
@@ -94,14 +97,14 @@ fn dryden_matches_its_intensities_and_spectrum() {
     let norm = 2.0 * H / window.iter().map(|w| w * w).sum::<f64>();
     let fft = FftPlanner::new().plan_fft_forward(SEGMENT);
     let df = 1.0 / (SEGMENT as f64 * H);
-    for axis in 0..3 {
+    for (axis, xs) in x.iter().enumerate() {
         let mut psd = vec![0.0; SEGMENT / 2];
         let mut count = 0;
         let mut buf = vec![Complex::new(0.0, 0.0); SEGMENT];
         let mut start = 0;
         while start + SEGMENT <= n {
             for (k, b) in buf.iter_mut().enumerate() {
-                *b = Complex::new(x[axis][start + k] * window[k], 0.0);
+                *b = Complex::new(xs[start + k] * window[k], 0.0);
             }
             fft.process(&mut buf);
             for (p, b) in psd.iter_mut().zip(&buf) {
@@ -163,13 +166,12 @@ fn one_minus_cosine_gust_shapes() {
     assert!((w.velocity(2.0, 5.0) - (Vector3::x() + a * 1.5)).norm() < 1e-12);
 }
 
+/// One logged instant: time, position error, wind.
+type Row = (f64, Vector3<f64>, Option<Vector3<f64>>);
+
 /// Hover at 2 m with body and rotor drag (RotorPy's Hummingbird figures) in
 /// `wind`, position gains `kp, kv`; the run's samples.
-fn hover_in(
-    wind: WindConfig,
-    duration: f64,
-    gains: (f64, f64),
-) -> Vec<(f64, Vector3<f64>, Option<Vector3<f64>>)> {
+fn hover_in(wind: WindConfig, duration: f64, gains: (f64, f64)) -> Vec<Row> {
     let aero = Aero {
         body_drag_linear: Vector3::zeros(),
         body_drag_quadratic: Vector3::new(0.05, 0.05, 0.1),
@@ -217,12 +219,13 @@ fn hover_rejects_a_gust() {
         20.0,
         (4.0, 4.0),
     );
-    let peak_wind = rows
-        .iter()
-        .map(|r| r.2.unwrap().x)
-        .fold(0.0f64, f64::max);
+    let peak_wind = rows.iter().map(|r| r.2.unwrap().x).fold(0.0f64, f64::max);
     assert!((peak_wind - 4.0).abs() < 1e-6);
-    let before = rows.iter().filter(|r| r.0 < 2.0).map(|r| r.1.norm()).fold(0.0, f64::max);
+    let before = rows
+        .iter()
+        .filter(|r| r.0 < 2.0)
+        .map(|r| r.1.norm())
+        .fold(0.0, f64::max);
     assert!(before < 1e-9, "still before the gust: {before}");
     let max = rows.iter().map(|r| r.1.norm()).fold(0.0, f64::max);
     let pushed = rows.iter().map(|r| r.1.x).fold(0.0, f64::max);
@@ -244,9 +247,14 @@ fn turbulent_runs_are_deterministic_per_seed() {
             (0.2, 0.75),
         )
     };
-    let bits = |rows: &[(f64, Vector3<f64>, Option<Vector3<f64>>)]| {
+    let bits = |rows: &[Row]| {
         rows.iter()
-            .flat_map(|r| r.1.iter().chain(r.2.as_ref().unwrap().iter()).map(|v| v.to_bits()).collect::<Vec<_>>())
+            .flat_map(|r| {
+                r.1.iter()
+                    .chain(r.2.as_ref().unwrap().iter())
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            })
             .collect::<Vec<_>>()
     };
     let (a, b, c) = (run(1), run(1), run(2));

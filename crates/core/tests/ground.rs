@@ -17,13 +17,7 @@ use common::{earth, vehicle};
 const DT: f64 = 1e-3;
 
 /// Steps the plant with the ground for `n` steps; the touchdown speeds seen.
-fn fly(
-    mut s: State,
-    voltage: f64,
-    ground: &Ground,
-    loads: &Loads,
-    n: usize,
-) -> (State, Vec<f64>) {
+fn fly(mut s: State, voltage: f64, ground: &Ground, loads: &Loads, n: usize) -> (State, Vec<f64>) {
     let v = vehicle();
     let env = earth();
     let input = Input {
@@ -69,18 +63,20 @@ fn friction_holds_against_a_push_below_mu_n_and_yields_above() {
     let hover = v.hover_speed(earth().gravity());
     let u = 0.8 * hover / v.motor().idle_speed();
     let s = State::at_rest(Vector3::zeros(), 0.8 * hover);
-    let push = |f: f64| Loads::at(
-        &[Disturbance::new(
-            DisturbanceKind::Force,
-            DisturbanceFrame::Inertial,
+    let push = |f: f64| {
+        Loads::at(
+            &[Disturbance::new(
+                DisturbanceKind::Force,
+                DisturbanceFrame::Inertial,
+                0.0,
+                None,
+                Vector3::new(f, 0.0, 0.0),
+            )
+            .unwrap()],
             0.0,
-            None,
-            Vector3::new(f, 0.0, 0.0),
+            DT,
         )
-        .unwrap()],
-        0.0,
-        DT,
-    );
+    };
     let (held, _) = fly(s, u, &Ground::default(), &push(2.0), 10_000);
     assert_eq!(held.position_i, Vector3::zeros());
     // Above μ N it slides with a = (F − μ N)/m.

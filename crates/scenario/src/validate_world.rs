@@ -6,9 +6,7 @@ use quatcopter_core::dynamics::{Aero, Ground, State};
 use quatcopter_core::environment::wind::{
     DrydenAltitude, DrydenConfig, Gust, GustShape, WindConfig,
 };
-use quatcopter_core::environment::{
-    Disturbance, DisturbanceFrame, DisturbanceKind, Environment,
-};
+use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKind, Environment};
 use quatcopter_core::nalgebra;
 use quatcopter_core::trajectory::{Landing, Mission, Trajectory};
 use quatcopter_core::vehicle::Vehicle;
@@ -58,9 +56,9 @@ pub(crate) fn environment(
                         0.0
                     }
                 });
-                let airspeed =
-                    *d.airspeed
-                        .get_or_insert(constant.norm().max(MIN_ADVECTION_SPEED));
+                let airspeed = *d
+                    .airspeed
+                    .get_or_insert(constant.norm().max(MIN_ADVECTION_SPEED));
                 Some(
                     DrydenConfig::new(d.wind_speed_6m, altitude, direction, airspeed, seed)
                         .map_err(|e| cx.err("wind.dryden", e))?,

@@ -83,7 +83,10 @@ fn check(e: &ScenarioError, key: &str, line: usize, says: &str) {
     assert_eq!(e.key.as_deref(), Some(key), "{e}");
     assert_eq!(e.line, Some(line), "{e}");
     assert!(e.message.contains(says), "{e} should say {says:?}");
-    assert!(e.to_string().starts_with(&format!("bad.toml:{line}:")), "{e}");
+    assert!(
+        e.to_string().starts_with(&format!("bad.toml:{line}:")),
+        "{e}"
+    );
 }
 
 #[test]
@@ -116,39 +119,77 @@ fn the_world_parses_and_resolves_its_defaults() {
 #[test]
 fn bad_world_values_name_key_and_line() {
     let e = fails("wind_speed_6m = 7.5", "wind_speed_6m = -1.0");
-    check(&e, "wind.dryden.wind_speed_6m", line_of("wind_speed_6m"), ">= 0");
+    check(
+        &e,
+        "wind.dryden.wind_speed_6m",
+        line_of("wind_speed_6m"),
+        ">= 0",
+    );
     let e = fails("duration = 0.25", "duration = 0.0");
-    check(&e, "wind.gust[1].duration", line_of("duration = 0.25"), "> 0");
+    check(
+        &e,
+        "wind.gust[1].duration",
+        line_of("duration = 0.25"),
+        "> 0",
+    );
     let e = fails("rotor_drag = 1.19e-4", "rotor_drag = -1.0");
     check(&e, "aero.rotor_drag", line_of("rotor_drag"), ">= 0");
     let e = fails("friction = 0.5", "friction = -0.5");
     check(&e, "ground.friction", line_of("friction"), ">= 0");
     let e = fails("kind = \"torque\"", "kind = \"push\"");
-    check(&e, "disturbance[1].kind", line_of("kind = \"torque\""), "unknown variant");
+    check(
+        &e,
+        "disturbance[1].kind",
+        line_of("kind = \"torque\""),
+        "unknown variant",
+    );
     let e = fails("frame = \"body\"", "frame = \"wing\"");
-    check(&e, "disturbance[1].frame", line_of("frame = \"body\""), "unknown variant");
+    check(
+        &e,
+        "disturbance[1].frame",
+        line_of("frame = \"body\""),
+        "unknown variant",
+    );
     let e = fails("start = 0.3", "start = -0.3");
     check(&e, "disturbance[1].start", line_of("start = 0.3"), ">= 0");
     let e = fails("landing = 0.5", "landing_depth = 0.1");
     check(&e, "mission", line_of("[mission]"), "missing key `landing`");
     let e = fails("land_at = 1.5", "land_at = 0.5");
-    check(&e, "mission.land_at", line_of("land_at"), "after the take-off");
+    check(
+        &e,
+        "mission.land_at",
+        line_of("land_at"),
+        "after the take-off",
+    );
     let e = fails("gyroscopic = true", "gyroscpic = true");
     check(&e, "aero.gyroscpic", line_of("gyroscopic"), "unknown field");
     let e = fails("[wind.dryden]", "[wind.turbulence]");
-    check(&e, "wind.turbulence", line_of("[wind.dryden]"), "unknown field");
+    check(
+        &e,
+        "wind.turbulence",
+        line_of("[wind.dryden]"),
+        "unknown field",
+    );
 }
 
 #[test]
 fn rotor_inertia_is_needed_for_the_gyroscopic_torque() {
-    let text = GOOD
-        .replace("inertia = 2.0e-5\nstarting_torque = 0.4", "time_constant = 0.05");
+    let text = GOOD.replace(
+        "inertia = 2.0e-5\nstarting_torque = 0.4",
+        "time_constant = 0.05",
+    );
     let e = parse(&text, "bad.toml").unwrap_err();
     assert_eq!(e.key.as_deref(), Some("aero"), "{e}");
     assert!(e.message.contains("rotor_inertia"), "{e}");
-    let ok = text.replace("gyroscopic = true", "gyroscopic = true\nrotor_inertia = 3.0e-5");
+    let ok = text.replace(
+        "gyroscopic = true",
+        "gyroscopic = true\nrotor_inertia = 3.0e-5",
+    );
     let s = parse(&ok, "ok.toml").unwrap();
-    assert_eq!(s.simulation.vehicle.aero().unwrap().gyroscopic_inertia, Some(3.0e-5));
+    assert_eq!(
+        s.simulation.vehicle.aero().unwrap().gyroscopic_inertia,
+        Some(3.0e-5)
+    );
 }
 
 #[test]

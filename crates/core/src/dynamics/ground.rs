@@ -115,7 +115,10 @@ impl Ground {
     /// Whether a contact is a crash.
     #[must_use]
     pub fn crashed(&self, contact: &Contact) -> bool {
-        contact.tilt > self.crash_tilt || contact.touchdown_speed.is_some_and(|s| s > self.crash_speed)
+        contact.tilt > self.crash_tilt
+            || contact
+                .touchdown_speed
+                .is_some_and(|s| s > self.crash_speed)
     }
 
     /// Projects the state `after` one step from `before` onto `z ≥ 0`; the
@@ -128,7 +131,9 @@ impl Ground {
             let s = before.position_i.z / (before.position_i.z - after.position_i.z);
             (before.velocity_i + (after.velocity_i - before.velocity_i) * s).norm()
         });
-        let tilt = body_z_up_component(&after.attitude_ib).clamp(-1.0, 1.0).acos();
+        let tilt = body_z_up_component(&after.attitude_ib)
+            .clamp(-1.0, 1.0)
+            .acos();
         let impulse = (-after.velocity_i.z).max(0.0);
         after.position_i.z = 0.0;
         after.velocity_i.z = after.velocity_i.z.max(0.0);

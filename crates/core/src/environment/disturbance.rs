@@ -71,7 +71,9 @@ impl Disturbance {
     #[must_use]
     #[inline]
     pub fn active(&self, t: f64, dt: f64) -> bool {
-        let end = self.duration.map_or(f64::INFINITY, |d| self.start + d.max(dt));
+        let end = self
+            .duration
+            .map_or(f64::INFINITY, |d| self.start + d.max(dt));
         t + 0.5 * dt >= self.start && t + 0.5 * dt < end
     }
 }

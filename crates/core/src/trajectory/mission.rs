@@ -84,7 +84,9 @@ impl Mission {
                 if !(at.is_finite() && at >= offset) {
                     return Err(ParamError::new(
                         "mission.land_at",
-                        format!("must be a finite time at or after the take-off ends ({offset} s), got {at}"),
+                        format!(
+                            "must be a finite time at or after the take-off ends ({offset} s), got {at}"
+                        ),
                     ));
                 }
                 let Reference::Path(from) = path.reference(at - offset) else {

@@ -194,11 +194,7 @@ struct SecondOrder {
 impl SecondOrder {
     fn new(t: f64, h: f64) -> Self {
         let beta = 2.0 / t;
-        let (i0, i1, i2) = (
-            moment(0, h, beta),
-            moment(1, h, beta),
-            moment(2, h, beta),
-        );
+        let (i0, i1, i2) = (moment(0, h, beta), moment(1, h, beta), moment(2, h, beta));
         // Q = (g/T)² [[I0, I1/T], [I1/T, I2/T²]] with g² = T.
         let q11 = i0 / t;
         let q21 = i1 / (t * t);
