@@ -86,11 +86,13 @@ fn dryden_matches_its_intensities_and_spectrum() {
             var.sqrt(),
             scales.sigma[axis]
         );
+        eprintln!("axis {axis}: std/sigma = {ratio:.4}");
     }
 
     // Welch: Hann-windowed segments, half overlapping, one-sided PSD in
     // (m/s)²/Hz, averaged; compared in third-octave bands with the analytic
-    // spectrum S(f) = 2π Φ(2πf).
+    // spectrum S(f) = 2π Φ(2πf) (within 4.5 % from 0.3 Hz up, where the bands
+    // hold hundreds of bins; about 20 % in the lowest, two-bin bands).
     let window: Vec<f64> = (0..SEGMENT)
         .map(|k| 0.5 * (1.0 - (2.0 * PI * k as f64 / SEGMENT as f64).cos()))
         .collect();
@@ -115,22 +117,33 @@ fn dryden_matches_its_intensities_and_spectrum() {
         }
         let mut f = 0.02;
         let mut bands = 0;
+        let mut worst = 0.0f64;
         while f < 5.0 {
             let (lo, hi) = (f / 2f64.powf(1.0 / 6.0), f * 2f64.powf(1.0 / 6.0));
             let bins = ((lo / df).ceil() as usize)..=((hi / df).floor() as usize);
+            let width = bins.clone().count() as f64;
             let (mut est, mut ana) = (0.0, 0.0);
             for k in bins {
                 est += psd[k] / f64::from(count);
                 ana += 2.0 * PI * scales.spectrum(axis, 2.0 * PI * k as f64 * df, V);
             }
             let ratio = est / ana;
+            // Three standard errors of a Welch average over `count` half-
+            // overlapping Hann segments and `width` bins (adjacent Hann bins
+            // are correlated: count them as half), plus 3 % for leakage.
+            let tolerance = 0.03 + 3.0 / (f64::from(count) * (0.5 * width).max(1.0)).sqrt();
             assert!(
-                (ratio - 1.0).abs() < 0.15,
-                "axis {axis}, band around {f:.3} Hz: estimate/analytic = {ratio:.3}"
+                (ratio - 1.0).abs() < tolerance,
+                "axis {axis}, band around {f:.3} Hz ({width} bins): estimate/analytic = {ratio:.3}, tolerance {tolerance:.3}"
             );
+            worst = worst.max((ratio - 1.0).abs());
+            if std::env::var_os("DRYDEN_BANDS").is_some() {
+                eprintln!("  axis {axis} {f:.3} Hz: {ratio:.3}");
+            }
             bands += 1;
             f *= 2f64.powf(1.0 / 3.0);
         }
+        eprintln!("axis {axis}: {bands} bands 0.02–5 Hz, worst |Welch/analytic − 1| = {worst:.4}");
         assert!(bands >= 20);
     }
 }
