@@ -163,3 +163,20 @@ fn a_crash_stops_the_run_with_exit_code_4() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn gust_rejection_is_pushed_and_returns() {
+    let dir = scratch("gust");
+    let out = run("gust-rejection", &dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = summary(&dir);
+    let max = s["max_position_error"].as_f64().unwrap();
+    let end = s["final_position_error"].as_f64().unwrap();
+    assert!(max > 0.1 && max < 1.0, "max error {max} m");
+    assert!(end < 1e-6, "final error {end} m");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -14,8 +14,9 @@ pub fn scenarios(print: Option<&str>) -> Result<ExitCode, CliError> {
     println!(
         "Built-in scenarios (run one with `quatcopter run NAME`, copy one with `quatcopter scenarios --print NAME > my.toml`):"
     );
+    let width = SCENARIOS.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
     for (name, text) in SCENARIOS {
-        println!("  {name:<14} {}", builtin::description(text));
+        println!("  {name:<width$} {}", builtin::description(text));
     }
     Ok(ExitCode::SUCCESS)
 }
