@@ -3,7 +3,9 @@
 //! Time is kept in integer ticks of `dt`; the control and log rates are
 //! integer divisions of the step rate. Per tick: the controller (on its ticks)
 //! reads the state and the reference, the observer (on log ticks) sees the
-//! sample, then RK4 advances the plant with the voltages held.
+//! sample, then RK4 advances the plant with the voltages (and the wind and
+//! disturbances, when there are any) held, and the ground contact, when
+//! there is one, projects the result.
 
 mod clock;
 mod run;

@@ -129,7 +129,14 @@ pub struct Simulation {
 
 impl Simulation {
     /// Runs from `initial` to the end of the clock (or until the state goes
-    /// non-finite or diverges), showing each log sample to `observer`.
+    /// non-finite, diverges or crashes on the ground), showing each log
+    /// sample to `observer`.
+    ///
+    /// Each step the wind is evaluated once at the step's start and held,
+    /// with the disturbances, over the RK4 step; the ground contact
+    /// projects the state after it ([`Ground`](crate::dynamics::Ground)).
+    /// Without wind, aerodynamics and disturbances the step is the paper's
+    /// plant alone, [`derivative`].
     ///
     /// Deterministic: the same simulation and initial state give the same
     /// samples, bit for bit.
