@@ -50,7 +50,7 @@ fn fly(
     for tick in 0..=clock.steps() {
         let t = clock.time(tick);
         let truth = cruising(t, &v, hover);
-        run.update(tick, &truth, &input, &vehicle, &env);
+        run.update(tick, &truth, &input, &vehicle, &env, None);
         let e = run.estimate();
         if t >= settle {
             errors.push(e.position_i - truth.position_i);
@@ -174,7 +174,7 @@ fn gyro_bias_is_learned() {
     let truth = cruising(0.0, &Vector3::zeros(), hover);
     let mut run = sensing.start(&truth, env.gravity());
     for tick in 0..=clock.steps() {
-        run.update(tick, &truth, &input, &vehicle, &env);
+        run.update(tick, &truth, &input, &vehicle, &env, None);
     }
     let error = run.ekf().gyro_bias_b() - run.gyro().noise().bias();
     // Roll/pitch rate bias through the tilt it causes, yaw through the compass.

@@ -114,7 +114,7 @@ fn whole_runs_match_the_cascade_sample_for_sample() {
     ] {
         let preset = Simulation {
             vehicle: v.clone(),
-            environment: e,
+            environment: e.clone(),
             controller: Cascade::new(config, &v, &e).into(),
             trajectory,
             clock: Clock::new(0.001, duration, 100.0, Some(500.0)).unwrap(),

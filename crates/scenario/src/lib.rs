@@ -36,13 +36,16 @@ mod error;
 mod locate;
 mod raw;
 mod raw_sensors;
+mod raw_world;
 mod scheme;
 mod validate;
 mod validate_sensors;
+mod validate_world;
 
 pub use error::ScenarioError;
 pub use raw::RawScenario;
 pub use raw_sensors::{RawEstimator, RawSensors};
+pub use raw_world::{RawAero, RawDisturbance, RawDryden, RawGround, RawGust, RawMission, RawWind};
 pub use scheme::{KINDS as SCHEME_BLOCK_KINDS, RawBlock, RawScheme, RawWire};
 pub use validate::{Scenario, SceneObject};
 

@@ -6,6 +6,7 @@ use core::f64::consts::PI;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::ScenarioError;
+use crate::raw_world::{RawAero, RawDisturbance, RawGround, RawMission, RawWind};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -28,6 +29,21 @@ pub struct RawScenario {
     /// `[estimator]` (needs `[sensors]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimator: Option<crate::raw_sensors::RawEstimator>,
+    /// `[wind]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind: Option<RawWind>,
+    /// `[aero]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aero: Option<RawAero>,
+    /// `[ground]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground: Option<RawGround>,
+    /// `[[disturbance]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub disturbance: Vec<RawDisturbance>,
+    /// `[mission]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mission: Option<RawMission>,
 }
 
 /// `[sim]`.
@@ -419,6 +435,12 @@ struct Rest {
     sensors: Option<crate::raw_sensors::RawSensors>,
     #[serde(default)]
     estimator: Option<crate::raw_sensors::RawEstimator>,
+    wind: Option<RawWind>,
+    aero: Option<RawAero>,
+    ground: Option<RawGround>,
+    #[serde(default)]
+    disturbance: Vec<RawDisturbance>,
+    mission: Option<RawMission>,
 }
 
 impl RawScenario {
@@ -511,6 +533,11 @@ impl RawScenario {
             initial: rest.initial,
             sensors: rest.sensors,
             estimator: rest.estimator,
+            wind: rest.wind,
+            aero: rest.aero,
+            ground: rest.ground,
+            disturbance: rest.disturbance,
+            mission: rest.mission,
         })
     }
 

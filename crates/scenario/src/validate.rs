@@ -104,7 +104,9 @@ pub(crate) fn validate(
     if let RawTrajectory::Loop(l) = &mut raw.trajectory {
         l.approach_thrust.get_or_insert(1.0 / l.approach_roll.cos());
     }
+    let environment = crate::validate_world::environment(&mut raw, &cx, environment)?;
     let vehicle = vehicle(&raw, &cx)?;
+    let vehicle = crate::validate_world::aero(&mut raw, &cx, vehicle)?;
     let cascade = cascade(&raw, &cx, &vehicle, &environment)?;
     let controller = match &raw.controller.scheme {
         None => cascade.into(),
@@ -115,8 +117,10 @@ pub(crate) fn validate(
         }
     };
     let (trajectory, objects) = trajectory(&raw.trajectory, &cx)?;
+    let trajectory = crate::validate_world::mission(&raw, &cx, trajectory)?;
     let initial = initial(&mut raw, &cx, &vehicle, &environment, &trajectory)?;
     let sensing = crate::validate_sensors::sensing(&raw, &cx, &clock)?;
+    crate::validate_world::check_initial(&raw, &cx, &initial)?;
 
     Ok(Scenario {
         seed: raw.sim.seed,

@@ -88,11 +88,17 @@ pub fn run(
     }
     match summary.stop_reason {
         None => Ok(ExitCode::SUCCESS),
-        Some(reason) => Err(CliError::RunFailed(format!(
-            "{}: run {}: {reason}; the output up to that point is in {}",
-            source.label,
-            outcome.status.name(),
-            dir.display()
-        ))),
+        Some(reason) => {
+            let message = format!(
+                "{}: run {}: {reason}; the output up to that point is in {}",
+                source.label,
+                outcome.status.name(),
+                dir.display()
+            );
+            Err(match outcome.status {
+                quatcopter_core::sim::Status::Crashed { .. } => CliError::Crashed(message),
+                _ => CliError::RunFailed(message),
+            })
+        }
     }
 }

@@ -5,11 +5,12 @@
 //! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
-//! omega1_d..omega4_d, saturated`; then, when sensors fly, the estimated
-//! state the controller read: `x_est .. wz_est` ([`ESTIMATE_COLUMNS`]); then
-//! the probes of a scheme (`block.port`, with `.x .y .z` / `.1 .. .4` /
-//! `.w .x .y .z` per component). [`columns`] lists them for a simulation.
-//! A value that does not exist at that
+//! omega1_d..omega4_d, saturated`; then, when the scenario has `[wind]`,
+//! `wind_x, wind_y, wind_z` ([`WIND_COLUMNS`]); then, when sensors fly, the
+//! estimated state the controller read: `x_est .. wz_est`
+//! ([`ESTIMATE_COLUMNS`]); then the probes of a scheme (`block.port`, with
+//! `.x .y .z` / `.1 .. .4` / `.w .x .y .z` per component). [`columns`] lists
+//! them for a simulation. A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
 //! empty field. Numbers are written in the shortest form that reads back to
 //! the same `f64`, so the file is byte-identical run to run.
@@ -82,18 +83,26 @@ pub const COLUMNS: [&str; 53] = [
     "saturated",
 ];
 
-/// The columns of the estimated state, appended after [`COLUMNS`] when
-/// sensors fly (`docs/files.md`).
+/// The wind columns, present when the scenario has wind: the wind at the
+/// vehicle held over the step, m/s, inertial.
+pub const WIND_COLUMNS: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
+
+/// The columns of the estimated state, present when sensors fly
+/// (`docs/files.md`).
 pub const ESTIMATE_COLUMNS: [&str; 13] = [
     "x_est", "y_est", "z_est", "vx_est", "vy_est", "vz_est", "qw_est", "qx_est", "qy_est",
     "qz_est", "wx_est", "wy_est", "wz_est",
 ];
 
 /// The columns of `simulation`'s log, in order: [`COLUMNS`], the
-/// [`ESTIMATE_COLUMNS`] when it has sensors, its scheme's probes.
+/// [`WIND_COLUMNS`] when it has wind, the [`ESTIMATE_COLUMNS`] when it has
+/// sensors, its scheme's probes.
 #[must_use]
 pub fn columns(simulation: &Simulation) -> Vec<String> {
     let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
+    if simulation.environment.wind().is_some() {
+        names.extend(WIND_COLUMNS.iter().map(|c| (*c).to_owned()));
+    }
     if simulation.sensing.is_some() {
         names.extend(ESTIMATE_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
@@ -132,6 +141,9 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(c.torque_d.iter().map(|v| Some(*v)));
     out.extend(c.rotor_speeds_d.iter().map(|v| Some(*v)));
     out.push(Some(if c.saturated { 1.0 } else { 0.0 }));
+    if let Some(w) = &s.wind_i {
+        out.extend(w.iter().map(|v| Some(*v)));
+    }
     if let Some(e) = s.estimate {
         let q = e.attitude_ib.quaternion();
         out.extend(e.position_i.iter().map(|v| Some(*v)));

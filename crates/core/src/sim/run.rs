@@ -1,10 +1,13 @@
 //! The simulation loop and what it reports.
 
+use nalgebra::Vector3;
+
 use super::summary::{Accumulator, Summary};
 use super::{Clock, Sensing, SensingRun};
 use crate::control::{ControlOutput, Controller};
-use crate::dynamics::{Input, State, derivative, rk4_step};
-use crate::environment::Environment;
+use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with, rk4_step};
+use crate::environment::wind::Wind;
+use crate::environment::{Environment, Loads};
 use crate::math::quaternion::body_z_up_component;
 use crate::trajectory::{Reference, Trajectory};
 use crate::vehicle::Vehicle;
@@ -28,16 +31,28 @@ pub enum Status {
         /// `‖r − r_d‖` then, m.
         position_error: f64,
     },
+    /// The vehicle hit the ground too fast or too tilted at `time` [s]
+    /// (limits in [`Ground`](crate::dynamics::Ground)); the run stopped there.
+    Crashed {
+        /// s.
+        time: f64,
+        /// Touchdown speed, m/s (`None`: it was already on the ground).
+        speed: Option<f64>,
+        /// Tilt at contact, rad.
+        tilt: f64,
+    },
 }
 
 impl Status {
-    /// The status as the files name it: `ok`, `nonfinite`, `diverged`.
+    /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
+    /// `crashed`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         match self {
             Self::Completed => "ok",
             Self::NonFinite { .. } => "nonfinite",
             Self::Diverged { .. } => "diverged",
+            Self::Crashed { .. } => "crashed",
         }
     }
 
@@ -67,6 +82,9 @@ pub struct Sample<'a> {
     /// The values of the scheme's probes (`Controller::probe_names`), held
     /// like `control`; empty for the preset.
     pub probes: &'a [f64],
+    /// The wind at the vehicle, held over this step, m/s, inertial; `None`
+    /// when the run has no wind.
+    pub wind_i: Option<Vector3<f64>>,
 }
 
 /// Sees every logged sample of a run (the log writer, a test, a plot).
@@ -118,7 +136,14 @@ pub struct Simulation {
 
 impl Simulation {
     /// Runs from `initial` to the end of the clock (or until the state goes
-    /// non-finite or diverges), showing each log sample to `observer`.
+    /// non-finite, diverges or crashes on the ground), showing each log
+    /// sample to `observer`.
+    ///
+    /// Each step the wind is evaluated once at the step's start and held,
+    /// with the disturbances, over the RK4 step; the ground contact
+    /// projects the state after it ([`Ground`](crate::dynamics::Ground)).
+    /// Without wind, aerodynamics and disturbances the step is the paper's
+    /// plant alone, [`derivative`].
     ///
     /// Deterministic: the same simulation and initial state give the same
     /// samples, bit for bit.
@@ -137,14 +162,36 @@ impl Simulation {
             .sensing
             .as_ref()
             .map(|s| s.start(&initial, self.environment.gravity()));
+        let environment = &self.environment;
+        let mut wind = environment.wind().map(Wind::new);
+        let ground = environment.ground();
+        // The paper's plant alone: no air-relative term, no external load.
+        let plain = wind.is_none()
+            && self.vehicle.aero().is_none()
+            && environment.disturbances().is_empty();
         loop {
+            let wind_i = wind
+                .as_ref()
+                .map(|w| w.velocity(clock.time(tick), state.position_i.z));
+            // Wind and loads, held over the step that starts here.
+            let exogenous = (!plain).then(|| Exogenous {
+                wind_i: wind_i.unwrap_or_else(Vector3::zeros),
+                loads: Loads::at(environment.disturbances(), clock.time(tick), dt),
+            });
             if let Some(s) = sensing.as_mut() {
                 let applied = Input {
                     voltages: control.voltages,
                 };
-                s.update(tick, &state, &applied, &self.vehicle, &self.environment);
+                s.update(
+                    tick,
+                    &state,
+                    &applied,
+                    &self.vehicle,
+                    environment,
+                    exogenous.as_ref(),
+                );
             }
-            if tick.is_multiple_of(clock.control_every()) {
+            if status.is_ok() && tick.is_multiple_of(clock.control_every()) {
                 reference = self.trajectory.reference(clock.time(tick));
                 let sensed = sensing.as_ref().map_or(&state, SensingRun::estimate);
                 control = controller.compute(clock.time(tick), &reference, sensed);
@@ -175,6 +222,7 @@ impl Simulation {
                     reference: &reference,
                     control: &control,
                     probes: controller.probe_values(),
+                    wind_i,
                 });
             }
             if last {
@@ -183,9 +231,31 @@ impl Simulation {
             let input = Input {
                 voltages: control.voltages,
             };
-            let next = rk4_step(&state, dt, |s| {
-                derivative(s, &input, &self.vehicle, &self.environment)
-            });
+            let mut next = match &exogenous {
+                None => rk4_step(&state, dt, |s| {
+                    derivative(s, &input, &self.vehicle, environment)
+                }),
+                Some(x) => rk4_step(&state, dt, |s| {
+                    derivative_with(s, &input, &self.vehicle, environment, x)
+                }),
+            };
+            if let Some(w) = &mut wind {
+                w.advance(dt, state.position_i.z);
+            }
+            if let Some(g) = ground
+                && let Some(contact) = g.constrain(&state, &mut next)
+            {
+                if let Some(speed) = contact.touchdown_speed {
+                    acc.touchdown(speed, clock.time(tick + 1));
+                }
+                if g.crashed(&contact) {
+                    status = Status::Crashed {
+                        time: clock.time(tick + 1),
+                        speed: contact.touchdown_speed,
+                        tilt: contact.tilt,
+                    };
+                }
+            }
             if !next.is_finite() {
                 status = Status::NonFinite {
                     time: clock.time(tick + 1),

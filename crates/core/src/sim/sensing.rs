@@ -13,7 +13,7 @@ use std::collections::VecDeque;
 use nalgebra::Vector3;
 
 use super::Clock;
-use crate::dynamics::{Input, State, derivative};
+use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with};
 use crate::environment::Environment;
 use crate::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
 use crate::math::quaternion::geodesic_error;
@@ -133,7 +133,8 @@ pub struct SensingRun {
 impl SensingRun {
     /// Senses the true `state` at `tick` and updates the estimate. `input`
     /// is the input last applied (the plant derivative's acceleration is
-    /// taken at `state` with it).
+    /// taken at `state` with it, and with the wind and loads `exogenous`
+    /// when the run has them, so the accelerometer feels drag and pushes).
     pub fn update(
         &mut self,
         tick: u64,
@@ -141,11 +142,16 @@ impl SensingRun {
         input: &Input,
         vehicle: &Vehicle,
         environment: &Environment,
+        exogenous: Option<&Exogenous>,
     ) {
         let t = self.config.ticks;
         let dt = self.config.dt;
         if tick.is_multiple_of(t.imu_every) && tick > 0 {
-            let a_i = derivative(state, input, vehicle, environment).acceleration_i;
+            let a_i = match exogenous {
+                None => derivative(state, input, vehicle, environment),
+                Some(x) => derivative_with(state, input, vehicle, environment, x),
+            }
+            .acceleration_i;
             let w = self.gyro.measure(&state.rates_b);
             let f = self
                 .accelerometer
