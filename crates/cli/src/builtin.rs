@@ -39,6 +39,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "paper-circle-turbulence",
         include_str!("../../../scenarios/paper-circle-turbulence.toml"),
     ),
+    (
+        "paper-circle-turbulence-noisy",
+        include_str!("../../../scenarios/paper-circle-turbulence-noisy.toml"),
+    ),
 ];
 
 /// The text of built-in scenario `name`.

@@ -202,3 +202,34 @@ fn the_same_scenario_gives_the_same_run_bit_for_bit() {
         }
     }
 }
+
+/// The paper's future work at once: the circle in moderate Dryden
+/// turbulence with body drag, flown on the EKF's estimate through sensor
+/// noise. The paper's soft position gains (K_pt = 0.2) let the gusts push it
+/// about a metre off the path; the estimate stays within centimetres of the
+/// truth, so the estimator costs little next to the wind.
+#[test]
+fn paper_circle_flies_in_turbulence_on_the_estimate() {
+    let (_, s) = scenario("paper-circle-turbulence-noisy");
+    let (outcome, _) = fly(&s);
+    assert_eq!(outcome.status, Status::Completed);
+    let sm = &outcome.summary;
+    assert!(
+        (sm.total_rotation.z - TAU).abs() < 0.05,
+        "{}",
+        sm.total_rotation.z
+    );
+    let rms = sm.rms_position_error.unwrap();
+    assert!(rms < 1.5, "rms error {rms} m");
+    let est = sm.estimation.as_ref().unwrap();
+    assert!(est.rms_position_estimate_error < 0.05, "{est:?}");
+    assert!(est.max_attitude_estimate_error < 0.03, "{est:?}");
+    // The same wind with the true state: the estimator adds little.
+    let (_, truth) = scenario("paper-circle-turbulence");
+    let (clean, _) = fly(&truth);
+    let clean_rms = clean.summary.rms_position_error.unwrap();
+    assert!(
+        (rms - clean_rms).abs() < 0.2 * clean_rms,
+        "{rms} vs {clean_rms}"
+    );
+}
