@@ -1,27 +1,14 @@
 //! The command line end to end: files written, exit codes, errors.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn quatcopter(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quatcopter"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
 
+use common::{quatcopter, scenario, text};
+
+/// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("quatcopter-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn text(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap()
+    common::scratch("cli", name)
 }
 
 #[test]

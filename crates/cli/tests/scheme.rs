@@ -3,23 +3,14 @@
 //! rejected scheme writes nothing.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn quatcopter(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quatcopter"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
 
+use common::{quatcopter, scenario};
+
+/// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("quatcopter-scheme-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+    common::scratch("scheme", name)
 }
 
 /// Runs `name` into a fresh folder; its log's header and rows.

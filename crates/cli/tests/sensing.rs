@@ -4,19 +4,12 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod common;
+
+/// Runs `scenario` into a fresh folder named `name`.
 fn run(scenario: &str, name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("quatcopter-sensing-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = Command::new(env!("CARGO_BIN_EXE_quatcopter"))
-        .args(["run", scenario, "--out", dir.to_str().unwrap(), "--quiet"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = common::scratch("sensing", name);
+    common::run_ok(scenario, &dir);
     dir
 }
 

@@ -2,23 +2,15 @@
 //! touchdown keys, the crashed exit code, byte-identical turbulent logs.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn quatcopter(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_quatcopter"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
 
+use common::{quatcopter, scenario};
+
+/// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("quatcopter-world-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn scenario(name: &str) -> String {
-    format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+    common::scratch("world", name)
 }
 
 fn run(file: &str, dir: &Path) -> Output {
