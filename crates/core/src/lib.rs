@@ -17,10 +17,12 @@
 //! | [`control`] | one pure law per block of the paper's Fig. 2 and the cascade assembled from them |
 //! | [`trajectory`] | references: hover, circle, loop, waypoints |
 //! | [`sim`] | the fixed-step simulation loop, its samples and its summary |
+//! | [`batch`] | many vehicles stepped together: structure of arrays, SIMD lanes, threads |
 //!
 //! Conventions (SI units, z-up inertial frame, Hamilton quaternions rotating
 //! body vectors into the inertial frame) are written once, in [`math`].
 
+pub mod batch;
 pub mod control;
 pub mod dynamics;
 pub mod environment;

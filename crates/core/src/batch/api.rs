@@ -1,0 +1,315 @@
+//! The batch's API: build, step, reset, read.
+
+use super::kernel;
+use super::lanes::{LANES, V};
+use super::soa::{Block, VehicleSpec};
+use crate::control::{Allocation, AttitudeError};
+use crate::dynamics::State;
+use crate::sim::Simulation;
+use crate::vehicle::{ParamError, positive};
+use nalgebra::Vector4;
+
+/// Why a batch cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BatchError {
+    /// A parameter is out of range (`dt`, `divergence_distance`).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// No vehicles.
+    #[error("a batch needs at least one vehicle")]
+    Empty,
+    /// A vehicle's controller uses a setting the batch kernel does not have.
+    #[error("vehicle {vehicle}: {what} is not supported by the batch engine")]
+    Unsupported {
+        /// Index of the vehicle.
+        vehicle: usize,
+        /// The setting.
+        what: &'static str,
+    },
+}
+
+/// Where a vehicle of a batch is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VehicleStatus {
+    /// Flying (or done flying without a problem).
+    Flying,
+    /// The state went non-finite in the step ending at `time` [s] (since
+    /// the last reset); the vehicle keeps its last finite state.
+    NonFinite {
+        /// s.
+        time: f64,
+    },
+    /// `‖r − r_d‖` exceeded the divergence distance at `time` [s].
+    Diverged {
+        /// s.
+        time: f64,
+        /// m.
+        position_error: f64,
+    },
+}
+
+impl VehicleStatus {
+    /// Whether the vehicle is still stepped.
+    #[must_use]
+    pub fn is_flying(&self) -> bool {
+        matches!(self, Self::Flying)
+    }
+}
+
+/// `N` vehicles stepped together (see [`crate::batch`]).
+#[derive(Debug, Clone)]
+pub struct Batch {
+    blocks: Vec<Block>,
+    len: usize,
+    dt: f64,
+}
+
+impl Batch {
+    /// A batch of `specs`, stepped at `dt` [s], every vehicle at its initial
+    /// state at time 0.
+    ///
+    /// # Errors
+    /// [`BatchError::Empty`] without vehicles; `sim.dt` unless finite and
+    /// positive; `divergence_distance` likewise; [`BatchError::Unsupported`]
+    /// for the `paper` attitude error or the prioritised mixer.
+    pub fn new(dt: f64, specs: &[VehicleSpec]) -> Result<Self, BatchError> {
+        positive("sim.dt", dt)?;
+        if specs.is_empty() {
+            return Err(BatchError::Empty);
+        }
+        for (vehicle, s) in specs.iter().enumerate() {
+            positive("divergence_distance", s.divergence_distance)?;
+            if s.controller.attitude_error != AttitudeError::Geodesic {
+                return Err(BatchError::Unsupported {
+                    vehicle,
+                    what: "attitude_error = \"paper\"",
+                });
+            }
+            if s.controller.allocation != Allocation::Clamp {
+                return Err(BatchError::Unsupported {
+                    vehicle,
+                    what: "the prioritized mixer",
+                });
+            }
+        }
+        Ok(Self {
+            blocks: specs.chunks(LANES).map(Block::new).collect(),
+            len: specs.len(),
+            dt,
+        })
+    }
+
+    /// The vehicle of `simulation` from `initial`, with `seed`, as a spec.
+    ///
+    /// # Errors
+    /// [`BatchError::Unsupported`] (vehicle 0) when its control rate is
+    /// below its step rate.
+    pub fn spec_of(
+        simulation: &Simulation,
+        initial: State,
+        seed: u64,
+    ) -> Result<VehicleSpec, BatchError> {
+        if simulation.clock.control_every() != 1 {
+            return Err(BatchError::Unsupported {
+                vehicle: 0,
+                what: "a control rate below the step rate",
+            });
+        }
+        Ok(VehicleSpec {
+            vehicle: simulation.vehicle.clone(),
+            environment: simulation.environment,
+            controller: *simulation.cascade.config(),
+            trajectory: simulation.trajectory.clone(),
+            initial,
+            seed,
+            divergence_distance: simulation.divergence_distance,
+        })
+    }
+
+    /// Number of vehicles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are none (never: [`Batch::new`] refuses).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The step, s.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Memory per vehicle, bytes: one block's size over [`LANES`] (state,
+    /// parameters, reference, voltages, bookkeeping, trajectory; not the
+    /// heap-held waypoints of waypoint trajectories).
+    #[must_use]
+    pub fn bytes_per_vehicle() -> usize {
+        size_of::<Block>() / LANES
+    }
+
+    /// One step of every flying vehicle.
+    pub fn step(&mut self) {
+        self.run(1);
+    }
+
+    /// `steps` steps of every flying vehicle. With the `parallel` feature the
+    /// blocks are shared out over rayon's threads. Same result, bit for bit,
+    /// as `steps` calls of [`Batch::step`], whatever the thread count.
+    pub fn run(&mut self, steps: u64) {
+        let dt = self.dt;
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            self.blocks
+                .par_chunks_mut(1)
+                .for_each(|b| kernel::run_blocks(b, dt, steps));
+        }
+        #[cfg(not(feature = "parallel"))]
+        kernel::run_blocks(&mut self.blocks, dt, steps);
+    }
+
+    /// One step of every flying vehicle with the motor voltages
+    /// `voltages[v]` (normalised, `U ∈ [0, 1]` as eq. 6 expects) held over
+    /// the step, in place of the cascade: for a front end that flies the
+    /// motors itself. The plant step is `rk4_step` of
+    /// [`crate::dynamics::derivative`], bit for bit. No divergence check
+    /// (there is no reference); a non-finite result stops the vehicle.
+    ///
+    /// # Panics
+    /// When `voltages.len() != self.len()`.
+    pub fn step_with_voltages(&mut self, voltages: &[Vector4<f64>]) {
+        assert_eq!(voltages.len(), self.len, "one voltage vector per vehicle");
+        let dt = self.dt;
+        let run = |(b, u): (&mut Block, &[Vector4<f64>])| {
+            let lane = |i: usize| &u[i.min(u.len() - 1)];
+            let u: [V; 4] = core::array::from_fn(|r| V(core::array::from_fn(|i| lane(i)[r])));
+            kernel::step_open(b, dt, &u);
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            self.blocks
+                .par_iter_mut()
+                .zip(voltages.par_chunks(LANES))
+                .for_each(run);
+        }
+        #[cfg(not(feature = "parallel"))]
+        self.blocks
+            .iter_mut()
+            .zip(voltages.chunks(LANES))
+            .for_each(run);
+    }
+
+    /// `run` on one thread with the baseline (non-AVX2) kernel: for tests
+    /// that check both builds agree.
+    #[doc(hidden)]
+    pub fn run_baseline(&mut self, steps: u64) {
+        kernel::run_blocks_baseline(&mut self.blocks, self.dt, steps);
+    }
+
+    fn lane(&self, vehicle: usize) -> (&Block, usize) {
+        assert!(
+            vehicle < self.len,
+            "vehicle {vehicle} of a batch of {}",
+            self.len
+        );
+        (&self.blocks[vehicle / LANES], vehicle % LANES)
+    }
+
+    fn lane_mut(&mut self, vehicle: usize) -> (&mut Block, usize) {
+        assert!(
+            vehicle < self.len,
+            "vehicle {vehicle} of a batch of {}",
+            self.len
+        );
+        (&mut self.blocks[vehicle / LANES], vehicle % LANES)
+    }
+
+    /// Puts each of `vehicles` back at its initial state, time 0, flying.
+    ///
+    /// # Panics
+    /// When an index is out of range.
+    pub fn reset(&mut self, vehicles: &[usize]) {
+        for &v in vehicles {
+            let (b, i) = self.lane_mut(v);
+            let initial = b.initial[i];
+            b.reset_lane(i, &initial);
+        }
+    }
+
+    /// Puts `vehicle` at `state`, time 0, flying (its initial state for
+    /// later [`Batch::reset`]s is unchanged).
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    pub fn reset_to(&mut self, vehicle: usize, state: &State) {
+        let (b, i) = self.lane_mut(vehicle);
+        b.reset_lane(i, state);
+    }
+
+    /// The state of `vehicle`.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn state(&self, vehicle: usize) -> State {
+        let (b, i) = self.lane(vehicle);
+        b.get_state(i)
+    }
+
+    /// Every vehicle's state into `out` (`out.len() == self.len()`).
+    ///
+    /// # Panics
+    /// When the lengths differ.
+    pub fn write_states(&self, out: &mut [State]) {
+        assert_eq!(out.len(), self.len, "one state per vehicle");
+        for (v, o) in out.iter_mut().enumerate() {
+            *o = self.state(v);
+        }
+    }
+
+    /// The voltages `U1..U4` the controller applied over `vehicle`'s last step.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn voltages(&self, vehicle: usize) -> Vector4<f64> {
+        let (b, i) = self.lane(vehicle);
+        b.get_voltages(i)
+    }
+
+    /// `vehicle`'s status.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn status(&self, vehicle: usize) -> VehicleStatus {
+        let (b, i) = self.lane(vehicle);
+        b.status[i]
+    }
+
+    /// `vehicle`'s time since its last reset, s.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn time(&self, vehicle: usize) -> f64 {
+        let (b, i) = self.lane(vehicle);
+        b.tick[i] as f64 * self.dt
+    }
+
+    /// `vehicle`'s seed.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn seed(&self, vehicle: usize) -> u64 {
+        let (b, i) = self.lane(vehicle);
+        b.seed[i]
+    }
+}

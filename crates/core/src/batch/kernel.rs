@@ -1,0 +1,460 @@
+//! The lane kernel: reference, cascade, RK4 and bookkeeping for one block.
+//!
+//! Per step and block: (1) each flying lane's reference from its own
+//! [`crate::trajectory::Trajectory`] (scalar, gathered into the block);
+//! (2) the cascade over the lanes; (3) one RK4 step of the plant over the
+//! lanes, voltages held, quaternion renormalised; (4) per lane, the checks of
+//! `Simulation::run` (divergence before the step, finiteness after it).
+//!
+//! The plant (2–3) is written operation for operation as
+//! [`crate::dynamics::derivative`], [`crate::dynamics::rk4_step`] and
+//! nalgebra's quaternion and vector operations compute it, so a lane gives
+//! the scalar result bit for bit. The cascade is the paper's (eqs. 9, 10–12,
+//! 7, 8 geodesic, mixer clamp, 13) reformulated without the transcendentals
+//! that would stop vectorisation: the desired quaternion comes from the
+//! thrust direction by half-angle formulas instead of `asin`, `atan2` and
+//! three `sin_cos`; the geodesic error's angle uses [`atan_pos`]. These agree
+//! with the scalar cascade to rounding (a few ulp).
+
+use super::VehicleStatus;
+use super::lanes::{LANES, V, atan_pos};
+use super::soa::{Block, LaneReference, LaneState, Params};
+use crate::trajectory::Reference;
+
+/// The time derivative of a [`LaneState`].
+#[derive(Clone, Copy)]
+struct LaneDot {
+    p: [V; 3],
+    v: [V; 3],
+    q: [V; 4],
+    w: [V; 3],
+    o: [V; 4],
+}
+
+impl LaneDot {
+    /// `(self + o)`, field by field.
+    #[inline(always)]
+    fn add(&self, o: &Self) -> Self {
+        Self {
+            p: add3(&self.p, &o.p),
+            v: add3(&self.v, &o.v),
+            q: core::array::from_fn(|i| self.q[i] + o.q[i]),
+            w: add3(&self.w, &o.w),
+            o: core::array::from_fn(|i| self.o[i] + o.o[i]),
+        }
+    }
+
+    /// `self · h`, field by field.
+    #[inline(always)]
+    fn scale(&self, h: f64) -> Self {
+        Self {
+            p: self.p.map(|x| x * h),
+            v: self.v.map(|x| x * h),
+            q: self.q.map(|x| x * h),
+            w: self.w.map(|x| x * h),
+            o: self.o.map(|x| x * h),
+        }
+    }
+}
+
+#[inline(always)]
+fn add3(a: &[V; 3], b: &[V; 3]) -> [V; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// `a × b`, as nalgebra forms it.
+#[inline(always)]
+fn cross(a: &[V; 3], b: &[V; 3]) -> [V; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Hamilton product `a ⊗ b` (w, x, y, z), as nalgebra forms it.
+#[inline(always)]
+fn qmul(a: &[V; 4], b: &[V; 4]) -> [V; 4] {
+    let (aw, ax, ay, az) = (a[0], a[1], a[2], a[3]);
+    let (bw, bx, by, bz) = (b[0], b[1], b[2], b[3]);
+    [
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    ]
+}
+
+/// The plant derivative, eqs. (3)–(6): [`crate::dynamics::derivative`]
+/// over lanes.
+#[inline(always)]
+fn derivative(s: &LaneState, u: &[V; 4], p: &Params) -> LaneDot {
+    let zero = V::splat(0.0);
+    // Eq. (3).
+    let sq: [V; 4] = core::array::from_fn(|i| s.o[i] * s.o[i]);
+    let (s1, s2, s3, s4) = (sq[0], sq[1], sq[2], sq[3]);
+    let thrust = p.k * (s1 + s2 + s3 + s4);
+    let torque = [
+        p.k_ly * (s1 + s2 - s3 - s4),
+        p.k_lx * (-s1 + s2 + s3 - s4),
+        p.b * (-s1 + s2 - s3 + s4),
+    ];
+    // Eq. (4): R(q) (0, 0, F) as nalgebra rotates a vector:
+    // t = 2 q_v × r, q_w t + q_v × t + r.
+    let qv = [s.q[1], s.q[2], s.q[3]];
+    let rhs = [zero, zero, thrust];
+    let t = cross(&qv, &rhs).map(|x| x * 2.0);
+    let c = cross(&qv, &t);
+    let thrust_i: [V; 3] = core::array::from_fn(|i| t[i] * s.q[0] + c[i] + rhs[i]);
+    let acceleration = [
+        thrust_i[0] / p.mass - zero,
+        thrust_i[1] / p.mass - zero,
+        thrust_i[2] / p.mass - p.gravity,
+    ];
+    // Eq. (5).
+    let momentum: [V; 3] = core::array::from_fn(|i| p.inertia[i] * s.w[i]);
+    let gyro = cross(&s.w, &momentum);
+    let angular: [V; 3] = core::array::from_fn(|i| (torque[i] - gyro[i]) * p.inverse_inertia[i]);
+    // q̇ = ½ q ⊗ (0, ω).
+    let qd = qmul(&s.q, &[zero, s.w[0], s.w[1], s.w[2]]).map(|x| x * 0.5);
+    // Eq. (6).
+    let od: [V; 4] = core::array::from_fn(|i| (p.idle * u[i] - s.o[i]) / p.time_constant);
+    LaneDot {
+        p: s.v,
+        v: acceleration,
+        q: qd,
+        w: angular,
+        o: od,
+    }
+}
+
+/// `x + h ẋ` with the quaternion renormalised, as `State::advanced` does.
+#[inline(always)]
+fn advanced(s: &LaneState, d: &LaneDot, h: f64) -> LaneState {
+    let q: [V; 4] = core::array::from_fn(|i| s.q[i] + d.q[i] * h);
+    // nalgebra's norm of (x, y, z, w): (x² + z²) + (y² + w²).
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    let n = ((x * x + z * z) + (y * y + w * w)).sqrt();
+    LaneState {
+        p: core::array::from_fn(|i| s.p[i] + d.p[i] * h),
+        v: core::array::from_fn(|i| s.v[i] + d.v[i] * h),
+        q: q.map(|c| c / n),
+        w: core::array::from_fn(|i| s.w[i] + d.w[i] * h),
+        o: core::array::from_fn(|i| s.o[i] + d.o[i] * h),
+    }
+}
+
+/// One classical RK4 step, as [`crate::dynamics::rk4_step`].
+#[inline(always)]
+fn rk4(s: &LaneState, u: &[V; 4], p: &Params, h: f64) -> LaneState {
+    let k1 = derivative(s, u, p);
+    let k2 = derivative(&advanced(s, &k1, 0.5 * h), u, p);
+    let k3 = derivative(&advanced(s, &k2, 0.5 * h), u, p);
+    let k4 = derivative(&advanced(s, &k3, h), u, p);
+    let k = k1.add(&k4).add(&k2.add(&k3).scale(2.0)).scale(1.0 / 6.0);
+    advanced(s, &k, h)
+}
+
+/// What the cascade hands on: voltages, and `‖r − r_d‖` (0 on attitude
+/// lanes) for the divergence check.
+struct Control {
+    voltages: [V; 4],
+    position_error: V,
+}
+
+/// The paper's cascade over lanes (geodesic error, clamping mixer).
+#[inline(always)]
+fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
+    let zero = V::splat(0.0);
+    let one = V::splat(1.0);
+    let path = |a: V, b: V| r.is_path.select(|x| x != 0.0, a, b);
+
+    // Eq. (9): a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d) [+ r̈_d].
+    let e_r: [V; 3] = core::array::from_fn(|i| s.p[i] - r.r[i]);
+    let a: [V; 3] = core::array::from_fn(|i| {
+        let a = -(p.kp_t[i] * e_r[i]) - p.kv_t[i] * (s.v[i] - r.v[i]);
+        p.feedforward.select(|f| f != 0.0, a + r.a[i], a)
+    });
+    let position_error = path(
+        ((e_r[0] * e_r[0] + e_r[1] * e_r[1]) + e_r[2] * e_r[2]).sqrt(),
+        zero,
+    );
+
+    // Eq. (10): F = m n, n = ‖(ax, ay, az + g)‖.
+    let (ax, ay, az_g) = (a[0], a[1], a[2] + p.gravity);
+    let n = (ax * ax + ay * ay + az_g * az_g).sqrt();
+    let thrust_path = n.select(|n| n == 0.0, zero, p.mass * n);
+
+    // Eqs. (11), (12), (7) without trigonometry. With c, s = cos ψ_d, sin ψ_d,
+    // the thrust direction in the yaw frame is (u, −e, w)/n with
+    // u = ax c + ay s, e = ax s − ay c, w = az + g, so sin φ_d = e/n,
+    // cos φ_d = h/n (h = √(u² + w²) ≥ 0), and θ_d = atan2(u, w). The half
+    // angles follow without cancellation:
+    //   cos(φ/2) = √((n + h)/2n), sin(φ/2) = e / (2n cos(φ/2));
+    //   w ≥ 0: cos(θ/2) = √((h + w)/2h), sin(θ/2) = u / (2h cos(θ/2));
+    //   w < 0: sin(θ/2) = ±√((h − w)/2h) (sign of u), cos(θ/2) = |u| / (2h |sin(θ/2)|).
+    // n = 0 (free fall asked) gives a level q_d, h = 0 gives θ_d = 0, as
+    // `thrust_and_tilt` does.
+    let (shy, chy) = (r.sin_half_yaw, r.cos_half_yaw);
+    let sy = (shy * chy) * 2.0;
+    let cy = chy * chy - shy * shy;
+    let u = ax * cy + ay * sy;
+    let e = ax * sy - ay * cy;
+    let h = (u * u + az_g * az_g).sqrt();
+    let safe_n = n.select(|n| n > 0.0, n, one);
+    let safe_h = h.select(|h| h > 0.0, h, one);
+    let c_roll_n = ((safe_n + h) / (safe_n * 2.0)).sqrt();
+    let s_roll_n = e / ((safe_n * 2.0) * c_roll_n);
+    let mut c_pitch = [0.0; LANES];
+    let mut s_pitch = [0.0; LANES];
+    for i in 0..LANES {
+        let (u, w, h) = (u.0[i], az_g.0[i], safe_h.0[i]);
+        if w >= 0.0 {
+            let c = ((h + w) / (h * 2.0)).sqrt();
+            c_pitch[i] = c;
+            s_pitch[i] = u / ((h * 2.0) * c);
+        } else {
+            let s = ((h - w) / (h * 2.0)).sqrt();
+            s_pitch[i] = s.copysign(u);
+            c_pitch[i] = u.abs() / ((h * 2.0) * s);
+        }
+    }
+    let (c_pitch, s_pitch) = (V(c_pitch), V(s_pitch));
+    let level = n.select(|n| n > 0.0, zero, one);
+    let flat = h.select(|h| h > 0.0, zero, one);
+    let cr = level.select(|l| l != 0.0, one, c_roll_n);
+    let sr = level.select(|l| l != 0.0, zero, s_roll_n);
+    let cp = (level + flat).select(|l| l != 0.0, one, c_pitch);
+    let sp = (level + flat).select(|l| l != 0.0, zero, s_pitch);
+    let q_path = [
+        cr * cp * chy + sr * sp * shy,
+        sr * cp * chy - cr * sp * shy,
+        cr * sp * chy + sr * cp * shy,
+        cr * cp * shy - sr * sp * chy,
+    ];
+
+    // Attitude schedule lanes: q_d, ω_d and thrust given.
+    let thrust = path(thrust_path, r.thrust_to_weight * p.mass * p.gravity);
+    let qd: [V; 4] = core::array::from_fn(|i| path(q_path[i], r.q[i]));
+    let wd: [V; 3] = core::array::from_fn(|i| path(zero, r.w[i]));
+
+    // Eq. (8), geodesic: q_e = q_d* ⊗ q on q_e.w ≥ 0, e = 2 ln q_e.
+    let qe = qmul(&[qd[0], -qd[1], -qd[2], -qd[3]], &s.q);
+    let flip = qe[0].select(|w| w < 0.0, V::splat(-1.0), one);
+    let qe = qe.map(|c| c * flip);
+    let (vx, vy, vz) = (qe[1], qe[2], qe[3]);
+    let vn = (vx * vx + vy * vy + vz * vz).sqrt();
+    let scale = vn.select(
+        |n| n == 0.0,
+        zero,
+        atan_pos(vn, qe[0]) / vn.select(|n| n == 0.0, one, vn),
+    );
+    let err = [vx, vy, vz].map(|c| {
+        let l = c * scale;
+        vn.select(|n| n == 0.0, zero, l) * 2.0
+    });
+    // τ = ω × Iω + I (−K_pr e − K_vr (ω − ω_d)).
+    let iw: [V; 3] = core::array::from_fn(|i| p.inertia[i] * s.w[i]);
+    let gyro = cross(&s.w, &iw);
+    let torque: [V; 3] = core::array::from_fn(|i| {
+        let wanted = -(p.kp_r[i] * err[i]) - p.kv_r[i] * (s.w[i] - wd[i]);
+        gyro[i] + p.inertia[i] * wanted
+    });
+
+    // Mixer: eq. (3)⁻¹, Ωi² clamped to [0, Ω_max²], Ω_d = √.
+    let ma = thrust / p.k;
+    let mb = torque[0] / p.k_ly;
+    let mc = torque[1] / p.k_lx;
+    let md = torque[2] / p.b;
+    let squares = [
+        (ma + mb - mc - md) * 0.25,
+        (ma + mb + mc + md) * 0.25,
+        (ma - mb + mc - md) * 0.25,
+        (ma - mb - mc + md) * 0.25,
+    ];
+    let speeds_d = squares.map(|x| x.clamp(zero, p.max_square).sqrt());
+
+    // Eq. (13).
+    let voltages: [V; 4] = core::array::from_fn(|i| {
+        ((p.one_minus_tk * s.o[i] + p.tk * speeds_d[i]) * p.inverse_idle).clamp(zero, one)
+    });
+    Control {
+        voltages,
+        position_error,
+    }
+}
+
+/// Gathers each flying lane's reference at its own time.
+#[inline(always)]
+fn gather_references(b: &mut Block, dt: f64) {
+    let r = &mut b.reference;
+    for i in 0..LANES {
+        if !b.status[i].is_flying() {
+            continue;
+        }
+        match b.trajectory[i].reference(b.tick[i] as f64 * dt) {
+            Reference::Path(pp) => {
+                r.is_path.0[i] = 1.0;
+                for a in 0..3 {
+                    r.r[a].0[i] = pp.position[a];
+                    r.v[a].0[i] = pp.velocity[a];
+                    r.a[a].0[i] = pp.acceleration[a];
+                }
+                let (s, c) = (pp.yaw * 0.5).sin_cos();
+                r.sin_half_yaw.0[i] = s;
+                r.cos_half_yaw.0[i] = c;
+            }
+            Reference::Attitude(ap) => {
+                r.is_path.0[i] = 0.0;
+                let q = ap.attitude.quaternion();
+                r.q[0].0[i] = q.w;
+                r.q[1].0[i] = q.i;
+                r.q[2].0[i] = q.j;
+                r.q[3].0[i] = q.k;
+                for a in 0..3 {
+                    r.w[a].0[i] = ap.rates_b[a];
+                }
+                r.thrust_to_weight.0[i] = ap.thrust_to_weight;
+            }
+        }
+    }
+}
+
+/// `0` for a lane whose every component is finite, NaN otherwise.
+#[inline(always)]
+fn finite_probe(s: &LaneState) -> V {
+    let mut acc = V::splat(0.0);
+    for x in s.p.iter().chain(&s.v).chain(&s.q).chain(&s.w).chain(&s.o) {
+        acc = acc + (*x - *x);
+    }
+    acc
+}
+
+/// One closed-loop step of a block.
+#[inline(always)]
+fn step_block(b: &mut Block, dt: f64) {
+    if b.status.iter().all(|s| !s.is_flying()) {
+        return;
+    }
+    gather_references(b, dt);
+    let control = cascade(&b.state, &b.reference, &b.params);
+    b.voltages = control.voltages;
+    let next = rk4(&b.state, &control.voltages, &b.params, dt);
+    commit(b, &next, Some(&control.position_error), dt);
+}
+
+/// One step of a block with the voltages `u` instead of the cascade.
+#[inline(always)]
+fn step_block_open(b: &mut Block, dt: f64, u: &[V; 4]) {
+    b.voltages = *u;
+    let next = rk4(&b.state, u, &b.params, dt);
+    commit(b, &next, None, dt);
+}
+
+/// Applies `Simulation::run`'s checks lane by lane and keeps `next` where
+/// they pass: a flying lane whose `position_error` exceeds its divergence
+/// distance stops as diverged (unstepped); one whose `next` is not finite
+/// stops as non-finite (at its last finite state); the others advance.
+#[inline(always)]
+fn commit(b: &mut Block, next: &LaneState, position_error: Option<&V>, dt: f64) {
+    let probe = finite_probe(next);
+    let mut keep = [false; LANES];
+    for i in 0..LANES {
+        if !b.status[i].is_flying() {
+            continue;
+        }
+        let t = b.tick[i];
+        let e = position_error.map_or(0.0, |e| e.0[i]);
+        if e > b.params.divergence.0[i] {
+            b.status[i] = VehicleStatus::Diverged {
+                time: t as f64 * dt,
+                position_error: e,
+            };
+        } else if probe.0[i] != 0.0 {
+            b.status[i] = VehicleStatus::NonFinite {
+                time: (t + 1) as f64 * dt,
+            };
+        } else {
+            keep[i] = true;
+            b.tick[i] = t + 1;
+        }
+    }
+    let take = |old: &mut V, new: V| {
+        for i in 0..LANES {
+            if keep[i] {
+                old.0[i] = new.0[i];
+            }
+        }
+    };
+    let st = &mut b.state;
+    for a in 0..3 {
+        take(&mut st.p[a], next.p[a]);
+        take(&mut st.v[a], next.v[a]);
+        take(&mut st.w[a], next.w[a]);
+    }
+    for a in 0..4 {
+        take(&mut st.q[a], next.q[a]);
+        take(&mut st.o[a], next.o[a]);
+    }
+}
+
+#[inline(always)]
+fn run_inline(blocks: &mut [Block], dt: f64, steps: u64) {
+    for b in blocks {
+        for _ in 0..steps {
+            step_block(b, dt);
+        }
+    }
+}
+
+/// `run_inline` compiled with AVX2: each lane loop is one 256-bit instruction.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2(blocks: &mut [Block], dt: f64, steps: u64) {
+    run_inline(blocks, dt, steps);
+}
+
+/// `run_inline` for the machine's baseline (SSE2 on x86-64).
+fn run_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
+    run_inline(blocks, dt, steps);
+}
+
+/// `steps` steps of every block of `blocks`, one block at a time (its state
+/// stays in cache over the steps). Picks the AVX2 build at run time when the
+/// CPU has it; both builds compute the same bits.
+pub(crate) fn run_blocks(blocks: &mut [Block], dt: f64, steps: u64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        unsafe { run_avx2(blocks, dt, steps) };
+        return;
+    }
+    run_baseline(blocks, dt, steps);
+}
+
+/// The baseline build alone (tests compare it with the AVX2 one).
+pub(crate) fn run_blocks_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
+    run_baseline(blocks, dt, steps);
+}
+
+#[inline(always)]
+fn open_inline(b: &mut Block, dt: f64, u: &[V; 4]) {
+    step_block_open(b, dt, u);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn open_avx2(b: &mut Block, dt: f64, u: &[V; 4]) {
+    open_inline(b, dt, u);
+}
+
+/// One open-loop step of block `b` with the lane voltages `u`.
+pub(crate) fn step_open(b: &mut Block, dt: f64, u: &[V; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        unsafe { open_avx2(b, dt, u) };
+        return;
+    }
+    open_inline(b, dt, u);
+}

@@ -1,0 +1,453 @@
+//! The batch engine against `Simulation::run`, vehicle by vehicle.
+//!
+//! A fleet of different vehicles (masses, inertias, arms, motors, gains,
+//! gravity, initial states, and hover, circle, waypoint and loop
+//! trajectories) flies 10 s at dt = 1 ms in one batch and, one at a time,
+//! through `Simulation::run`. The plant step alone is the scalar arithmetic
+//! and must agree bit for bit; the closed loop computes the desired
+//! quaternion without trigonometry and the geodesic angle with a rational
+//! atan, so it agrees to rounding: within 1e-9 m over the 10 s.
+
+use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
+use quatcopter_core::batch::{Batch, BatchError, LANES, VehicleSpec, VehicleStatus};
+use quatcopter_core::control::{
+    Allocation, AttitudeError, Cascade, CascadeConfig, Gains,
+};
+use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
+use quatcopter_core::environment::Environment;
+use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
+use quatcopter_core::trajectory::{
+    Circle, Hover, LoopManeuver, Trajectory, Waypoint, Waypoints, Yaw,
+};
+use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+
+const DT: f64 = 0.001;
+/// 10 s of flight.
+const STEPS: u64 = 10_000;
+/// The states are compared every this many steps (every 0.5 s).
+const EVERY: u64 = 500;
+
+fn vehicle(mass: f64, inertia: [f64; 3], arm: [f64; 2], k: f64, b: f64, motor: Motor) -> Vehicle {
+    Vehicle::new(
+        mass,
+        Vector3::from(inertia),
+        RotorGeometry::new(arm[0], arm[1], k, b).unwrap(),
+        motor,
+    )
+    .unwrap()
+}
+
+fn gains(kp: [f64; 3], kv: [f64; 3]) -> Gains {
+    Gains::new("test", Vector3::from(kp), Vector3::from(kv)).unwrap()
+}
+
+fn simulation(
+    vehicle: Vehicle,
+    environment: Environment,
+    config: CascadeConfig,
+    trajectory: Trajectory,
+) -> Simulation {
+    Simulation {
+        cascade: Cascade::new(config, &vehicle, &environment),
+        vehicle,
+        environment,
+        trajectory,
+        clock: Clock::new(DT, STEPS as f64 * DT, 1.0 / (EVERY as f64 * DT), None).unwrap(),
+        divergence_distance: 50.0,
+    }
+}
+
+/// Nine different vehicles, each with its own trajectory and start.
+fn fleet() -> Vec<(Simulation, State)> {
+    let px4 = || {
+        vehicle(
+            1.0,
+            [0.025, 0.025, 0.030],
+            [0.17, 0.17],
+            5.0e-6,
+            1.0e-7,
+            Motor::from_time_constant(1000.0, 0.05).unwrap(),
+        )
+    };
+    let small = || {
+        vehicle(
+            0.6,
+            [0.006, 0.007, 0.011],
+            [0.11, 0.09],
+            3.1e-6,
+            6.0e-8,
+            Motor::from_time_constant(1500.0, 0.03).unwrap(),
+        )
+    };
+    let heavy = || {
+        vehicle(
+            2.4,
+            [0.06, 0.07, 0.11],
+            [0.25, 0.22],
+            1.6e-5,
+            2.2e-7,
+            Motor::from_passport(4.0e-5, 0.6, 900.0)
+                .unwrap()
+                .with_max_speed(880.0)
+                .unwrap(),
+        )
+    };
+    let earth = Environment::default();
+    let paper = CascadeConfig::paper();
+    let custom = CascadeConfig {
+        position_gains: gains([0.5, 0.4, 1.0], [1.2, 1.0, 1.8]),
+        attitude_gains: gains([120.0, 90.0, 60.0], [22.0, 19.0, 15.0]),
+        motor_gain: 80.0,
+        acceleration_feedforward: true,
+        ..paper
+    };
+    let circle = |r: f64, h: f64, period: f64, yaw: Yaw| {
+        Trajectory::Circle(Circle::new(Vector2::new(0.5, -1.0), r, h, period, yaw).unwrap())
+    };
+    let waypoints = Trajectory::Waypoints(
+        Waypoints::new(vec![
+            Waypoint {
+                time: 0.5,
+                position: Vector3::new(0.0, 0.0, 1.0),
+                yaw: 0.0,
+            },
+            Waypoint {
+                time: 3.0,
+                position: Vector3::new(2.0, 1.0, 2.5),
+                yaw: 1.5,
+            },
+            Waypoint {
+                time: 6.0,
+                position: Vector3::new(-1.0, 3.0, 1.5),
+                yaw: 4.0,
+            },
+            Waypoint {
+                time: 9.0,
+                position: Vector3::new(0.0, 0.0, 2.0),
+                yaw: -0.5,
+            },
+        ])
+        .unwrap(),
+    );
+    let looped = Trajectory::Loop(
+        LoopManeuver::new(
+            -core::f64::consts::PI / 9.0,
+            1.0,
+            1.6,
+            2.0,
+            1.0,
+            Vector3::new(0.0, 14.0, 12.0),
+            0.0,
+        )
+        .unwrap(),
+    );
+    let hover = |p: [f64; 3], yaw: f64| {
+        Trajectory::Hover(Hover {
+            position: Vector3::from(p),
+            yaw,
+        })
+    };
+    let rest = |v: &Vehicle, env: &Environment, p: [f64; 3]| {
+        State::at_rest(Vector3::from(p), v.hover_speed(env.gravity()))
+    };
+
+    let mut out = Vec::new();
+    // 0: the paper's circle.
+    let v = px4();
+    let s0 = rest(&v, &earth, [3.5, -1.0, 2.0]);
+    out.push((simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)), s0));
+    // 1: a fast circle with a fixed heading, small vehicle, own gains.
+    let v = small();
+    let s1 = rest(&v, &earth, [1.5, -0.5, 1.0]);
+    out.push((simulation(v, earth, custom, circle(1.2, 1.5, 6.0, Yaw::Fixed(0.4))), s1));
+    // 2: heavy vehicle hovering after a tilted, spinning, moving start.
+    let v = heavy();
+    let mut s2 = rest(&v, &earth, [-1.0, 2.0, 3.0]);
+    s2.velocity_i = Vector3::new(0.8, -0.3, 0.4);
+    s2.attitude_ib = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.3);
+    s2.rates_b = Vector3::new(0.5, -0.7, 1.1);
+    s2.rotor_speeds = Vector4::new(600.0, 650.0, 700.0, 620.0);
+    out.push((simulation(v, earth, paper, hover([0.0, 0.0, 2.0], 1.0)), s2));
+    // 3: waypoints, PX4 vehicle, on the Moon-ish gravity of another world.
+    let v = px4();
+    let low_g = Environment::new(3.7).unwrap();
+    let s3 = rest(&v, &low_g, [0.0, 0.0, 1.0]);
+    out.push((simulation(v, low_g, custom, waypoints.clone()), s3));
+    // 4: the paper's loop (attitude schedule, flips through inverted).
+    let v = px4();
+    let s4 = rest(&v, &earth, [0.0, 0.0, 10.0]);
+    out.push((simulation(v, earth, paper, looped), s4));
+    // 5: hover at a yaw past π from upside down.
+    let v = small();
+    let mut s5 = rest(&v, &earth, [0.2, 0.1, 5.0]);
+    s5.attitude_ib = UnitQuaternion::from_euler_angles(3.0, 0.1, 0.0);
+    out.push((simulation(v, earth, paper, hover([0.0, 0.0, 5.0], 3.6)), s5));
+    // 6: waypoints on the heavy vehicle with the paper's gains.
+    let v = heavy();
+    let s6 = rest(&v, &earth, [0.3, -0.2, 1.2]);
+    out.push((simulation(v, earth, paper, waypoints), s6));
+    // 7: a circle entered from off the path, yaw following, heavy vehicle.
+    let v = heavy();
+    let mut s7 = rest(&v, &earth, [0.0, 0.0, 0.5]);
+    s7.velocity_i = Vector3::new(0.0, 0.5, 0.0);
+    out.push((simulation(v, earth, custom, circle(2.0, 1.0, 12.0, Yaw::Follow)), s7));
+    // 8: the PX4 vehicle at the paper's circle's start (a plain copy of 0
+    // with another start).
+    let v = px4();
+    let s8 = rest(&v, &earth, [3.5, -1.0, 2.0]);
+    out.push((simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)), s8));
+    out
+}
+
+fn specs(fleet: &[(Simulation, State)]) -> Vec<VehicleSpec> {
+    fleet
+        .iter()
+        .enumerate()
+        .map(|(i, (sim, s))| Batch::spec_of(sim, *s, 100 + i as u64).unwrap())
+        .collect()
+}
+
+/// `Simulation::run`'s state every [`EVERY`] steps, and its outcome.
+fn scalar_samples(sim: &Simulation, initial: State) -> (Vec<State>, Status) {
+    let mut samples = Vec::new();
+    let outcome = sim.run(initial, &mut |s: &Sample<'_>| samples.push(*s.state));
+    (samples, outcome.status)
+}
+
+/// The largest differences between two states: position [m], velocity
+/// [m/s], attitude (quaternion components), rates [rad/s], rotor speeds
+/// [rad/s].
+fn diff(a: &State, b: &State) -> [f64; 5] {
+    [
+        (a.position_i - b.position_i).amax(),
+        (a.velocity_i - b.velocity_i).amax(),
+        (a.attitude_ib.coords - b.attitude_ib.coords).amax(),
+        (a.rates_b - b.rates_b).amax(),
+        (a.rotor_speeds - b.rotor_speeds).amax(),
+    ]
+}
+
+/// Tolerances for [`diff`] over a 10 s closed-loop flight.
+const TOL: [f64; 5] = [1e-9, 1e-9, 1e-9, 1e-8, 1e-7];
+
+fn assert_close(a: &State, b: &State, what: &str) {
+    let d = diff(a, b);
+    for (k, (d, t)) in d.iter().zip(TOL).enumerate() {
+        assert!(d <= &t, "{what}: component {k} differs by {d:e} (tolerance {t:e}): {a:?} vs {b:?}");
+    }
+}
+
+#[test]
+fn every_vehicle_flies_as_it_does_alone() {
+    let fleet = fleet();
+    let mut batch = Batch::new(DT, &specs(&fleet)).unwrap();
+    assert_eq!(batch.len(), fleet.len());
+    let alone: Vec<_> = fleet.iter().map(|(s, x)| scalar_samples(s, *x)).collect();
+    let mut worst = [0.0f64; 5];
+    for k in 0..=(STEPS / EVERY) as usize {
+        for (v, (samples, _)) in alone.iter().enumerate() {
+            let b = batch.state(v);
+            assert_close(&b, &samples[k], &format!("vehicle {v} at t = {} s", k as f64 * 0.5));
+            let d = diff(&b, &samples[k]);
+            for i in 0..5 {
+                worst[i] = worst[i].max(d[i]);
+            }
+            assert!((batch.time(v) - k as f64 * EVERY as f64 * DT).abs() < 1e-12, "vehicle {v}: {:?} at {}", batch.status(v), batch.time(v));
+        }
+        if k < (STEPS / EVERY) as usize {
+            batch.run(EVERY);
+        }
+    }
+    for (v, (_, status)) in alone.iter().enumerate() {
+        assert_eq!(*status, Status::Completed, "vehicle {v} alone");
+        assert_eq!(batch.status(v), VehicleStatus::Flying, "vehicle {v} in the batch");
+        assert_eq!(batch.seed(v), 100 + v as u64);
+    }
+    // The differences are rounding, not zero everywhere nor near the bound.
+    eprintln!("worst differences over the fleet: {worst:?}");
+    // They are also real flights: the circle vehicle went a sixth of the way round.
+    let p = batch.state(0).position_i;
+    assert!((p - Vector3::new(0.5 + 3.0 * (core::f64::consts::TAU / 6.0).cos(), -1.0 + 3.0 * (core::f64::consts::TAU / 6.0).sin(), 2.0)).norm() < 0.5, "{p:?}");
+}
+
+#[test]
+fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
+    let fleet = fleet();
+    let mut batch = Batch::new(DT, &specs(&fleet)).unwrap();
+    let mut alone: Vec<State> = fleet.iter().map(|(_, s)| *s).collect();
+    // Voltages that change every step and differ per vehicle and rotor.
+    let volts = |step: u64, v: usize| {
+        Vector4::from_fn(|r, _| {
+            0.4 + 0.25 * ((step as f64) * 0.003 + (v * 4 + r) as f64).sin()
+        })
+    };
+    for step in 0..2_000 {
+        let u: Vec<_> = (0..fleet.len()).map(|v| volts(step, v)).collect();
+        batch.step_with_voltages(&u);
+        for (v, ((sim, _), s)) in fleet.iter().zip(alone.iter_mut()).enumerate() {
+            let input = Input { voltages: u[v] };
+            *s = rk4_step(s, DT, |x| derivative(x, &input, &sim.vehicle, &sim.environment));
+        }
+    }
+    for (v, s) in alone.iter().enumerate() {
+        let b = batch.state(v);
+        let bits = |s: &State| -> Vec<u64> {
+            s.position_i
+                .iter()
+                .chain(s.velocity_i.iter())
+                .chain(s.attitude_ib.coords.iter())
+                .chain(s.rates_b.iter())
+                .chain(s.rotor_speeds.iter())
+                .map(|x| x.to_bits())
+                .collect()
+        };
+        assert_eq!(bits(&b), bits(s), "vehicle {v}: {b:?} vs {s:?}");
+        assert!((batch.time(v) - 2.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn the_simd_and_baseline_builds_and_the_thread_split_agree_bit_for_bit() {
+    let fleet = fleet();
+    let specs = specs(&fleet);
+    let mut a = Batch::new(DT, &specs).unwrap();
+    let mut b = Batch::new(DT, &specs).unwrap();
+    let mut c = Batch::new(DT, &specs).unwrap();
+    a.run(1500);
+    b.run_baseline(1500);
+    for _ in 0..1500 {
+        c.step();
+    }
+    for v in 0..fleet.len() {
+        assert_eq!(a.state(v), b.state(v), "vehicle {v}: AVX2 and baseline");
+        assert_eq!(a.state(v), c.state(v), "vehicle {v}: run(n) and n steps");
+    }
+}
+
+#[test]
+fn reset_puts_some_vehicles_back_and_leaves_the_others() {
+    let fleet = fleet();
+    let specs = specs(&fleet);
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    let mut untouched = Batch::new(DT, &specs).unwrap();
+    batch.run(2_000);
+    untouched.run(2_000);
+    // Vehicle 1 back to its start, vehicle 5 to a new state.
+    batch.reset(&[1]);
+    let mut elsewhere = fleet[5].1;
+    elsewhere.position_i = Vector3::new(1.0, 1.0, 4.0);
+    batch.reset_to(5, &elsewhere);
+    assert_eq!(batch.state(1), fleet[1].1);
+    assert_eq!(batch.time(1), 0.0);
+    assert_eq!(batch.time(5), 0.0);
+    assert_eq!(batch.state(5), elsewhere);
+    batch.run(3_000);
+    untouched.run(3_000);
+    // The others went on as if nothing happened.
+    for v in [0, 2, 3, 4, 6, 7, 8] {
+        assert_eq!(batch.state(v), untouched.state(v), "vehicle {v}");
+        assert!((batch.time(v) - 5.0).abs() < 1e-12);
+    }
+    // The reset ones flew 3 s from where they were put, as alone.
+    let three = |sim: &Simulation| Simulation {
+        clock: Clock::new(DT, 3.0, 1.0, None).unwrap(),
+        ..sim.clone()
+    };
+    let alone1 = three(&fleet[1].0).run(fleet[1].1, &mut ()).final_state;
+    let alone5 = three(&fleet[5].0).run(elsewhere, &mut ()).final_state;
+    assert_close(&batch.state(1), &alone1, "vehicle 1 after its reset");
+    assert_close(&batch.state(5), &alone5, "vehicle 5 after its reset");
+    assert!((batch.time(1) - 3.0).abs() < 1e-12);
+    // A reset of all gives a batch that flies as a fresh one, bit for bit.
+    let all: Vec<usize> = (0..batch.len()).collect();
+    batch.reset(&all);
+    let mut fresh = Batch::new(DT, &specs).unwrap();
+    batch.run(700);
+    fresh.run(700);
+    for v in all {
+        assert_eq!(batch.state(v), fresh.state(v), "vehicle {v}");
+    }
+}
+
+#[test]
+fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
+    let fleet = fleet();
+    let mut specs = specs(&fleet);
+    // Vehicle 7 starts 2 m off its circle: with a 1.5 m limit it stops at once.
+    specs[7].divergence_distance = 1.5;
+    let mut sim7 = fleet[7].0.clone();
+    sim7.divergence_distance = 1.5;
+    let alone = sim7.run(fleet[7].1, &mut ());
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    batch.run(1_000);
+    let Status::Diverged {
+        time,
+        position_error,
+    } = alone.status
+    else {
+        panic!("alone it should diverge: {:?}", alone.status);
+    };
+    match batch.status(7) {
+        VehicleStatus::Diverged {
+            time: t,
+            position_error: e,
+        } => {
+            assert_eq!(t, time);
+            assert!((e - position_error).abs() < 1e-12, "{e} vs {position_error}");
+        }
+        other => panic!("vehicle 7: {other:?}"),
+    }
+    assert_eq!(batch.state(7), alone.final_state);
+    assert_eq!(batch.status(6), VehicleStatus::Flying);
+    assert!((batch.time(6) - 1.0).abs() < 1e-12);
+    // A reset flies it again (and it diverges again at once).
+    batch.reset(&[7]);
+    assert_eq!(batch.status(7), VehicleStatus::Flying);
+}
+
+#[test]
+fn settings_the_kernel_lacks_are_refused() {
+    let fleet = fleet();
+    let mut specs = specs(&fleet);
+    assert_eq!(Batch::new(DT, &[]).unwrap_err(), BatchError::Empty);
+    assert!(matches!(Batch::new(-1.0, &specs), Err(BatchError::Param(_))));
+    specs[3].controller.attitude_error = AttitudeError::Paper;
+    assert_eq!(
+        Batch::new(DT, &specs).unwrap_err(),
+        BatchError::Unsupported {
+            vehicle: 3,
+            what: "attitude_error = \"paper\""
+        }
+    );
+    specs[3].controller.attitude_error = AttitudeError::Geodesic;
+    specs[4].controller.allocation = Allocation::Prioritized;
+    assert!(matches!(
+        Batch::new(DT, &specs),
+        Err(BatchError::Unsupported { vehicle: 4, .. })
+    ));
+}
+
+#[test]
+fn many_vehicles_in_partial_blocks_read_back_in_order() {
+    // 2·LANES + 1 vehicles: the last block is mostly padding.
+    let fleet = fleet();
+    let n = 2 * LANES + 1;
+    let specs: Vec<_> = (0..n)
+        .map(|i| {
+            let (sim, s) = &fleet[i % fleet.len()];
+            Batch::spec_of(sim, *s, i as u64).unwrap()
+        })
+        .collect();
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    batch.run(300);
+    let mut states = vec![fleet[0].1; n];
+    batch.write_states(&mut states);
+    for (i, s) in states.iter().enumerate() {
+        let (sim, x) = &fleet[i % fleet.len()];
+        let short = Simulation {
+            clock: Clock::new(DT, 0.3, 10.0, None).unwrap(),
+            ..sim.clone()
+        };
+        assert_close(s, &short.run(*x, &mut ()).final_state, &format!("vehicle {i}"));
+    }
+}
