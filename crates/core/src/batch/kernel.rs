@@ -1,7 +1,8 @@
 //! The lane kernel: reference, cascade, RK4 and bookkeeping for one block.
 //!
 //! Per step and block: (1) each flying lane's reference from its own
-//! [`crate::trajectory::Trajectory`] (scalar, gathered into the block);
+//! [`crate::trajectory::Trajectory`] (circles over the lanes, the others
+//! scalar, gathered into the block);
 //! (2) the cascade over the lanes; (3) one RK4 step of the plant over the
 //! lanes, voltages held, quaternion renormalised; (4) per lane, the checks of
 //! `Simulation::run` (divergence before the step, finiteness after it).
@@ -13,11 +14,12 @@
 //! 7, 8 geodesic, mixer clamp, 13) reformulated without the transcendentals
 //! that would stop vectorisation: the desired quaternion comes from the
 //! thrust direction by half-angle formulas instead of `asin`, `atan2` and
-//! three `sin_cos`; the geodesic error's angle uses [`atan_pos`]. These agree
+//! three `sin_cos`; the geodesic error's angle uses [`atan_pos`], and `sin_cos(ψ_d/2)` is
+//! [`sin_cos`] (`sin ψ_d`, `cos ψ_d` by the double-angle formulas). These agree
 //! with the scalar cascade to rounding (a few ulp).
 
 use super::VehicleStatus;
-use super::lanes::{LANES, V, atan_pos};
+use super::lanes::{LANES, V, atan_pos, sin_cos};
 use super::soa::{Block, LaneReference, LaneState, Params};
 use crate::trajectory::Reference;
 
@@ -38,9 +40,9 @@ impl LaneDot {
         Self {
             p: add3(&self.p, &o.p),
             v: add3(&self.v, &o.v),
-            q: core::array::from_fn(|i| self.q[i] + o.q[i]),
+            q: a4(|i| self.q[i] + o.q[i]),
             w: add3(&self.w, &o.w),
-            o: core::array::from_fn(|i| self.o[i] + o.o[i]),
+            o: a4(|i| self.o[i] + o.o[i]),
         }
     }
 
@@ -48,13 +50,25 @@ impl LaneDot {
     #[inline(always)]
     fn scale(&self, h: f64) -> Self {
         Self {
-            p: self.p.map(|x| x * h),
-            v: self.v.map(|x| x * h),
-            q: self.q.map(|x| x * h),
-            w: self.w.map(|x| x * h),
-            o: self.o.map(|x| x * h),
+            p: a3(|i| self.p[i] * h),
+            v: a3(|i| self.v[i] * h),
+            q: a4(|i| self.q[i] * h),
+            w: a3(|i| self.w[i] * h),
+            o: a4(|i| self.o[i] * h),
         }
     }
+}
+
+/// `[f(0), f(1), f(2)]`, built in place.
+#[inline(always)]
+fn a3(f: impl Fn(usize) -> V) -> [V; 3] {
+    [f(0), f(1), f(2)]
+}
+
+/// `[f(0), f(1), f(2), f(3)]`, built in place.
+#[inline(always)]
+fn a4(f: impl Fn(usize) -> V) -> [V; 4] {
+    [f(0), f(1), f(2), f(3)]
 }
 
 #[inline(always)]
@@ -91,7 +105,7 @@ fn qmul(a: &[V; 4], b: &[V; 4]) -> [V; 4] {
 fn derivative(s: &LaneState, u: &[V; 4], p: &Params) -> LaneDot {
     let zero = V::splat(0.0);
     // Eq. (3).
-    let sq: [V; 4] = core::array::from_fn(|i| s.o[i] * s.o[i]);
+    let sq: [V; 4] = a4(|i| s.o[i] * s.o[i]);
     let (s1, s2, s3, s4) = (sq[0], sq[1], sq[2], sq[3]);
     let thrust = p.k * (s1 + s2 + s3 + s4);
     let torque = [
@@ -103,22 +117,24 @@ fn derivative(s: &LaneState, u: &[V; 4], p: &Params) -> LaneDot {
     // t = 2 q_v × r, q_w t + q_v × t + r.
     let qv = [s.q[1], s.q[2], s.q[3]];
     let rhs = [zero, zero, thrust];
-    let t = cross(&qv, &rhs).map(|x| x * 2.0);
+    let t = cross(&qv, &rhs);
+    let t = a3(|i| t[i] * 2.0);
     let c = cross(&qv, &t);
-    let thrust_i: [V; 3] = core::array::from_fn(|i| t[i] * s.q[0] + c[i] + rhs[i]);
+    let thrust_i: [V; 3] = a3(|i| t[i] * s.q[0] + c[i] + rhs[i]);
     let acceleration = [
         thrust_i[0] / p.mass - zero,
         thrust_i[1] / p.mass - zero,
         thrust_i[2] / p.mass - p.gravity,
     ];
     // Eq. (5).
-    let momentum: [V; 3] = core::array::from_fn(|i| p.inertia[i] * s.w[i]);
+    let momentum: [V; 3] = a3(|i| p.inertia[i] * s.w[i]);
     let gyro = cross(&s.w, &momentum);
-    let angular: [V; 3] = core::array::from_fn(|i| (torque[i] - gyro[i]) * p.inverse_inertia[i]);
+    let angular: [V; 3] = a3(|i| (torque[i] - gyro[i]) * p.inverse_inertia[i]);
     // q̇ = ½ q ⊗ (0, ω).
-    let qd = qmul(&s.q, &[zero, s.w[0], s.w[1], s.w[2]]).map(|x| x * 0.5);
+    let qd = qmul(&s.q, &[zero, s.w[0], s.w[1], s.w[2]]);
+    let qd = a4(|i| qd[i] * 0.5);
     // Eq. (6).
-    let od: [V; 4] = core::array::from_fn(|i| (p.idle * u[i] - s.o[i]) / p.time_constant);
+    let od: [V; 4] = a4(|i| (p.idle * u[i] - s.o[i]) / p.time_constant);
     LaneDot {
         p: s.v,
         v: acceleration,
@@ -131,27 +147,30 @@ fn derivative(s: &LaneState, u: &[V; 4], p: &Params) -> LaneDot {
 /// `x + h ẋ` with the quaternion renormalised, as `State::advanced` does.
 #[inline(always)]
 fn advanced(s: &LaneState, d: &LaneDot, h: f64) -> LaneState {
-    let q: [V; 4] = core::array::from_fn(|i| s.q[i] + d.q[i] * h);
+    let q: [V; 4] = a4(|i| s.q[i] + d.q[i] * h);
     // nalgebra's norm of (x, y, z, w): (x² + z²) + (y² + w²).
     let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
     let n = ((x * x + z * z) + (y * y + w * w)).sqrt();
     LaneState {
-        p: core::array::from_fn(|i| s.p[i] + d.p[i] * h),
-        v: core::array::from_fn(|i| s.v[i] + d.v[i] * h),
-        q: q.map(|c| c / n),
-        w: core::array::from_fn(|i| s.w[i] + d.w[i] * h),
-        o: core::array::from_fn(|i| s.o[i] + d.o[i] * h),
+        p: a3(|i| s.p[i] + d.p[i] * h),
+        v: a3(|i| s.v[i] + d.v[i] * h),
+        q: a4(|i| q[i] / n),
+        w: a3(|i| s.w[i] + d.w[i] * h),
+        o: a4(|i| s.o[i] + d.o[i] * h),
     }
 }
 
 /// One classical RK4 step, as [`crate::dynamics::rk4_step`].
 #[inline(always)]
 fn rk4(s: &LaneState, u: &[V; 4], p: &Params, h: f64) -> LaneState {
+    // The sums in rk4_step's order, (k1 + k4) + (k2 + k3)·2, each formed
+    // as soon as its terms exist, so that fewer stages are live at once.
     let k1 = derivative(s, u, p);
     let k2 = derivative(&advanced(s, &k1, 0.5 * h), u, p);
     let k3 = derivative(&advanced(s, &k2, 0.5 * h), u, p);
+    let k23 = k2.add(&k3);
     let k4 = derivative(&advanced(s, &k3, h), u, p);
-    let k = k1.add(&k4).add(&k2.add(&k3).scale(2.0)).scale(1.0 / 6.0);
+    let k = k1.add(&k4).add(&k23.scale(2.0)).scale(1.0 / 6.0);
     advanced(s, &k, h)
 }
 
@@ -170,8 +189,8 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     let path = |a: V, b: V| r.is_path.select(|x| x != 0.0, a, b);
 
     // Eq. (9): a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d) [+ r̈_d].
-    let e_r: [V; 3] = core::array::from_fn(|i| s.p[i] - r.r[i]);
-    let a: [V; 3] = core::array::from_fn(|i| {
+    let e_r: [V; 3] = a3(|i| s.p[i] - r.r[i]);
+    let a: [V; 3] = a3(|i| {
         let a = -(p.kp_t[i] * e_r[i]) - p.kv_t[i] * (s.v[i] - r.v[i]);
         p.feedforward.select(|f| f != 0.0, a + r.a[i], a)
     });
@@ -195,7 +214,7 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     //   w < 0: sin(θ/2) = ±√((h − w)/2h) (sign of u), cos(θ/2) = |u| / (2h |sin(θ/2)|).
     // n = 0 (free fall asked) gives a level q_d, h = 0 gives θ_d = 0, as
     // `thrust_and_tilt` does.
-    let (shy, chy) = (r.sin_half_yaw, r.cos_half_yaw);
+    let (shy, chy) = sin_cos(r.yaw * 0.5);
     let sy = (shy * chy) * 2.0;
     let cy = chy * chy - shy * shy;
     let u = ax * cy + ay * sy;
@@ -209,15 +228,11 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     let mut s_pitch = [0.0; LANES];
     for i in 0..LANES {
         let (u, w, h) = (u.0[i], az_g.0[i], safe_h.0[i]);
-        if w >= 0.0 {
-            let c = ((h + w) / (h * 2.0)).sqrt();
-            c_pitch[i] = c;
-            s_pitch[i] = u / ((h * 2.0) * c);
-        } else {
-            let s = ((h - w) / (h * 2.0)).sqrt();
-            s_pitch[i] = s.copysign(u);
-            c_pitch[i] = u.abs() / ((h * 2.0) * s);
-        }
+        let up = w >= 0.0;
+        let root = (if up { h + w } else { h - w } / (h * 2.0)).sqrt();
+        let other = if up { u } else { u.abs() } / ((h * 2.0) * root);
+        c_pitch[i] = if up { root } else { other };
+        s_pitch[i] = if up { other } else { root.copysign(u) };
     }
     let (c_pitch, s_pitch) = (V(c_pitch), V(s_pitch));
     let level = n.select(|n| n > 0.0, zero, one);
@@ -235,13 +250,13 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
 
     // Attitude schedule lanes: q_d, ω_d and thrust given.
     let thrust = path(thrust_path, r.thrust_to_weight * p.mass * p.gravity);
-    let qd: [V; 4] = core::array::from_fn(|i| path(q_path[i], r.q[i]));
-    let wd: [V; 3] = core::array::from_fn(|i| path(zero, r.w[i]));
+    let qd: [V; 4] = a4(|i| path(q_path[i], r.q[i]));
+    let wd: [V; 3] = a3(|i| path(zero, r.w[i]));
 
     // Eq. (8), geodesic: q_e = q_d* ⊗ q on q_e.w ≥ 0, e = 2 ln q_e.
     let qe = qmul(&[qd[0], -qd[1], -qd[2], -qd[3]], &s.q);
     let flip = qe[0].select(|w| w < 0.0, V::splat(-1.0), one);
-    let qe = qe.map(|c| c * flip);
+    let qe = a4(|i| qe[i] * flip);
     let (vx, vy, vz) = (qe[1], qe[2], qe[3]);
     let vn = (vx * vx + vy * vy + vz * vz).sqrt();
     let scale = vn.select(
@@ -249,14 +264,12 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
         zero,
         atan_pos(vn, qe[0]) / vn.select(|n| n == 0.0, one, vn),
     );
-    let err = [vx, vy, vz].map(|c| {
-        let l = c * scale;
-        vn.select(|n| n == 0.0, zero, l) * 2.0
-    });
+    let v = [vx, vy, vz];
+    let err = a3(|i| vn.select(|n| n == 0.0, zero, v[i] * scale) * 2.0);
     // τ = ω × Iω + I (−K_pr e − K_vr (ω − ω_d)).
-    let iw: [V; 3] = core::array::from_fn(|i| p.inertia[i] * s.w[i]);
+    let iw: [V; 3] = a3(|i| p.inertia[i] * s.w[i]);
     let gyro = cross(&s.w, &iw);
-    let torque: [V; 3] = core::array::from_fn(|i| {
+    let torque: [V; 3] = a3(|i| {
         let wanted = -(p.kp_r[i] * err[i]) - p.kv_r[i] * (s.w[i] - wd[i]);
         gyro[i] + p.inertia[i] * wanted
     });
@@ -272,10 +285,10 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
         (ma - mb + mc - md) * 0.25,
         (ma - mb - mc + md) * 0.25,
     ];
-    let speeds_d = squares.map(|x| x.clamp(zero, p.max_square).sqrt());
+    let speeds_d = a4(|i| squares[i].clamp(zero, p.max_square).sqrt());
 
     // Eq. (13).
-    let voltages: [V; 4] = core::array::from_fn(|i| {
+    let voltages: [V; 4] = a4(|i| {
         ((p.one_minus_tk * s.o[i] + p.tk * speeds_d[i]) * p.inverse_idle).clamp(zero, one)
     });
     Control {
@@ -284,15 +297,20 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     }
 }
 
-/// Gathers each flying lane's reference at its own time.
+/// Gathers each flying lane's reference at its own time: circles over the
+/// lanes (as `Circle::sample` computes them, with [`sin_cos`]), every
+/// other trajectory by its own scalar `Trajectory::reference`.
 #[inline(always)]
 fn gather_references(b: &mut Block, dt: f64) {
     let r = &mut b.reference;
+    let p = &b.params;
     for i in 0..LANES {
-        if !b.status[i].is_flying() {
+        let t = b.tick[i] as f64 * dt;
+        r.time.0[i] = t;
+        if !b.status[i].is_flying() || p.circle.0[i] != 0.0 {
             continue;
         }
-        match b.trajectory[i].reference(b.tick[i] as f64 * dt) {
+        match b.trajectory[i].reference(t) {
             Reference::Path(pp) => {
                 r.is_path.0[i] = 1.0;
                 for a in 0..3 {
@@ -300,9 +318,7 @@ fn gather_references(b: &mut Block, dt: f64) {
                     r.v[a].0[i] = pp.velocity[a];
                     r.a[a].0[i] = pp.acceleration[a];
                 }
-                let (s, c) = (pp.yaw * 0.5).sin_cos();
-                r.sin_half_yaw.0[i] = s;
-                r.cos_half_yaw.0[i] = c;
+                r.yaw.0[i] = pp.yaw;
             }
             Reference::Attitude(ap) => {
                 r.is_path.0[i] = 0.0;
@@ -318,6 +334,34 @@ fn gather_references(b: &mut Block, dt: f64) {
             }
         }
     }
+    if p.circle.0.iter().all(|&c| c == 0.0) {
+        return;
+    }
+    // x_d = Cx + R cos ωt, y_d = Cy + R sin ωt, z_d = H and derivatives.
+    let w = p.circle_rate;
+    let angle = w * r.time;
+    let (s, c) = sin_cos(angle);
+    let rad = p.circle_radius;
+    let zero = V::splat(0.0);
+    let circle = |new: V, old: V| p.circle.select(|x| x != 0.0, new, old);
+    r.is_path = circle(V::splat(1.0), r.is_path);
+    r.r = [
+        circle(p.circle_center[0] + rad * c, r.r[0]),
+        circle(p.circle_center[1] + rad * s, r.r[1]),
+        circle(p.circle_altitude, r.r[2]),
+    ];
+    r.v = [
+        circle(-rad * w * s, r.v[0]),
+        circle(rad * w * c, r.v[1]),
+        circle(zero, r.v[2]),
+    ];
+    r.a = [
+        circle(-rad * w * w * c, r.a[0]),
+        circle(-rad * w * w * s, r.a[1]),
+        circle(zero, r.a[2]),
+    ];
+    let yaw = p.circle_follow.select(|f| f != 0.0, angle, p.circle_yaw);
+    r.yaw = circle(yaw, r.yaw);
 }
 
 /// `0` for a lane whose every component is finite, NaN otherwise.
@@ -414,6 +458,13 @@ fn run_avx2(blocks: &mut [Block], dt: f64, steps: u64) {
     run_inline(blocks, dt, steps);
 }
 
+/// `run_inline` compiled with AVX-512F: 512-bit registers, and 32 of them.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn run_avx512(blocks: &mut [Block], dt: f64, steps: u64) {
+    run_inline(blocks, dt, steps);
+}
+
 /// `run_inline` for the machine's baseline (SSE2 on x86-64).
 fn run_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
     run_inline(blocks, dt, steps);
@@ -423,6 +474,12 @@ fn run_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
 /// stays in cache over the steps). Picks the AVX2 build at run time when the
 /// CPU has it; both builds compute the same bits.
 pub(crate) fn run_blocks(blocks: &mut [Block], dt: f64, steps: u64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        unsafe { run_avx512(blocks, dt, steps) };
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2, checked just above.

@@ -13,7 +13,8 @@ use super::lanes::{LANES, V};
 use crate::control::CascadeConfig;
 use crate::dynamics::State;
 use crate::environment::Environment;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Trajectory, Yaw};
+use core::f64::consts::TAU;
 use crate::vehicle::Vehicle;
 
 /// The plant state of a block's lanes (the fields of [`State`]).
@@ -31,7 +32,7 @@ pub(crate) struct LaneState {
     pub o: [V; 4],
 }
 
-/// Vehicle, environment and controller parameters of a block's lanes.
+/// Vehicle, environment, controller and circle parameters of a block's lanes.
 ///
 /// Derived values are computed exactly as the scalar code computes them
 /// (`k·ly` as the mixer forms it, `1/Ω_idle` as the actuator forms it, ...),
@@ -76,20 +77,31 @@ pub(crate) struct Params {
     pub feedforward: V,
     /// The divergence distance, m.
     pub divergence: V,
+    /// 1 where the trajectory is a [`Circle`] (its reference is computed
+    /// over the lanes), 0 elsewhere; then its centre, radius, altitude,
+    /// `ω = 2π/T`, 1 where the yaw follows and the fixed yaw.
+    pub circle: V,
+    pub circle_center: [V; 2],
+    pub circle_radius: V,
+    pub circle_altitude: V,
+    pub circle_rate: V,
+    pub circle_follow: V,
+    pub circle_yaw: V,
 }
 
 /// The reference of the current step, per lane.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct LaneReference {
+    /// The lane's time since its reset, s.
+    pub time: V,
     /// 1 for a path point, 0 for an attitude point.
     pub is_path: V,
     /// `r_d`, `ṙ_d`, `r̈_d` (path lanes).
     pub r: [V; 3],
     pub v: [V; 3],
     pub a: [V; 3],
-    /// `sin(ψ_d/2)`, `cos(ψ_d/2)` (path lanes).
-    pub sin_half_yaw: V,
-    pub cos_half_yaw: V,
+    /// `ψ_d`, rad (path lanes).
+    pub yaw: V,
     /// `q_d` (attitude lanes): w, x, y, z.
     pub q: [V; 4],
     /// `ω_d`, rad/s, body (attitude lanes).
@@ -192,6 +204,20 @@ impl Block {
         p.max_square.0[i] = motor.max_speed() * motor.max_speed();
         p.feedforward.0[i] = f64::from(u8::from(c.acceleration_feedforward));
         p.divergence.0[i] = s.divergence_distance;
+        if let Trajectory::Circle(c) = &s.trajectory {
+            p.circle.0[i] = 1.0;
+            p.circle_center[0].0[i] = c.center().x;
+            p.circle_center[1].0[i] = c.center().y;
+            p.circle_radius.0[i] = c.radius();
+            p.circle_altitude.0[i] = c.altitude();
+            p.circle_rate.0[i] = TAU / c.period();
+            let (follow, yaw) = match c.yaw() {
+                Yaw::Follow => (1.0, 0.0),
+                Yaw::Fixed(y) => (0.0, y),
+            };
+            p.circle_follow.0[i] = follow;
+            p.circle_yaw.0[i] = yaw;
+        }
     }
 
     /// Writes lane `i`'s state.

@@ -83,6 +83,24 @@ impl Circle {
         self.center
     }
 
+    /// `R`, m.
+    #[must_use]
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// `H`, m.
+    #[must_use]
+    pub fn altitude(&self) -> f64 {
+        self.altitude
+    }
+
+    /// How the yaw reference moves.
+    #[must_use]
+    pub fn yaw(&self) -> Yaw {
+        self.yaw
+    }
+
     /// The reference at `t`, with its exact derivatives.
     #[must_use]
     #[inline]
