@@ -33,6 +33,7 @@
 //! | `paper_circle_end_to_end_ms` | `{"median", "min", "max"}`: wall time of parse + run + log.csv + summary.json, ms |
 //! | `paper_circle_real_time_factor` | `{"median", "min", "max"}`: simulated time over that wall time |
 //! | `paper_circle_log_rows` | rows written to log.csv |
+//! | `batch` | the batch engine's figures: see `bench_batch.rs` for its keys |
 //!
 //! `min` and `max` are the extremes of the runs in the key's own unit (so
 //! the slowest run gives the `min` steps per second).
@@ -70,7 +71,7 @@ pub struct Spread {
 impl Spread {
     /// The median (the mean of the middle two for an even count), minimum
     /// and maximum of `values` (not empty).
-    fn of(values: &[f64]) -> Self {
+    pub(super) fn of(values: &[f64]) -> Self {
         assert!(!values.is_empty(), "no runs to summarise");
         let mut v = values.to_vec();
         v.sort_by(f64::total_cmp);
@@ -120,11 +121,15 @@ pub struct Report {
     pub paper_circle_end_to_end_ms: Spread,
     pub paper_circle_real_time_factor: Spread,
     pub paper_circle_log_rows: u64,
+    /// `None` only in the short runs of the tests.
+    pub batch: Option<super::bench_batch::BatchReport>,
 }
 
 pub fn bench(json: bool) -> Result<ExitCode, CliError> {
     let text = crate::builtin::get(SCENARIO).expect("paper-circle is built in");
-    let report = measure(text, REPEATS)?;
+    let mut report = measure(text, REPEATS)?;
+    let s = quatcopter_scenario::parse(text, &format!("{SCENARIO} (built-in)"))?;
+    report.batch = Some(super::bench_batch::measure_default(&s)?);
     if json {
         let line =
             serde_json::to_string(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
@@ -177,6 +182,7 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
         paper_circle_end_to_end_ms: Spread::of(&ms),
         paper_circle_real_time_factor: Spread::of(&factors),
         paper_circle_log_rows: rows,
+        batch: None,
     })
 }
 
@@ -327,6 +333,9 @@ fn print_table(r: &Report) {
         f.max,
         r.paper_circle_log_rows
     );
+    if let Some(b) = &r.batch {
+        super::bench_batch::print(b);
+    }
 }
 
 #[cfg(test)]
@@ -385,6 +394,7 @@ mod tests {
             "paper_circle_end_to_end_ms",
             "paper_circle_real_time_factor",
             "paper_circle_log_rows",
+            "batch",
         ] {
             assert!(json.get(key).is_some(), "missing {key}");
         }

@@ -1,6 +1,7 @@
 //! The subcommands: each a thin wrapper over the core and the scenario crate.
 
 mod bench;
+mod bench_batch;
 mod check;
 mod plot;
 mod run;

@@ -152,6 +152,27 @@ impl Batch {
         size_of::<Block>() / LANES
     }
 
+    /// The kernel build this CPU runs: `"avx512f"`, `"avx2"` or
+    /// `"baseline"` (all compute the same bits).
+    #[must_use]
+    pub fn kernel() -> &'static str {
+        kernel::kernel_name()
+    }
+
+    /// Threads [`Batch::run`] shares the blocks over (1 without the
+    /// `parallel` feature).
+    #[must_use]
+    pub fn threads() -> usize {
+        #[cfg(feature = "parallel")]
+        {
+            rayon::current_num_threads()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            1
+        }
+    }
+
     /// One step of every flying vehicle.
     pub fn step(&mut self) {
         self.run(1);

@@ -489,6 +489,21 @@ pub(crate) fn run_blocks(blocks: &mut [Block], dt: f64, steps: u64) {
     run_baseline(blocks, dt, steps);
 }
 
+/// The build [`run_blocks`] picks on this CPU: `"avx512f"`, `"avx2"` or
+/// `"baseline"`.
+pub(crate) fn kernel_name() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "avx512f";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "baseline"
+}
+
 /// The baseline build alone (tests compare it with the AVX2 one).
 pub(crate) fn run_blocks_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
     run_baseline(blocks, dt, steps);

@@ -1,0 +1,211 @@
+//! The batch figures of `quatcopter bench`: many paper-circle vehicles
+//! stepped together by `quatcopter_core::batch::Batch`.
+//!
+//! For each `N` of [`SIZES`], `N` vehicles of the built-in `paper-circle`
+//! scenario (the same vehicle, `CascadeConfig::paper()` cascade, circle
+//! and dt = 1 ms as `Simulation::run` flies; vehicle `i` starts
+//! `i mod 1000` mm further out, so that no two lanes are alike) are built
+//! into one batch and stepped by `Batch::run` for about [`WORK`]
+//! vehicle-steps (at least [`MIN_STEPS`] steps), on every core rayon finds.
+//! One untimed warm-up run, then [`REPEATS`] timed runs, continuing the
+//! same flight; the figure is vehicle-steps per second (median, min, max).
+//! After the largest batch, the process's peak resident memory (`VmHWM`
+//! of `/proc/self/status`, Linux only) is read.
+//!
+//! `--json` keys, under `batch` (stable):
+//!
+//! | key | value |
+//! |---|---|
+//! | `kernel` | the build the CPU runs: `"avx512f"`, `"avx2"` or `"baseline"` |
+//! | `lanes` | vehicles per SIMD block |
+//! | `threads` | rayon threads |
+//! | `bytes_per_vehicle` | the batch's memory per vehicle (its structure of arrays), bytes |
+//! | `repeats` | timed runs behind every figure |
+//! | `sizes` | one object per `N`: `{"vehicles", "steps", "vehicle_steps_per_s": {"median", "min", "max"}, "ns_per_vehicle_step"}` (`ns_per_vehicle_step` is wall time over vehicle-steps at the median, all threads together) |
+//! | `peak_rss_mib` | peak resident memory of the whole process after the largest batch, MiB (`null` where `/proc` is missing) |
+//! | `peak_rss_vehicles` | the `N` of that batch |
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use quatcopter_core::batch::{Batch, LANES, VehicleSpec};
+use quatcopter_core::nalgebra::Vector3;
+use quatcopter_scenario::Scenario;
+use serde::Serialize;
+
+use super::bench::Spread;
+use crate::error::CliError;
+
+/// The batch sizes measured.
+pub const SIZES: [usize; 6] = [1, 10, 100, 1_000, 10_000, 100_000];
+/// Vehicle-steps per timed run, about.
+const WORK: u64 = 2_000_000;
+/// Steps per timed run, at least.
+const MIN_STEPS: u64 = 10;
+/// Timed runs per size.
+const REPEATS: usize = 5;
+
+/// One batch size's figure.
+#[derive(Debug, Clone, Serialize)]
+pub struct SizeFigure {
+    pub vehicles: usize,
+    pub steps: u64,
+    pub vehicle_steps_per_s: Spread,
+    pub ns_per_vehicle_step: f64,
+}
+
+/// The batch section of the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct BatchReport {
+    pub kernel: &'static str,
+    pub lanes: usize,
+    pub threads: usize,
+    pub bytes_per_vehicle: usize,
+    pub repeats: usize,
+    pub sizes: Vec<SizeFigure>,
+    pub peak_rss_mib: Option<f64>,
+    pub peak_rss_vehicles: usize,
+}
+
+/// `n` vehicles of scenario `s`, vehicle `i` starting `i mod 1000` mm
+/// further out along x.
+fn specs(s: &Scenario, n: usize) -> Result<Vec<VehicleSpec>, CliError> {
+    let base = Batch::spec_of(&s.simulation, s.initial, s.seed).map_err(bench_error)?;
+    Ok((0..n)
+        .map(|i| {
+            let mut spec = base.clone();
+            spec.initial.position_i += Vector3::new(1e-3 * (i % 1000) as f64, 0.0, 0.0);
+            spec.seed = s.seed.wrapping_add(i as u64);
+            spec
+        })
+        .collect())
+}
+
+fn bench_error(e: impl std::fmt::Display) -> CliError {
+    CliError::RunFailed(format!("batch benchmark: {e}"))
+}
+
+/// Measures every size of `sizes`, `repeats` timed runs of about `work`
+/// vehicle-steps each.
+pub fn measure(
+    s: &Scenario,
+    sizes: &[usize],
+    work: u64,
+    repeats: usize,
+) -> Result<BatchReport, CliError> {
+    let dt = s.simulation.clock.dt();
+    let mut figures = Vec::with_capacity(sizes.len());
+    for &n in sizes {
+        let mut batch = Batch::new(dt, &specs(s, n)?).map_err(bench_error)?;
+        let steps = (work / n as u64).max(MIN_STEPS);
+        let mut rates = Vec::with_capacity(repeats);
+        for i in 0..=repeats {
+            let start = Instant::now();
+            batch.run(black_box(steps));
+            let seconds = start.elapsed().as_secs_f64();
+            if i > 0 {
+                rates.push((n as u64 * steps) as f64 / seconds);
+            }
+        }
+        black_box(batch.state(0));
+        if !batch.status(n - 1).is_flying() {
+            return Err(bench_error(format!(
+                "vehicle {} of {n} stopped: {:?}",
+                n - 1,
+                batch.status(n - 1)
+            )));
+        }
+        let spread = Spread::of(&rates);
+        figures.push(SizeFigure {
+            vehicles: n,
+            steps,
+            ns_per_vehicle_step: 1e9 / spread.median,
+            vehicle_steps_per_s: spread,
+        });
+    }
+    Ok(BatchReport {
+        kernel: Batch::kernel(),
+        lanes: LANES,
+        threads: Batch::threads(),
+        bytes_per_vehicle: Batch::bytes_per_vehicle(),
+        repeats,
+        sizes: figures,
+        peak_rss_mib: peak_rss_mib(),
+        peak_rss_vehicles: sizes.iter().copied().max().unwrap_or(0),
+    })
+}
+
+/// `VmHWM` of `/proc/self/status`, MiB.
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// The batch figures at the default sizes.
+pub fn measure_default(s: &Scenario) -> Result<BatchReport, CliError> {
+    measure(s, &SIZES, WORK, REPEATS)
+}
+
+pub fn print(b: &BatchReport) {
+    println!(
+        "  batch (Batch::run, {} kernel, {} lanes, {} threads, {} bytes/vehicle), median of {} runs [min, max]:",
+        b.kernel, b.lanes, b.threads, b.bytes_per_vehicle, b.repeats
+    );
+    for f in &b.sizes {
+        let s = &f.vehicle_steps_per_s;
+        println!(
+            "    N = {:<7} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step  ({} steps)",
+            f.vehicles,
+            s.median / 1e6,
+            s.min / 1e6,
+            s.max / 1e6,
+            f.ns_per_vehicle_step,
+            f.steps
+        );
+    }
+    match b.peak_rss_mib {
+        Some(m) => println!(
+            "    peak memory (VmHWM) after {} vehicles: {m:.1} MiB",
+            b.peak_rss_vehicles
+        ),
+        None => println!("    peak memory: not available on this system"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn measures_small_batches_and_reports_every_key() {
+        let text = crate::builtin::get("paper-circle").unwrap();
+        let s = quatcopter_scenario::parse(text, "paper-circle").unwrap();
+        let b = measure(&s, &[1, 9], 900, 2).unwrap();
+        assert_eq!(b.sizes.len(), 2);
+        assert_eq!(b.sizes[0].steps, 900);
+        assert_eq!(b.sizes[1].steps, 100);
+        assert!(b.bytes_per_vehicle > 0 && b.lanes >= 1 && b.threads >= 1);
+        for f in &b.sizes {
+            let s = f.vehicle_steps_per_s;
+            assert!(s.min > 0.0 && s.min <= s.median && s.median <= s.max, "{s:?}");
+        }
+        let json = serde_json::to_value(&b).unwrap();
+        for key in [
+            "kernel",
+            "lanes",
+            "threads",
+            "bytes_per_vehicle",
+            "repeats",
+            "sizes",
+            "peak_rss_mib",
+            "peak_rss_vehicles",
+        ] {
+            assert!(json.get(key).is_some(), "missing {key}");
+        }
+        for key in ["vehicles", "steps", "vehicle_steps_per_s", "ns_per_vehicle_step"] {
+            assert!(json["sizes"][0].get(key).is_some(), "missing sizes.{key}");
+        }
+    }
+}
