@@ -10,9 +10,7 @@
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
 use quatcopter_core::batch::{Batch, BatchError, LANES, VehicleSpec, VehicleStatus};
-use quatcopter_core::control::{
-    Allocation, AttitudeError, Cascade, CascadeConfig, Gains,
-};
+use quatcopter_core::control::{Allocation, AttitudeError, Cascade, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
 use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
@@ -155,11 +153,17 @@ fn fleet() -> Vec<(Simulation, State)> {
     // 0: the paper's circle.
     let v = px4();
     let s0 = rest(&v, &earth, [3.5, -1.0, 2.0]);
-    out.push((simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)), s0));
+    out.push((
+        simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)),
+        s0,
+    ));
     // 1: a fast circle with a fixed heading, small vehicle, own gains.
     let v = small();
     let s1 = rest(&v, &earth, [1.5, -0.5, 1.0]);
-    out.push((simulation(v, earth, custom, circle(1.2, 1.5, 6.0, Yaw::Fixed(0.4))), s1));
+    out.push((
+        simulation(v, earth, custom, circle(1.2, 1.5, 6.0, Yaw::Fixed(0.4))),
+        s1,
+    ));
     // 2: heavy vehicle hovering after a tilted, spinning, moving start.
     let v = heavy();
     let mut s2 = rest(&v, &earth, [-1.0, 2.0, 3.0]);
@@ -190,12 +194,18 @@ fn fleet() -> Vec<(Simulation, State)> {
     let v = heavy();
     let mut s7 = rest(&v, &earth, [0.0, 0.0, 0.5]);
     s7.velocity_i = Vector3::new(0.0, 0.5, 0.0);
-    out.push((simulation(v, earth, custom, circle(2.0, 1.0, 12.0, Yaw::Follow)), s7));
+    out.push((
+        simulation(v, earth, custom, circle(2.0, 1.0, 12.0, Yaw::Follow)),
+        s7,
+    ));
     // 8: the PX4 vehicle at the paper's circle's start (a plain copy of 0
     // with another start).
     let v = px4();
     let s8 = rest(&v, &earth, [3.5, -1.0, 2.0]);
-    out.push((simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)), s8));
+    out.push((
+        simulation(v, earth, paper, circle(3.0, 2.0, 60.0, Yaw::Follow)),
+        s8,
+    ));
     out
 }
 
@@ -233,7 +243,10 @@ const TOL: [f64; 5] = [1e-9, 1e-9, 1e-9, 1e-8, 1e-7];
 fn assert_close(a: &State, b: &State, what: &str) {
     let d = diff(a, b);
     for (k, (d, t)) in d.iter().zip(TOL).enumerate() {
-        assert!(d <= &t, "{what}: component {k} differs by {d:e} (tolerance {t:e}): {a:?} vs {b:?}");
+        assert!(
+            d <= &t,
+            "{what}: component {k} differs by {d:e} (tolerance {t:e}): {a:?} vs {b:?}"
+        );
     }
 }
 
@@ -247,12 +260,21 @@ fn every_vehicle_flies_as_it_does_alone() {
     for k in 0..=(STEPS / EVERY) as usize {
         for (v, (samples, _)) in alone.iter().enumerate() {
             let b = batch.state(v);
-            assert_close(&b, &samples[k], &format!("vehicle {v} at t = {} s", k as f64 * 0.5));
+            assert_close(
+                &b,
+                &samples[k],
+                &format!("vehicle {v} at t = {} s", k as f64 * 0.5),
+            );
             let d = diff(&b, &samples[k]);
             for i in 0..5 {
                 worst[i] = worst[i].max(d[i]);
             }
-            assert!((batch.time(v) - k as f64 * EVERY as f64 * DT).abs() < 1e-12, "vehicle {v}: {:?} at {}", batch.status(v), batch.time(v));
+            assert!(
+                (batch.time(v) - k as f64 * EVERY as f64 * DT).abs() < 1e-12,
+                "vehicle {v}: {:?} at {}",
+                batch.status(v),
+                batch.time(v)
+            );
         }
         if k < (STEPS / EVERY) as usize {
             batch.run(EVERY);
@@ -260,14 +282,27 @@ fn every_vehicle_flies_as_it_does_alone() {
     }
     for (v, (_, status)) in alone.iter().enumerate() {
         assert_eq!(*status, Status::Completed, "vehicle {v} alone");
-        assert_eq!(batch.status(v), VehicleStatus::Flying, "vehicle {v} in the batch");
+        assert_eq!(
+            batch.status(v),
+            VehicleStatus::Flying,
+            "vehicle {v} in the batch"
+        );
         assert_eq!(batch.seed(v), 100 + v as u64);
     }
     // The differences are rounding, not zero everywhere nor near the bound.
     eprintln!("worst differences over the fleet: {worst:?}");
     // They are also real flights: the circle vehicle went a sixth of the way round.
     let p = batch.state(0).position_i;
-    assert!((p - Vector3::new(0.5 + 3.0 * (core::f64::consts::TAU / 6.0).cos(), -1.0 + 3.0 * (core::f64::consts::TAU / 6.0).sin(), 2.0)).norm() < 0.5, "{p:?}");
+    assert!(
+        (p - Vector3::new(
+            0.5 + 3.0 * (core::f64::consts::TAU / 6.0).cos(),
+            -1.0 + 3.0 * (core::f64::consts::TAU / 6.0).sin(),
+            2.0
+        ))
+        .norm()
+            < 0.5,
+        "{p:?}"
+    );
 }
 
 #[test]
@@ -277,16 +312,16 @@ fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
     let mut alone: Vec<State> = fleet.iter().map(|(_, s)| *s).collect();
     // Voltages that change every step and differ per vehicle and rotor.
     let volts = |step: u64, v: usize| {
-        Vector4::from_fn(|r, _| {
-            0.4 + 0.25 * ((step as f64) * 0.003 + (v * 4 + r) as f64).sin()
-        })
+        Vector4::from_fn(|r, _| 0.4 + 0.25 * ((step as f64) * 0.003 + (v * 4 + r) as f64).sin())
     };
     for step in 0..2_000 {
         let u: Vec<_> = (0..fleet.len()).map(|v| volts(step, v)).collect();
         batch.step_with_voltages(&u);
         for (v, ((sim, _), s)) in fleet.iter().zip(alone.iter_mut()).enumerate() {
             let input = Input { voltages: u[v] };
-            *s = rk4_step(s, DT, |x| derivative(x, &input, &sim.vehicle, &sim.environment));
+            *s = rk4_step(s, DT, |x| {
+                derivative(x, &input, &sim.vehicle, &sim.environment)
+            });
         }
     }
     for (v, s) in alone.iter().enumerate() {
@@ -307,20 +342,33 @@ fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
 }
 
 #[test]
-fn the_simd_and_baseline_builds_and_the_thread_split_agree_bit_for_bit() {
+fn every_kernel_build_and_the_thread_split_agree_bit_for_bit() {
     let fleet = fleet();
     let specs = specs(&fleet);
-    let mut a = Batch::new(DT, &specs).unwrap();
-    let mut b = Batch::new(DT, &specs).unwrap();
-    let mut c = Batch::new(DT, &specs).unwrap();
-    a.run(1500);
-    b.run_baseline(1500);
+    let mut threaded = Batch::new(DT, &specs).unwrap();
+    threaded.run(1500);
+    let mut stepped = Batch::new(DT, &specs).unwrap();
     for _ in 0..1500 {
-        c.step();
+        stepped.step();
+    }
+    for kernel in ["avx512f", "avx2", "baseline"] {
+        let mut b = Batch::new(DT, &specs).unwrap();
+        let used = b.run_with_kernel(kernel, 1500);
+        eprintln!("{kernel}: ran {used}");
+        for v in 0..fleet.len() {
+            assert_eq!(
+                b.state(v),
+                threaded.state(v),
+                "vehicle {v}: {used} and Batch::run"
+            );
+        }
     }
     for v in 0..fleet.len() {
-        assert_eq!(a.state(v), b.state(v), "vehicle {v}: AVX2 and baseline");
-        assert_eq!(a.state(v), c.state(v), "vehicle {v}: run(n) and n steps");
+        assert_eq!(
+            stepped.state(v),
+            threaded.state(v),
+            "vehicle {v}: run(n) and n steps"
+        );
     }
 }
 
@@ -393,7 +441,10 @@ fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
             position_error: e,
         } => {
             assert_eq!(t, time);
-            assert!((e - position_error).abs() < 1e-12, "{e} vs {position_error}");
+            assert!(
+                (e - position_error).abs() < 1e-12,
+                "{e} vs {position_error}"
+            );
         }
         other => panic!("vehicle 7: {other:?}"),
     }
@@ -410,7 +461,10 @@ fn settings_the_kernel_lacks_are_refused() {
     let fleet = fleet();
     let mut specs = specs(&fleet);
     assert_eq!(Batch::new(DT, &[]).unwrap_err(), BatchError::Empty);
-    assert!(matches!(Batch::new(-1.0, &specs), Err(BatchError::Param(_))));
+    assert!(matches!(
+        Batch::new(-1.0, &specs),
+        Err(BatchError::Param(_))
+    ));
     specs[3].controller.attitude_error = AttitudeError::Paper;
     assert_eq!(
         Batch::new(DT, &specs).unwrap_err(),
@@ -448,6 +502,10 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
             clock: Clock::new(DT, 0.3, 10.0, None).unwrap(),
             ..sim.clone()
         };
-        assert_close(s, &short.run(*x, &mut ()).final_state, &format!("vehicle {i}"));
+        assert_close(
+            s,
+            &short.run(*x, &mut ()).final_state,
+            &format!("vehicle {i}"),
+        );
     }
 }

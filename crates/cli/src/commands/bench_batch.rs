@@ -189,7 +189,10 @@ mod tests {
         assert!(b.bytes_per_vehicle > 0 && b.lanes >= 1 && b.threads >= 1);
         for f in &b.sizes {
             let s = f.vehicle_steps_per_s;
-            assert!(s.min > 0.0 && s.min <= s.median && s.median <= s.max, "{s:?}");
+            assert!(
+                s.min > 0.0 && s.min <= s.median && s.median <= s.max,
+                "{s:?}"
+            );
         }
         let json = serde_json::to_value(&b).unwrap();
         for key in [
@@ -204,7 +207,12 @@ mod tests {
         ] {
             assert!(json.get(key).is_some(), "missing {key}");
         }
-        for key in ["vehicles", "steps", "vehicle_steps_per_s", "ns_per_vehicle_step"] {
+        for key in [
+            "vehicles",
+            "steps",
+            "vehicle_steps_per_s",
+            "ns_per_vehicle_step",
+        ] {
             assert!(json["sizes"][0].get(key).is_some(), "missing sizes.{key}");
         }
     }

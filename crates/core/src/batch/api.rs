@@ -226,11 +226,13 @@ impl Batch {
             .for_each(run);
     }
 
-    /// `run` on one thread with the baseline (non-AVX2) kernel: for tests
-    /// that check both builds agree.
+    /// `run` on one thread with the kernel build named `kernel`
+    /// (`"avx512f"`, `"avx2"`, `"baseline"`; the baseline when the CPU lacks
+    /// the one named), returning the build it used: for tests that check
+    /// that every build computes the same bits.
     #[doc(hidden)]
-    pub fn run_baseline(&mut self, steps: u64) {
-        kernel::run_blocks_baseline(&mut self.blocks, self.dt, steps);
+    pub fn run_with_kernel(&mut self, kernel: &str, steps: u64) -> &'static str {
+        kernel::run_blocks_with(kernel, &mut self.blocks, self.dt, steps)
     }
 
     fn lane(&self, vehicle: usize) -> (&Block, usize) {

@@ -18,6 +18,10 @@
 //! [`sin_cos`] (`sin ψ_d`, `cos ψ_d` by the double-angle formulas). These agree
 //! with the scalar cascade to rounding (a few ulp).
 
+// Lane loops index by lane on purpose: `for i in 0..LANES` over fixed
+// arrays is the form the vectoriser turns into one instruction.
+#![allow(clippy::needless_range_loop)]
+
 use super::VehicleStatus;
 use super::lanes::{LANES, V, atan_pos, sin_cos};
 use super::soa::{Block, LaneReference, LaneState, Params};
@@ -190,10 +194,11 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
 
     // Eq. (9): a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d) [+ r̈_d].
     let e_r: [V; 3] = a3(|i| s.p[i] - r.r[i]);
-    let a: [V; 3] = a3(|i| {
-        let a = -(p.kp_t[i] * e_r[i]) - p.kv_t[i] * (s.v[i] - r.v[i]);
-        p.feedforward.select(|f| f != 0.0, a + r.a[i], a)
-    });
+    let mut a = [zero; 3];
+    for i in 0..3 {
+        let c = -(p.kp_t[i] * e_r[i]) - p.kv_t[i] * (s.v[i] - r.v[i]);
+        a[i] = p.feedforward.select(|f| f != 0.0, c + r.a[i], c);
+    }
     let position_error = path(
         ((e_r[0] * e_r[0] + e_r[1] * e_r[1]) + e_r[2] * e_r[2]).sqrt(),
         zero,
@@ -269,10 +274,11 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     // τ = ω × Iω + I (−K_pr e − K_vr (ω − ω_d)).
     let iw: [V; 3] = a3(|i| p.inertia[i] * s.w[i]);
     let gyro = cross(&s.w, &iw);
-    let torque: [V; 3] = a3(|i| {
+    let mut torque = [zero; 3];
+    for i in 0..3 {
         let wanted = -(p.kp_r[i] * err[i]) - p.kv_r[i] * (s.w[i] - wd[i]);
-        gyro[i] + p.inertia[i] * wanted
-    });
+        torque[i] = gyro[i] + p.inertia[i] * wanted;
+    }
 
     // Mixer: eq. (3)⁻¹, Ωi² clamped to [0, Ω_max²], Ω_d = √.
     let ma = thrust / p.k;
@@ -285,12 +291,17 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
         (ma - mb + mc - md) * 0.25,
         (ma - mb - mc + md) * 0.25,
     ];
-    let speeds_d = a4(|i| squares[i].clamp(zero, p.max_square).sqrt());
+    let mut speeds_d = [zero; 4];
+    for i in 0..4 {
+        speeds_d[i] = squares[i].clamp(zero, p.max_square).sqrt();
+    }
 
     // Eq. (13).
-    let voltages: [V; 4] = a4(|i| {
-        ((p.one_minus_tk * s.o[i] + p.tk * speeds_d[i]) * p.inverse_idle).clamp(zero, one)
-    });
+    let mut voltages = [zero; 4];
+    for i in 0..4 {
+        voltages[i] =
+            ((p.one_minus_tk * s.o[i] + p.tk * speeds_d[i]) * p.inverse_idle).clamp(zero, one);
+    }
     Control {
         voltages,
         position_error,
@@ -364,12 +375,13 @@ fn gather_references(b: &mut Block, dt: f64) {
     r.yaw = circle(yaw, r.yaw);
 }
 
-/// `0` for a lane whose every component is finite, NaN otherwise.
+/// `0` for a lane whose every component is finite, NaN otherwise (`x · 0`
+/// is NaN exactly for infinite and NaN `x`).
 #[inline(always)]
 fn finite_probe(s: &LaneState) -> V {
     let mut acc = V::splat(0.0);
     for x in s.p.iter().chain(&s.v).chain(&s.q).chain(&s.w).chain(&s.o) {
-        acc = acc + (*x - *x);
+        acc = acc + *x * 0.0;
     }
     acc
 }
@@ -504,9 +516,31 @@ pub(crate) fn kernel_name() -> &'static str {
     "baseline"
 }
 
-/// The baseline build alone (tests compare it with the AVX2 one).
-pub(crate) fn run_blocks_baseline(blocks: &mut [Block], dt: f64, steps: u64) {
+/// `steps` steps with the build named `kernel` (`"avx512f"`, `"avx2"`,
+/// `"baseline"`), one thread: for the test that all builds agree. Falls
+/// back to the baseline when the CPU lacks the feature; returns the build
+/// it used.
+pub(crate) fn run_blocks_with(
+    kernel: &str,
+    blocks: &mut [Block],
+    dt: f64,
+    steps: u64,
+) -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if kernel == "avx512f" && std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            unsafe { run_avx512(blocks, dt, steps) };
+            return "avx512f";
+        }
+        if kernel == "avx2" && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { run_avx2(blocks, dt, steps) };
+            return "avx2";
+        }
+    }
     run_baseline(blocks, dt, steps);
+    "baseline"
 }
 
 #[inline(always)]

@@ -12,6 +12,10 @@
 //! and [`sin_cos`], Cephes' rational and polynomial approximations (about
 //! 1 ulp), used where the scalar code calls `f64::atan2` and `f64::sin_cos`.
 
+// Lane loops index by lane on purpose: `for i in 0..LANES` over fixed
+// arrays is the form the vectoriser turns into one instruction.
+#![allow(clippy::needless_range_loop)]
+
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Lanes per block: 4 doubles, one AVX2 register.
@@ -195,16 +199,16 @@ pub fn sin_cos(x: V) -> (V, V) {
         let y = j + (j - 2.0 * (j * 0.5).floor());
         let z = ((ax - y * DP1) - y * DP2) - y * DP3;
         let zz = z * z;
-        let s = z
-            + z * zz
-                * (((((1.589_623_015_765_465_7e-10 * zz - 2.505_074_776_285_780_7e-8) * zz
-                    + 2.755_731_362_138_572_3e-6)
-                    * zz
-                    - 1.984_126_982_958_954e-4)
-                    * zz
-                    + 8.333_333_333_322_118e-3)
-                    * zz
-                    - 1.666_666_666_666_663_1e-1);
+        let s = z + z
+            * zz
+            * (((((1.589_623_015_765_465_7e-10 * zz - 2.505_074_776_285_780_7e-8) * zz
+                + 2.755_731_362_138_572_3e-6)
+                * zz
+                - 1.984_126_982_958_954e-4)
+                * zz
+                + 8.333_333_333_322_118e-3)
+                * zz
+                - 1.666_666_666_666_663e-1);
         let c = 1.0 - 0.5 * zz
             + zz * zz
                 * (((((-1.135_853_652_138_768_2e-11 * zz + 2.087_570_084_197_473e-9) * zz

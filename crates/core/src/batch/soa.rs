@@ -14,8 +14,8 @@ use crate::control::CascadeConfig;
 use crate::dynamics::State;
 use crate::environment::Environment;
 use crate::trajectory::{Trajectory, Yaw};
-use core::f64::consts::TAU;
 use crate::vehicle::Vehicle;
+use core::f64::consts::TAU;
 
 /// The plant state of a block's lanes (the fields of [`State`]).
 #[derive(Debug, Clone, Copy, Default)]
