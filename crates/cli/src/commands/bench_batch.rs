@@ -21,7 +21,7 @@
 //! | `threads` | rayon threads |
 //! | `bytes_per_vehicle` | the batch's memory per vehicle (its structure of arrays), bytes |
 //! | `repeats` | timed runs behind every figure |
-//! | `sizes` | one object per `N`: `{"vehicles", "steps", "vehicle_steps_per_s": {"median", "min", "max"}, "ns_per_vehicle_step"}` (`ns_per_vehicle_step` is wall time over vehicle-steps at the median, all threads together) |
+//! | `sizes` | one object per `N`: `{"vehicles", "steps", "vehicle_steps_per_s": {"median", "min", "max"}, "ns_per_vehicle_step", "cpu_ns_per_vehicle_step"}`: `ns_per_vehicle_step` is wall time over vehicle-steps at the median, all threads together; `cpu_ns_per_vehicle_step` the median CPU time of all the process's threads per vehicle-step (the cost on one core, whatever else the machine runs; `null` where `/proc` is missing) |
 //! | `peak_rss_mib` | peak resident memory of the whole process after the largest batch, MiB (`null` where `/proc` is missing) |
 //! | `peak_rss_vehicles` | the `N` of that batch |
 
@@ -52,6 +52,7 @@ pub struct SizeFigure {
     pub steps: u64,
     pub vehicle_steps_per_s: Spread,
     pub ns_per_vehicle_step: f64,
+    pub cpu_ns_per_vehicle_step: Option<f64>,
 }
 
 /// The batch section of the report.
@@ -99,12 +100,19 @@ pub fn measure(
         let mut batch = Batch::new(dt, &specs(s, n)?).map_err(bench_error)?;
         let steps = (work / n as u64).max(MIN_STEPS);
         let mut rates = Vec::with_capacity(repeats);
+        let mut cpu = Vec::with_capacity(repeats);
         for i in 0..=repeats {
+            let cpu_start = process_cpu_ns();
             let start = Instant::now();
             batch.run(black_box(steps));
             let seconds = start.elapsed().as_secs_f64();
+            let cpu_end = process_cpu_ns();
             if i > 0 {
-                rates.push((n as u64 * steps) as f64 / seconds);
+                let vehicle_steps = (n as u64 * steps) as f64;
+                rates.push(vehicle_steps / seconds);
+                if let (Some(a), Some(b)) = (cpu_start, cpu_end) {
+                    cpu.push(b.saturating_sub(a) as f64 / vehicle_steps);
+                }
             }
         }
         black_box(batch.state(0));
@@ -120,6 +128,7 @@ pub fn measure(
             vehicles: n,
             steps,
             ns_per_vehicle_step: 1e9 / spread.median,
+            cpu_ns_per_vehicle_step: (cpu.len() == rates.len()).then(|| Spread::of(&cpu).median),
             vehicle_steps_per_s: spread,
         });
     }
@@ -133,6 +142,17 @@ pub fn measure(
         peak_rss_mib: peak_rss_mib(),
         peak_rss_vehicles: sizes.iter().copied().max().unwrap_or(0),
     })
+}
+
+/// CPU time of every thread of this process so far, ns (the first field of
+/// each `/proc/self/task/*/schedstat`, Linux only).
+fn process_cpu_ns() -> Option<u64> {
+    let mut total = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(total)
 }
 
 /// `VmHWM` of `/proc/self/status`, MiB.
@@ -155,8 +175,11 @@ pub fn print(b: &BatchReport) {
     );
     for f in &b.sizes {
         let s = &f.vehicle_steps_per_s;
+        let cpu = f
+            .cpu_ns_per_vehicle_step
+            .map_or(String::new(), |c| format!(", {c:.1} CPU-ns"));
         println!(
-            "    N = {:<7} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step  ({} steps)",
+            "    N = {:<7} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step{cpu}  ({} steps)",
             f.vehicles,
             s.median / 1e6,
             s.min / 1e6,
