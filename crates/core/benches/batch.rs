@@ -37,8 +37,9 @@ fn specs(n: usize) -> Vec<VehicleSpec> {
     )
     .expect("vehicle");
     let environment = Environment::default();
-    let trajectory =
-        Trajectory::Circle(Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"));
+    let trajectory = Trajectory::Circle(
+        Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"),
+    );
     let simulation = Simulation {
         cascade: Cascade::new(CascadeConfig::paper(), &vehicle, &environment),
         clock: Clock::new(0.001, 60.0, 100.0, None).expect("clock"),
@@ -50,7 +51,10 @@ fn specs(n: usize) -> Vec<VehicleSpec> {
     let hover = vehicle.hover_speed(environment.gravity());
     (0..n)
         .map(|i| {
-            let start = State::at_rest(Vector3::new(3.0 + 1e-3 * (i % 1000) as f64, 0.0, 2.0), hover);
+            let start = State::at_rest(
+                Vector3::new(3.0 + 1e-3 * (i % 1000) as f64, 0.0, 2.0),
+                hover,
+            );
             Batch::spec_of(&simulation, start, i as u64).expect("spec")
         })
         .collect()

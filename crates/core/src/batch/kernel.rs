@@ -229,17 +229,12 @@ fn cascade(s: &LaneState, r: &LaneReference, p: &Params) -> Control {
     let safe_h = h.select(|h| h > 0.0, h, one);
     let c_roll_n = ((safe_n + h) / (safe_n * 2.0)).sqrt();
     let s_roll_n = e / ((safe_n * 2.0) * c_roll_n);
-    let mut c_pitch = [0.0; LANES];
-    let mut s_pitch = [0.0; LANES];
-    for i in 0..LANES {
-        let (u, w, h) = (u.0[i], az_g.0[i], safe_h.0[i]);
-        let up = w >= 0.0;
-        let root = (if up { h + w } else { h - w } / (h * 2.0)).sqrt();
-        let other = if up { u } else { u.abs() } / ((h * 2.0) * root);
-        c_pitch[i] = if up { root } else { other };
-        s_pitch[i] = if up { other } else { root.copysign(u) };
-    }
-    let (c_pitch, s_pitch) = (V(c_pitch), V(s_pitch));
+    let up = |a: V, b: V| az_g.select(|w| w >= 0.0, a, b);
+    let two_h = safe_h * 2.0;
+    let root = (up(safe_h + az_g, safe_h - az_g) / two_h).sqrt();
+    let other = up(u, u.abs()) / (two_h * root);
+    let c_pitch = up(root, other);
+    let s_pitch = up(other, root.copysign(u));
     let level = n.select(|n| n > 0.0, zero, one);
     let flat = h.select(|h| h > 0.0, zero, one);
     let cr = level.select(|l| l != 0.0, one, c_roll_n);

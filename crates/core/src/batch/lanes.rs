@@ -98,20 +98,33 @@ impl V {
         self.map(f64::sqrt)
     }
 
-    /// `f64::clamp` lane by lane (`lo ≤ hi`; NaN stays NaN).
+    /// `f64::clamp` lane by lane (`lo ≤ hi`; NaN stays NaN), branch-free.
     #[inline(always)]
     #[must_use]
     pub fn clamp(self, lo: V, hi: V) -> Self {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
             let x = self.0[i];
-            r[i] = if x < lo.0[i] {
-                lo.0[i]
-            } else if x > hi.0[i] {
-                hi.0[i]
-            } else {
-                x
-            };
+            let y = if x < lo.0[i] { lo.0[i] } else { x };
+            r[i] = if x > hi.0[i] { hi.0[i] } else { y };
+        }
+        V(r)
+    }
+
+    /// `|x|` lane by lane.
+    #[inline(always)]
+    #[must_use]
+    pub fn abs(self) -> Self {
+        self.map(f64::abs)
+    }
+
+    /// The magnitude of `self` with the sign of `sign`, lane by lane.
+    #[inline(always)]
+    #[must_use]
+    pub fn copysign(self, sign: V) -> Self {
+        let mut r = [0.0; LANES];
+        for i in 0..LANES {
+            r[i] = self.0[i].copysign(sign.0[i]);
         }
         V(r)
     }
@@ -219,13 +232,18 @@ pub fn sin_cos(x: V) -> (V, V) {
                     - 1.388_888_888_887_305_6e-3)
                     * zz
                     + 4.166_666_666_666_659e-2);
-        // Quadrant k = (y/2) mod 4 of the angle k π/2 + z.
+        // Quadrant k = (y/2) mod 4 of the angle k π/2 + z: odd quadrants
+        // swap sin and cos; sin is negative in 2, 3, cos in 1, 2 (all
+        // computed, no branch).
         let half = y * 0.5;
         let k = half - 4.0 * (half * 0.25).floor();
-        let odd = k == 1.0 || k == 3.0;
-        let (sv, cv) = if odd { (c, s) } else { (s, c) };
-        let sin_sign = if k >= 2.0 { -1.0 } else { 1.0 };
-        let cos_sign = if k == 1.0 || k == 2.0 { -1.0 } else { 1.0 };
+        let odd = k - 2.0 * (k * 0.5).floor();
+        let sv = if odd != 0.0 { c } else { s };
+        let cv = if odd != 0.0 { s } else { c };
+        let sin_sign = 1.0 - 2.0 * (k * 0.5).floor();
+        let m = k + 1.0;
+        let m = m - 4.0 * (m * 0.25).floor();
+        let cos_sign = 1.0 - 2.0 * (m * 0.5).floor();
         let sin_sign = if x < 0.0 { -sin_sign } else { sin_sign };
         s_out[i] = sv * sin_sign;
         c_out[i] = cv * cos_sign;
