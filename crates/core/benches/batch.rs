@@ -55,7 +55,7 @@ fn specs(n: usize) -> Vec<VehicleSpec> {
                 Vector3::new(3.0 + 1e-3 * (i % 1000) as f64, 0.0, 2.0),
                 hover,
             );
-            Batch::spec_of(&simulation, start, i as u64).expect("spec")
+            VehicleSpec::from_simulation(&simulation, start, i as u64).expect("spec")
         })
         .collect()
 }

@@ -213,7 +213,7 @@ fn specs(fleet: &[(Simulation, State)]) -> Vec<VehicleSpec> {
     fleet
         .iter()
         .enumerate()
-        .map(|(i, (sim, s))| Batch::spec_of(sim, *s, 100 + i as u64).unwrap())
+        .map(|(i, (sim, s))| VehicleSpec::from_simulation(sim, *s, 100 + i as u64).unwrap())
         .collect()
 }
 
@@ -489,7 +489,7 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
     let specs: Vec<_> = (0..n)
         .map(|i| {
             let (sim, s) = &fleet[i % fleet.len()];
-            Batch::spec_of(sim, *s, i as u64).unwrap()
+            VehicleSpec::from_simulation(sim, *s, i as u64).unwrap()
         })
         .collect();
     let mut batch = Batch::new(DT, &specs).unwrap();

@@ -11,6 +11,8 @@
 //!   fact zero.
 //! - `Cascade::compute` and `rk4_step` of the plant: zero allocations over
 //!   10 000 calls.
+//! - The batch kernel (`Batch::run_with_kernel`, on this thread): zero
+//!   allocations over 1 000 steps of 20 vehicles.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -248,4 +250,24 @@ fn a_per_sample_allocation_is_caught() {
     };
     let (short, long) = (count(1_000), count(10_000));
     assert!(long > short, "{short} vs {long}: the counter missed them");
+}
+
+/// The batch kernel's step loop (one thread) does not allocate either.
+#[test]
+fn batch_steps_do_not_allocate() {
+    let (simulation, initial) = paper_circle(1_000);
+    let specs: Vec<_> = (0..20)
+        .map(|i| {
+            let mut start = initial;
+            start.position_i.x += 0.01 * f64::from(i);
+            quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, start, 1).unwrap()
+        })
+        .collect();
+    let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).unwrap();
+    let count = count_allocations(|| batch.run_with_kernel("avx512f", 1_000));
+    assert_eq!(
+        count, 0,
+        "1 000 steps of 20 vehicles allocated {count} times"
+    );
+    assert!(batch.status(19).is_flying());
 }

@@ -5,7 +5,6 @@ use super::lanes::{LANES, V};
 use super::soa::{Block, VehicleSpec};
 use crate::control::{Allocation, AttitudeError};
 use crate::dynamics::State;
-use crate::sim::Simulation;
 use crate::vehicle::{ParamError, positive};
 use nalgebra::Vector4;
 
@@ -96,33 +95,6 @@ impl Batch {
             blocks: specs.chunks(LANES).map(Block::new).collect(),
             len: specs.len(),
             dt,
-        })
-    }
-
-    /// The vehicle of `simulation` from `initial`, with `seed`, as a spec.
-    ///
-    /// # Errors
-    /// [`BatchError::Unsupported`] (vehicle 0) when its control rate is
-    /// below its step rate.
-    pub fn spec_of(
-        simulation: &Simulation,
-        initial: State,
-        seed: u64,
-    ) -> Result<VehicleSpec, BatchError> {
-        if simulation.clock.control_every() != 1 {
-            return Err(BatchError::Unsupported {
-                vehicle: 0,
-                what: "a control rate below the step rate",
-            });
-        }
-        Ok(VehicleSpec {
-            vehicle: simulation.vehicle.clone(),
-            environment: simulation.environment,
-            controller: *simulation.cascade.config(),
-            trajectory: simulation.trajectory.clone(),
-            initial,
-            seed,
-            divergence_distance: simulation.divergence_distance,
         })
     }
 

@@ -8,11 +8,12 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
-use super::VehicleStatus;
 use super::lanes::{LANES, V};
+use super::{BatchError, VehicleStatus};
 use crate::control::CascadeConfig;
 use crate::dynamics::State;
 use crate::environment::Environment;
+use crate::sim::Simulation;
 use crate::trajectory::{Trajectory, Yaw};
 use crate::vehicle::Vehicle;
 use core::f64::consts::TAU;
@@ -266,5 +267,35 @@ impl Block {
         self.set_state(i, state);
         self.tick[i] = 0;
         self.status[i] = VehicleStatus::Flying;
+    }
+}
+
+impl VehicleSpec {
+    /// The vehicle, world, controller, trajectory and divergence distance of
+    /// `simulation`, flown from `initial` with `seed`.
+    ///
+    /// # Errors
+    /// [`BatchError::Unsupported`] (naming vehicle 0) when its control rate
+    /// is below its step rate: the batch runs the cascade at every step.
+    pub fn from_simulation(
+        simulation: &Simulation,
+        initial: State,
+        seed: u64,
+    ) -> Result<Self, BatchError> {
+        if simulation.clock.control_every() != 1 {
+            return Err(BatchError::Unsupported {
+                vehicle: 0,
+                what: "a control rate below the step rate",
+            });
+        }
+        Ok(Self {
+            vehicle: simulation.vehicle.clone(),
+            environment: simulation.environment,
+            controller: *simulation.cascade.config(),
+            trajectory: simulation.trajectory.clone(),
+            initial,
+            seed,
+            divergence_distance: simulation.divergence_distance,
+        })
     }
 }
