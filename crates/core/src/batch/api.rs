@@ -2,7 +2,8 @@
 
 use super::kernel;
 use super::lanes::{LANES, V};
-use super::soa::{Block, VehicleSpec};
+use super::soa::Block;
+use super::spec::VehicleSpec;
 use crate::control::{Allocation, AttitudeError};
 use crate::dynamics::State;
 use crate::vehicle::{ParamError, positive};

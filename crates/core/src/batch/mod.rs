@@ -11,7 +11,7 @@
 //!
 //! Layout and speed:
 //!
-//! - **Structure of arrays**: vehicles are grouped in blocks of
+//! - **Structure of arrays**: vehicles (`spec.rs`) are grouped in blocks of
 //!   [`LANES`] (`soa.rs`); each state and parameter field of a block is
 //!   `[f64; LANES]`, so one vector instruction serves four vehicles.
 //! - **Lanes** (`lanes.rs`, `kernel.rs`): the kernel is plain element-wise
@@ -47,7 +47,8 @@ mod api;
 mod kernel;
 mod lanes;
 mod soa;
+mod spec;
 
 pub use api::{Batch, BatchError, VehicleStatus};
 pub use lanes::LANES;
-pub use soa::VehicleSpec;
+pub use spec::VehicleSpec;

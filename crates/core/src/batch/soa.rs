@@ -8,14 +8,11 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
+use super::VehicleStatus;
 use super::lanes::{LANES, V};
-use super::{BatchError, VehicleStatus};
-use crate::control::CascadeConfig;
+use super::spec::VehicleSpec;
 use crate::dynamics::State;
-use crate::environment::Environment;
-use crate::sim::Simulation;
 use crate::trajectory::{Trajectory, Yaw};
-use crate::vehicle::Vehicle;
 use core::f64::consts::TAU;
 
 /// The plant state of a block's lanes (the fields of [`State`]).
@@ -125,29 +122,6 @@ pub(crate) struct Block {
     pub trajectory: [Trajectory; LANES],
     pub initial: [State; LANES],
     pub seed: [u64; LANES],
-}
-
-/// What one vehicle of a batch is: its own vehicle, world, controller,
-/// trajectory, initial state and seed.
-#[derive(Debug, Clone)]
-pub struct VehicleSpec {
-    /// The plant's parameters.
-    pub vehicle: Vehicle,
-    /// The world.
-    pub environment: Environment,
-    /// The cascade's settings (geodesic attitude error and the clamping
-    /// mixer: see [`super::BatchError`]).
-    pub controller: CascadeConfig,
-    /// The reference it flies.
-    pub trajectory: Trajectory,
-    /// Where it starts, and where [`super::Batch::reset`] puts it back.
-    pub initial: State,
-    /// Its seed. The core has no random source yet; the seed is kept with
-    /// the vehicle so that every future noise source derives from it, as
-    /// from `sim.seed` in a scenario.
-    pub seed: u64,
-    /// The vehicle stops as diverged when `‖r − r_d‖` exceeds this, m.
-    pub divergence_distance: f64,
 }
 
 impl Block {
@@ -267,35 +241,5 @@ impl Block {
         self.set_state(i, state);
         self.tick[i] = 0;
         self.status[i] = VehicleStatus::Flying;
-    }
-}
-
-impl VehicleSpec {
-    /// The vehicle, world, controller, trajectory and divergence distance of
-    /// `simulation`, flown from `initial` with `seed`.
-    ///
-    /// # Errors
-    /// [`BatchError::Unsupported`] (naming vehicle 0) when its control rate
-    /// is below its step rate: the batch runs the cascade at every step.
-    pub fn from_simulation(
-        simulation: &Simulation,
-        initial: State,
-        seed: u64,
-    ) -> Result<Self, BatchError> {
-        if simulation.clock.control_every() != 1 {
-            return Err(BatchError::Unsupported {
-                vehicle: 0,
-                what: "a control rate below the step rate",
-            });
-        }
-        Ok(Self {
-            vehicle: simulation.vehicle.clone(),
-            environment: simulation.environment,
-            controller: *simulation.cascade.config(),
-            trajectory: simulation.trajectory.clone(),
-            initial,
-            seed,
-            divergence_distance: simulation.divergence_distance,
-        })
     }
 }
