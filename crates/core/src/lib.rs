@@ -20,10 +20,12 @@
 //! | [`estimation`] | the error-state EKF that turns them back into a state |
 //! | [`scheme`] | block-diagram schemes: typed blocks and wires, evaluated in an order computed once |
 //! | [`sim`] | the fixed-step simulation loop, its samples and its summary |
+//! | [`batch`] | many vehicles stepped together: structure of arrays, SIMD lanes, threads |
 //!
 //! Conventions (SI units, z-up inertial frame, Hamilton quaternions rotating
 //! body vectors into the inertial frame) are written once, in [`math`].
 
+pub mod batch;
 pub mod control;
 pub mod dynamics;
 pub mod environment;

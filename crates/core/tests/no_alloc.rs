@@ -13,6 +13,8 @@
 //!   10 000 calls.
 //! - With sensors and estimator on: one allocation per run (the fix latency
 //!   queue, at the start), the same for 1 000 and 10 000 steps.
+//! - The batch kernel (`Batch::run_with_kernel`, on this thread): zero
+//!   allocations over 1 000 steps of 20 vehicles.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -315,4 +317,24 @@ fn scheme_compute_does_not_allocate() {
         acc
     });
     assert_eq!(count, 0, "10 000 scheme steps allocated {count} times");
+}
+
+/// The batch kernel's step loop (one thread) does not allocate either.
+#[test]
+fn batch_steps_do_not_allocate() {
+    let (simulation, initial) = paper_circle(1_000);
+    let specs: Vec<_> = (0..20)
+        .map(|i| {
+            let mut start = initial;
+            start.position_i.x += 0.01 * f64::from(i);
+            quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, start, 1).unwrap()
+        })
+        .collect();
+    let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).unwrap();
+    let count = count_allocations(|| batch.run_with_kernel("avx512f", 1_000));
+    assert_eq!(
+        count, 0,
+        "1 000 steps of 20 vehicles allocated {count} times"
+    );
+    assert!(batch.status(19).is_flying());
 }
