@@ -38,7 +38,11 @@ fn run(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
 }
 
 /// The preset's and the scheme's logs agree to 1e-12 on every column of
-/// the preset (empty fields included); returns the scheme's extra columns.
+/// the preset (empty fields included), relative to the value where it is
+/// larger than 1 (rotor speeds are ~700 rad/s: 1e-12 there is a few ulp; the
+/// preset computes eq. (7) from the sines the equations already hold, the
+/// scheme through the angles, so they differ in the last digits); returns
+/// the scheme's extra columns.
 fn compare(preset: &str, scheme: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let (ha, ra) = run(preset);
     let (hb, rb) = run(scheme);
@@ -53,8 +57,8 @@ fn compare(preset: &str, scheme: &str) -> (Vec<String>, Vec<Vec<String>>) {
         for (c, (u, v)) in x.iter().zip(&y[..ha.len()]).enumerate() {
             assert_eq!(u.is_empty(), v.is_empty(), "{} at t = {}", ha[c], x[0]);
             if !u.is_empty() {
-                let d = (u.parse::<f64>().unwrap() - v.parse::<f64>().unwrap()).abs();
-                worst = worst.max(d);
+                let (u, v) = (u.parse::<f64>().unwrap(), v.parse::<f64>().unwrap());
+                worst = worst.max((u - v).abs() / u.abs().max(1.0));
             }
         }
     }

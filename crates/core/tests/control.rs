@@ -8,7 +8,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use proptest::prelude::*;
 use quatcopter_core::control::{
     Allocation, AttitudeError, Gains, Mixer, actuator_voltages, attitude_error, attitude_torque,
-    desired_attitude, thrust_and_tilt,
+    desired_attitude, thrust_and_tilt, thrust_tilt_attitude,
 };
 use quatcopter_core::dynamics::{OdeState, rk4_step};
 use quatcopter_core::math::quaternion::geodesic_error;
@@ -59,6 +59,46 @@ proptest! {
         let q = desired_attitude(tt.roll, tt.pitch, yaw);
         let force = q * Vector3::new(0.0, 0.0, tt.thrust);
         prop_assert!((force - m * (a + Vector3::new(0.0, 0.0, g))).norm() < 1e-9 * (1.0 + force.norm()));
+    }
+
+    #[test]
+    fn the_presets_fused_eqs_10_to_12_and_7_equal_the_blocks_to_rounding(
+        ax in -20.0..20.0f64, ay in -20.0..20.0f64, az in -30.0..20.0f64, yaw in -7.0..7.0f64,
+    ) {
+        // Upside-down commands (az + g < 0) included: pitch beyond 90°.
+        let (m, g) = (1.3, 9.81);
+        let a = Vector3::new(ax, ay, az);
+        let slow = thrust_and_tilt(&a, yaw, m, g);
+        let (fast, q) = thrust_tilt_attitude(&a, yaw, m, g);
+        prop_assert!((fast.thrust - slow.thrust).abs() <= 1e-14 * slow.thrust);
+        prop_assert!((fast.roll - slow.roll).abs() < 1e-12, "{} {}", fast.roll, slow.roll);
+        // atan2 wraps at ±π: compare the angle, not the number.
+        prop_assert!((fast.pitch - slow.pitch).sin().abs() < 1e-12);
+        let q_slow = desired_attitude(slow.roll, slow.pitch, yaw);
+        prop_assert!(q.angle_to(&q_slow) < 1e-12, "{q:?} vs {q_slow:?}");
+        prop_assert!((q.into_inner().norm() - 1.0).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn the_fused_attitude_handles_the_degenerate_commands() {
+    let (m, g) = (1.0, 9.81);
+    for a in [
+        Vector3::new(0.0, 0.0, -g),       // free fall: no thrust, level
+        Vector3::new(0.0, 3.0, -g),       // sideways only: roll ±90°, atan2(0, 0)
+        Vector3::new(0.0, 0.0, -2.0 * g), // straight down: pitch π
+        Vector3::new(1e-300, 0.0, -g),
+    ] {
+        for yaw in [0.0, 0.3, -2.0, PI] {
+            let slow = thrust_and_tilt(&a, yaw, m, g);
+            let (fast, q) = thrust_tilt_attitude(&a, yaw, m, g);
+            let q_slow = desired_attitude(slow.roll, slow.pitch, yaw);
+            assert!((fast.thrust - slow.thrust).abs() < 1e-12, "{a:?} {yaw}");
+            assert!(
+                q.angle_to(&q_slow) < 1e-9,
+                "{a:?} {yaw}: {q:?} vs {q_slow:?}"
+            );
+        }
     }
 }
 

@@ -69,7 +69,47 @@ fn state(i: u32) -> State {
 }
 
 fn same(a: &ControlOutput, b: &ControlOutput) {
-    assert_eq!(a, b);
+    let s = state(0);
+    let d = difference(&(0.0, s, *a), &(0.0, s, *b));
+    assert!(d < 1e-13, "{d}: {a:?} vs {b:?}");
+}
+
+/// The largest difference between two samples over every number they hold,
+/// relative to the value where it exceeds 1 (rotor speeds are ~700 rad/s).
+/// The preset computes eq. (7) from the sines eqs. (10)–(12) already hold,
+/// a scheme through the angles (`thrust_tilt` → `desired_attitude`), so the
+/// two agree to rounding, not bit for bit.
+fn difference(a: &(f64, State, ControlOutput), b: &(f64, State, ControlOutput)) -> f64 {
+    fn numbers(s: &State, c: &ControlOutput) -> Vec<f64> {
+        let mut v: Vec<f64> = s.position_i.iter().chain(&s.velocity_i).copied().collect();
+        v.extend(
+            s.attitude_ib
+                .coords
+                .iter()
+                .chain(&s.rates_b)
+                .chain(&s.rotor_speeds),
+        );
+        v.extend(c.acceleration_d.unwrap_or_default().iter());
+        let e = c.euler_d.map_or([0.0; 3], |e| [e.roll, e.pitch, e.yaw]);
+        v.extend(e.iter().chain(c.attitude_d.coords.iter()).chain(&c.rates_d));
+        v.extend(
+            c.attitude_error
+                .iter()
+                .chain(&c.torque_d)
+                .chain(&c.rotor_speeds_d),
+        );
+        v.extend(c.voltages.iter().chain([&c.thrust_d]));
+        v
+    }
+    assert_eq!(a.0, b.0, "sample times");
+    assert_eq!(a.2.acceleration_d.is_some(), b.2.acceleration_d.is_some());
+    assert_eq!(a.2.euler_d.is_some(), b.2.euler_d.is_some());
+    assert_eq!(a.2.saturated, b.2.saturated, "saturation at t = {}", a.0);
+    numbers(&a.1, &a.2)
+        .iter()
+        .zip(numbers(&b.1, &b.2))
+        .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -131,7 +171,8 @@ fn whole_runs_match_the_cascade_sample_for_sample() {
         assert_eq!(a.len(), b.len());
         assert!(a.len() > 100);
         for (x, y) in a.iter().zip(&b) {
-            assert_eq!(x, y, "at t = {}", x.0);
+            let d = difference(x, y);
+            assert!(d < 1e-12, "{d} at t = {}", x.0);
         }
     }
 }

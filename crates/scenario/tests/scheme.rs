@@ -1,10 +1,9 @@
 //! `[controller.scheme]`: bad schemes give errors that name the block and
-//! the port, with the file and line; the scheme scenarios fly as the presets.
+//! the port, with the file and line. (That the scheme scenarios fly as the
+//! presets is `crates/cli/tests/scheme.rs`, on the logs.)
 
-use quatcopter_core::control::ControlOutput;
-use quatcopter_core::dynamics::State;
 use quatcopter_core::sim::Sample;
-use quatcopter_scenario::{Scenario, ScenarioError, parse};
+use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
 dt = 0.001
@@ -275,35 +274,4 @@ fn bad_endpoints_and_probes() {
         "[controller.scheme]",
         &["missing field `output`"],
     );
-}
-
-fn scenario(name: &str) -> Scenario {
-    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
-}
-
-/// Every sample of a run, cut to `seconds`.
-fn fly(s: &Scenario, seconds: f64) -> Vec<(f64, State, ControlOutput)> {
-    let mut sim = s.simulation.clone();
-    sim.clock = quatcopter_core::sim::Clock::new(sim.clock.dt(), seconds, 100.0, None).unwrap();
-    let mut rows = Vec::new();
-    sim.run(s.initial, &mut |x: &Sample<'_>| {
-        rows.push((x.time, *x.state, *x.control))
-    });
-    rows
-}
-
-#[test]
-fn the_scheme_scenarios_fly_as_the_presets() {
-    for (preset, scheme, seconds) in [
-        ("paper-circle", "paper-circle-scheme", 10.0),
-        ("paper-loop", "paper-loop-scheme", 6.0),
-    ] {
-        let a = fly(&scenario(preset), seconds);
-        let b = fly(&scenario(scheme), seconds);
-        assert_eq!(a.len(), b.len());
-        for (x, y) in a.iter().zip(&b) {
-            assert_eq!(x, y, "{scheme} at t = {}", x.0);
-        }
-    }
 }

@@ -4,7 +4,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::{
     Allocation, AttitudeError, Gains, Mixer, acceleration_command, actuator_voltages,
-    attitude_error, attitude_torque, desired_attitude, thrust_and_tilt,
+    attitude_error, attitude_torque, thrust_tilt_attitude,
 };
 use crate::dynamics::State;
 use crate::environment::Environment;
@@ -122,13 +122,14 @@ impl Cascade {
                     p,
                     c.acceleration_feedforward,
                 );
-                let tt = thrust_and_tilt(&a, p.yaw, self.mass, self.gravity);
+                // Eqs. (10)–(12) and (7) with one sin_cos (the same as
+                // `thrust_and_tilt` then `desired_attitude`, to rounding).
+                let (tt, q_d) = thrust_tilt_attitude(&a, p.yaw, self.mass, self.gravity);
                 let euler = EulerZyx {
                     roll: tt.roll,
                     pitch: tt.pitch,
                     yaw: p.yaw,
                 };
-                let q_d = desired_attitude(tt.roll, tt.pitch, p.yaw);
                 (Some(a), tt.thrust, Some(euler), q_d, Vector3::zeros())
             }
             Reference::Attitude(s) => {

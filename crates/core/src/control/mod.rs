@@ -29,4 +29,4 @@ pub use controller::Controller;
 pub use gains::Gains;
 pub use mixer::{Allocation, Mixer, MixerOutput};
 pub use position::acceleration_command;
-pub use thrust_tilt::{ThrustTilt, desired_attitude, thrust_and_tilt};
+pub use thrust_tilt::{ThrustTilt, desired_attitude, thrust_and_tilt, thrust_tilt_attitude};
