@@ -23,9 +23,10 @@ pub struct VehicleSpec {
     pub trajectory: Trajectory,
     /// Where it starts, and where [`super::Batch::reset`] puts it back.
     pub initial: State,
-    /// Its seed. The core has no random source yet; the seed is kept with
-    /// the vehicle so that every future noise source derives from it, as
-    /// from `sim.seed` in a scenario.
+    /// Its seed, kept with the vehicle. The batch flies the paper's plant
+    /// and cascade, which draw no random numbers (turbulence and sensor
+    /// noise are `Simulation::run`'s); a future noisy kernel derives its
+    /// streams from it, as `Simulation::run` does from `sim.seed`.
     pub seed: u64,
     /// The vehicle stops as diverged when `‖r − r_d‖` exceeds this, m.
     pub divergence_distance: f64,
