@@ -15,7 +15,8 @@ Getting started:
 
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
-3 the run went non-finite or diverged (its output is still written).";
+3 the run went non-finite or diverged, 4 it crashed on the ground (the output
+is still written in both cases).";
 
 /// A quadcopter simulator: unit-quaternion attitude, voltage-driven motors,
 /// the feedback-linearization cascade of the paper, flips included.
