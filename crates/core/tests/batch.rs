@@ -13,7 +13,7 @@ use quatcopter_core::batch::{Batch, BatchError, LANES, VehicleSpec, VehicleStatu
 use quatcopter_core::control::{Allocation, AttitudeError, Cascade, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
-use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
+use quatcopter_core::sim::{Clock, Outcome, Sample, Simulation, Status};
 use quatcopter_core::trajectory::{
     Circle, Hover, LoopManeuver, Trajectory, Waypoint, Waypoints, Yaw,
 };
@@ -537,5 +537,148 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
             &short.run(*x, &mut ()).final_state,
             &format!("vehicle {i}"),
         );
+    }
+}
+
+/// `|a − b| ≤ 1e-9 max(|a|, |b|)`.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+/// The batch's outcome of a vehicle against `Simulation::run`'s: the same
+/// status (name, time, error), steps and time, and the statistics the sweep
+/// writes to 1e-9 relative.
+fn assert_outcome_matches(batch: &Outcome, alone: &Outcome, what: &str) {
+    let (b, a) = (&batch.summary, &alone.summary);
+    assert_eq!(batch.status.name(), alone.status.name(), "{what}: status");
+    match (batch.status, alone.status) {
+        (
+            Status::Diverged {
+                time: tb,
+                position_error: eb,
+            },
+            Status::Diverged {
+                time: ta,
+                position_error: ea,
+            },
+        ) => assert!(tb == ta && close(eb, ea), "{what}: {batch:?} vs {alone:?}"),
+        (Status::NonFinite { time: tb }, Status::NonFinite { time: ta }) => {
+            assert_eq!(tb, ta, "{what}");
+        }
+        _ => {}
+    }
+    assert_eq!(
+        (b.steps, b.simulated_time),
+        (a.steps, a.simulated_time),
+        "{what}"
+    );
+    let opt = [
+        (
+            "rms_position_error",
+            b.rms_position_error,
+            a.rms_position_error,
+        ),
+        (
+            "max_position_error",
+            b.max_position_error,
+            a.max_position_error,
+        ),
+        (
+            "final_position_error",
+            b.final_position_error,
+            a.final_position_error,
+        ),
+    ];
+    for (name, x, y) in opt {
+        assert_eq!(x.is_some(), y.is_some(), "{what}: {name} {x:?} vs {y:?}");
+        if let (Some(x), Some(y)) = (x, y) {
+            assert!(close(x, y), "{what}: {name} {x:e} vs {y:e}");
+        }
+    }
+    for (name, x, y) in [
+        ("max_tilt", b.max_tilt, a.max_tilt),
+        ("min_altitude", b.min_altitude, a.min_altitude),
+        ("final_tilt", b.final_tilt, a.final_tilt),
+        ("final_speed", b.final_speed, a.final_speed),
+    ] {
+        assert!(close(x, y), "{what}: {name} {x:e} vs {y:e}");
+    }
+}
+
+#[test]
+fn every_vehicles_statistics_are_those_of_its_run_alone() {
+    let fleet = fleet();
+    let mut batch = Batch::new(DT, &specs(&fleet)).unwrap();
+    batch.run(STEPS);
+    for (v, (sim, x)) in fleet.iter().enumerate() {
+        let alone = sim.run(*x, &mut ());
+        let got = batch.outcome(v);
+        assert_outcome_matches(&got, &alone, &format!("vehicle {v}"));
+        assert_eq!(batch.summary(v), got.summary);
+        assert_eq!(batch.status(v).name(), "ok");
+        assert_eq!(got.final_state, batch.state(v));
+    }
+    // The loop's attitude phases have no desired position: its error is
+    // over fewer steps than its time, and it is not the hover's zero.
+    let looped = batch.summary(4);
+    assert!(looped.rms_position_error.is_some_and(|e| e > 0.0));
+    assert!(looped.max_tilt > 3.0, "the loop flies inverted: {looped:?}");
+}
+
+#[test]
+fn a_diverged_vehicles_statistics_stop_where_it_stopped() {
+    let fleet = fleet();
+    // Vehicle 7 starts 2.74 m off its circle: with a 1.5 m limit it stops
+    // at t = 0. Vehicle 2 starts 2.45 m off its hover point and swings out
+    // to 4.7 m: with a 3 m limit it stops some steps later.
+    for (v, limit) in [(7, 1.5), (2, 3.0)] {
+        let mut specs = specs(&fleet);
+        specs[v].divergence_distance = limit;
+        let mut sim = fleet[v].0.clone();
+        sim.divergence_distance = limit;
+        let alone = sim.run(fleet[v].1, &mut ());
+        let Status::Diverged { time, .. } = alone.status else {
+            panic!("vehicle {v}: alone it should diverge: {:?}", alone.status);
+        };
+        assert_eq!(time > 0.0, v == 2, "vehicle {v}: diverged at {time} s");
+        let mut batch = Batch::new(DT, &specs).unwrap();
+        // Before any step the batch has not checked it yet, and the outcome
+        // does the check `Simulation::run` does at its last tick.
+        if v == 7 {
+            assert!(batch.status(v).is_flying());
+            assert_outcome_matches(&batch.outcome(v), &alone, "vehicle 7 before a step");
+        }
+        batch.run(STEPS);
+        assert_eq!(batch.status(v).name(), "diverged");
+        assert_outcome_matches(&batch.outcome(v), &alone, &format!("vehicle {v}"));
+        // The others flew on to the end.
+        assert_eq!(batch.outcome(8).summary.steps, STEPS);
+    }
+}
+
+#[test]
+fn reset_clears_the_statistics() {
+    let fleet = fleet();
+    let specs = specs(&fleet);
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    batch.run(2_000);
+    batch.reset(&[1, 4]);
+    batch.run(3_000);
+    let three = |sim: &Simulation| Simulation {
+        clock: Clock::new(DT, 3.0, 1.0, None).unwrap(),
+        ..sim.clone()
+    };
+    for v in [1, 4] {
+        let alone = three(&fleet[v].0).run(fleet[v].1, &mut ());
+        assert_outcome_matches(
+            &batch.outcome(v),
+            &alone,
+            &format!("vehicle {v} after its reset"),
+        );
+    }
+    let mut fresh = Batch::new(DT, &specs).unwrap();
+    fresh.run(3_000);
+    for v in [1, 4] {
+        assert_eq!(batch.summary(v), fresh.summary(v), "vehicle {v}");
     }
 }

@@ -6,6 +6,8 @@ use super::soa::Block;
 use super::spec::VehicleSpec;
 use crate::control::{Allocation, AttitudeError};
 use crate::dynamics::State;
+use crate::math::quaternion::body_z_up_component;
+use crate::sim::{Outcome, Status, Summary};
 use crate::vehicle::{ParamError, positive};
 use nalgebra::Vector4;
 
@@ -53,6 +55,31 @@ impl VehicleStatus {
     #[must_use]
     pub fn is_flying(&self) -> bool {
         matches!(self, Self::Flying)
+    }
+
+    /// The status as the files name it, as [`Status::name`]: `ok` (flying),
+    /// `nonfinite`, `diverged`.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        Status::from(*self).name()
+    }
+}
+
+/// `Flying` is [`Status::Completed`] (the run so far ended well); the others
+/// carry over.
+impl From<VehicleStatus> for Status {
+    fn from(s: VehicleStatus) -> Self {
+        match s {
+            VehicleStatus::Flying => Self::Completed,
+            VehicleStatus::NonFinite { time } => Self::NonFinite { time },
+            VehicleStatus::Diverged {
+                time,
+                position_error,
+            } => Self::Diverged {
+                time,
+                position_error,
+            },
+        }
     }
 }
 
@@ -237,7 +264,8 @@ impl Batch {
         (&mut self.blocks[vehicle / LANES], vehicle % LANES)
     }
 
-    /// Puts each of `vehicles` back at its initial state, time 0, flying.
+    /// Puts each of `vehicles` back at its initial state, time 0, flying,
+    /// its statistics ([`Batch::outcome`]) cleared.
     ///
     /// # Panics
     /// When an index is out of range.
@@ -249,7 +277,8 @@ impl Batch {
         }
     }
 
-    /// Puts `vehicle` at `state`, time 0, flying (its initial state for
+    /// Puts `vehicle` at `state`, time 0, flying, its statistics cleared
+    /// (its initial state for
     /// later [`Batch::reset`]s is unchanged).
     ///
     /// # Panics
@@ -308,6 +337,71 @@ impl Batch {
     pub fn time(&self, vehicle: usize) -> f64 {
         let (b, i) = self.lane(vehicle);
         b.tick[i] as f64 * self.dt
+    }
+
+    /// What `Simulation::run` reports for `vehicle`'s flight so far: the
+    /// outcome of a run from its last reset to its current time, as if that
+    /// were the end of the clock.
+    ///
+    /// The status is the vehicle's ([`VehicleStatus`] into [`Status`]),
+    /// except that a flying vehicle also gets `Simulation::run`'s check at
+    /// its last tick: one whose `‖r − r_d‖` now exceeds its divergence
+    /// distance is reported diverged now (the batch itself is unchanged).
+    ///
+    /// The summary's tracked fields equal `Simulation::run`'s to rounding
+    /// (`tests/batch.rs`: 1e-9 relative): `rms_position_error`,
+    /// `max_position_error`, `final_position_error` (over the control steps
+    /// with a desired position, ticks 0 to the last included), `max_tilt`,
+    /// `min_altitude` (over the states of those ticks), `final_tilt`,
+    /// `final_speed`, `steps` and `simulated_time`. Not tracked, left at
+    /// their defaults: `total_rotation` (zero), `max_speed`,
+    /// `max_rotor_speed`, `saturated_fraction` (0), `touchdown_speed`,
+    /// `touchdown_time`, `estimation` (`None`; the batch has no ground nor
+    /// sensors).
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn outcome(&self, vehicle: usize) -> Outcome {
+        let (b, i) = self.lane(vehicle);
+        let state = b.get_state(i);
+        let up = body_z_up_component(&state.attitude_ib);
+        let tick = b.tick[i];
+        let time = tick as f64 * self.dt;
+        let mut stats = b.stats.lane(i);
+        let mut status = Status::from(b.status[i]);
+        if b.status[i].is_flying() {
+            // The sample `Simulation::run` takes at its last tick.
+            let error = b.trajectory[i]
+                .reference(time)
+                .position()
+                .map(|p| (state.position_i - p).norm());
+            stats.record(up, state.position_i.z, error);
+            if let Some(e) = error
+                && e > b.params.divergence.0[i]
+            {
+                status = Status::Diverged {
+                    time,
+                    position_error: e,
+                };
+            }
+        }
+        Outcome {
+            status,
+            summary: stats.finish(tick, time, up, state.velocity_i.norm()),
+            final_state: state,
+        }
+    }
+
+    /// `vehicle`'s run statistics: [`Batch::outcome`]'s summary (which
+    /// fields it tracks, and which it leaves at their defaults, is said
+    /// there).
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn summary(&self, vehicle: usize) -> Summary {
+        self.outcome(vehicle).summary
     }
 
     /// `vehicle`'s seed.

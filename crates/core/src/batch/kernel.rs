@@ -406,9 +406,16 @@ fn step_block_open(b: &mut Block, dt: f64, u: &[V; 4]) {
 /// they pass: a flying lane whose `position_error` exceeds its divergence
 /// distance stops as diverged (unstepped); one whose `next` is not finite
 /// stops as non-finite (at its last finite state); the others advance.
+/// Before the checks, each flying lane's statistics take the sample of the
+/// state the step started from (`super::stats`): its up-component
+/// `1 − 2(q_x² + q_y²)` and altitude, and on path lanes of a closed-loop
+/// step `position_error`.
 #[inline(always)]
 fn commit(b: &mut Block, next: &LaneState, position_error: Option<&V>, dt: f64) {
     let probe = finite_probe(next);
+    let (qx, qy) = (b.state.q[1], b.state.q[2]);
+    // `body_z_up_component`, operation for operation.
+    let up = V::splat(1.0) - (qx * qx + qy * qy) * 2.0;
     let mut keep = [false; LANES];
     for i in 0..LANES {
         if !b.status[i].is_flying() {
@@ -416,6 +423,9 @@ fn commit(b: &mut Block, next: &LaneState, position_error: Option<&V>, dt: f64) 
         }
         let t = b.tick[i];
         let e = position_error.map_or(0.0, |e| e.0[i]);
+        let tracked = position_error.is_some() && b.reference.is_path.0[i] != 0.0;
+        b.stats
+            .record(i, up.0[i], b.state.p[2].0[i], tracked.then_some(e));
         if e > b.params.divergence.0[i] {
             b.status[i] = VehicleStatus::Diverged {
                 time: t as f64 * dt,

@@ -38,7 +38,10 @@
 //! [`Batch::new`], advance with [`Batch::step`] or [`Batch::run`], put some
 //! vehicles back with [`Batch::reset`] / [`Batch::reset_to`], read with
 //! [`Batch::state`], [`Batch::write_states`], [`Batch::status`],
-//! [`Batch::time`].
+//! [`Batch::time`], and [`Batch::outcome`] / [`Batch::summary`]: per vehicle
+//! the `Simulation::run` outcome and the statistics a Monte Carlo sweep
+//! reports (RMS, largest and last position error, largest tilt, lowest
+//! altitude), accumulated in the kernel per lane (`stats.rs`).
 //!
 //! Not supported (a [`BatchError`] says so): the `paper` attitude error, the
 //! prioritised mixer, a control rate below the step rate.
@@ -48,6 +51,7 @@ mod kernel;
 mod lanes;
 mod soa;
 mod spec;
+mod stats;
 
 pub use api::{Batch, BatchError, VehicleStatus};
 pub use lanes::LANES;

@@ -11,6 +11,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use super::VehicleStatus;
 use super::lanes::{LANES, V};
 use super::spec::VehicleSpec;
+use super::stats::LaneStats;
 use crate::dynamics::State;
 use crate::trajectory::{Trajectory, Yaw};
 use core::f64::consts::TAU;
@@ -122,6 +123,8 @@ pub(crate) struct Block {
     pub trajectory: [Trajectory; LANES],
     pub initial: [State; LANES],
     pub seed: [u64; LANES],
+    /// The run statistics since each lane's last reset.
+    pub stats: LaneStats,
 }
 
 impl Block {
@@ -140,6 +143,7 @@ impl Block {
             trajectory: core::array::from_fn(|i| spec(i).trajectory.clone()),
             initial: core::array::from_fn(|i| spec(i).initial),
             seed: core::array::from_fn(|i| spec(i).seed),
+            stats: LaneStats::default(),
         };
         for i in 0..LANES {
             b.set_params(i, spec(i));
@@ -236,10 +240,11 @@ impl Block {
         Vector4::from_fn(|r, _| self.voltages[r].0[i])
     }
 
-    /// Puts lane `i` at `state`, time 0, flying.
+    /// Puts lane `i` at `state`, time 0, flying, its statistics cleared.
     pub(crate) fn reset_lane(&mut self, i: usize, state: &State) {
         self.set_state(i, state);
         self.tick[i] = 0;
         self.status[i] = VehicleStatus::Flying;
+        self.stats.reset_lane(i);
     }
 }
