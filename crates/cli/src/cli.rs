@@ -75,6 +75,9 @@ pub enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Which engine flies the runs.
+        #[arg(long, value_enum, default_value_t = Engine::Auto)]
+        engine: Engine,
     },
     /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
     /// Graphviz, scheme.md with a Mermaid diagram).
@@ -98,4 +101,16 @@ pub enum Command {
         #[arg(long)]
         print: Option<String>,
     },
+}
+
+/// Which engine flies a sweep's runs (`quatcopter sweep --engine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Engine {
+    /// The batch engine when every run can fly in it, else `simulation`.
+    Auto,
+    /// All runs together in the batch engine (an error says why when a run
+    /// cannot fly in it: a scheme, [sensors], wind, aero, ground, ...).
+    Batch,
+    /// Each run by `Simulation::run`, the runs over the cores.
+    Simulation,
 }

@@ -25,7 +25,21 @@
 //!   Byte-identical for the same scenario, N and specs.
 //! - `sweep.json`: the study in aggregate: runs, failures by status, and for
 //!   each metric over the runs that completed `mean, std, min, p05, p50,
-//!   p95, max`; plus the wall time.
+//!   p95, max`; plus the engine and the wall time.
+//!
+//! Engines (`--engine`, `engine.rs`): `batch` flies all the runs together
+//! in the batch engine ([`quatcopter_core::batch`]: the runs in SIMD lanes,
+//! blocks of lanes over the cores), `simulation` flies each run by
+//! `Simulation::run`, the runs over the cores. The batch takes the paper's
+//! plant and preset cascade only (geodesic error, clamping mixer, control at
+//! every step; no scheme, `[sensors]`, wind, aerodynamics, ground or
+//! disturbances) and one `sim.dt` and duration for all runs; `auto` (the
+//! default) uses it when every run qualifies and `simulation` otherwise;
+//! `batch` with a run that does not qualify is an error naming the run and
+//! the setting. Both engines write the same columns, and numbers that agree
+//! to rounding (1e-9 relative, `tests/sweep_engine.rs`): the batch computes
+//! the desired attitude without trigonometry, not bit for bit as
+//! `Simulation::run`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -40,9 +54,12 @@ use rayon::prelude::*;
 use serde::Serialize;
 use toml::{Table, Value};
 
+use crate::cli::Engine;
 use crate::error::CliError;
 use crate::output::write_atomic;
 use crate::progress::Progress;
+
+mod engine;
 
 /// The random stream the parameter draws use (the physics' own sources use
 /// other stream ids, so the draws never shift a run's noise).
@@ -180,6 +197,7 @@ pub fn sweep(
     vary: &[String],
     out: Option<&Path>,
     quiet: bool,
+    engine: Engine,
 ) -> Result<ExitCode, CliError> {
     if runs == 0 {
         return Err(CliError::Sweep("--runs must be at least 1".to_owned()));
@@ -249,37 +267,46 @@ pub fn sweep(
         planned.push((seed, values, s));
     }
 
+    // The engine is chosen (or refused) before anything is written; the
+    // wall time includes building the batch.
+    let start = Instant::now();
+    let batch = match engine {
+        Engine::Simulation => None,
+        Engine::Auto => batch_of(&planned).ok(),
+        Engine::Batch => Some(batch_of(&planned).map_err(|why| {
+            CliError::Sweep(format!(
+                "{}: --engine batch: {why} (--engine simulation or auto flies it)",
+                source.label
+            ))
+        })?),
+    };
+    let engine = if batch.is_some() {
+        "batch"
+    } else {
+        "simulation"
+    };
     let dir: PathBuf = out.map_or_else(
         || Path::new("runs").join(format!("{}-sweep", source.name)),
         Path::to_path_buf,
     );
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
-    let progress = Mutex::new((Progress::new(runs, quiet), 0_u64));
-    let start = Instant::now();
-    let results: Vec<RunResult> = planned
-        .into_par_iter()
-        .map(|(seed, values, s)| {
-            let outcome = s.simulation.run(s.initial, &mut ());
-            if let Ok(mut p) = progress.lock() {
-                p.1 += 1;
-                let done = p.1;
-                p.0.update(done);
-            }
-            RunResult {
+    let results: Vec<RunResult> = match batch {
+        Some((mut batch, steps)) => planned
+            .into_iter()
+            .zip(engine::fly(&mut batch, steps, quiet))
+            .map(|((seed, values, _), outcome)| RunResult {
                 seed,
                 values,
                 outcome,
-            }
-        })
-        .collect();
+            })
+            .collect(),
+        None => fly_each(planned, quiet),
+    };
     let wall_time = start.elapsed().as_secs_f64();
-    if let Ok(p) = progress.into_inner() {
-        p.0.finish();
-    }
 
     let csv = table(&vary, &results);
-    let stats = Stats::of(&source.label, &base, &vary, &results, wall_time);
+    let stats = Stats::of(&source.label, &base, &vary, &results, engine, wall_time);
     let json =
         serde_json::to_string_pretty(&stats).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     write_atomic(&dir, "sweep.csv", csv.as_bytes())?;
@@ -299,7 +326,7 @@ pub fn sweep(
             )
         };
         println!(
-            "{}: {runs} runs in {wall_time:.2} s on {} threads; {} ok, {} failed",
+            "{}: {runs} runs in {wall_time:.2} s on {} threads, {engine} engine; {} ok, {} failed",
             source.label,
             rayon::current_num_threads(),
             stats.completed,
@@ -311,6 +338,46 @@ pub fn sweep(
         println!("  wrote sweep.csv, sweep.json in {}", dir.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The planned runs as one batch and its steps, or why not (`engine.rs`).
+fn batch_of(
+    planned: &[(u64, Vec<f64>, quatcopter_scenario::Scenario)],
+) -> Result<(quatcopter_core::batch::Batch, u64), String> {
+    engine::batch(
+        planned
+            .iter()
+            .map(|(seed, _, s)| (*seed, &s.simulation, s.initial)),
+    )
+}
+
+/// Each run by `Simulation::run`, the runs over rayon's threads.
+fn fly_each(
+    planned: Vec<(u64, Vec<f64>, quatcopter_scenario::Scenario)>,
+    quiet: bool,
+) -> Vec<RunResult> {
+    let runs = planned.len() as u64;
+    let progress = Mutex::new((Progress::new(runs, quiet), 0_u64));
+    let results = planned
+        .into_par_iter()
+        .map(|(seed, values, s)| {
+            let outcome = s.simulation.run(s.initial, &mut ());
+            if let Ok(mut p) = progress.lock() {
+                p.1 += 1;
+                let done = p.1;
+                p.0.update(done);
+            }
+            RunResult {
+                seed,
+                values,
+                outcome,
+            }
+        })
+        .collect();
+    if let Ok(p) = progress.into_inner() {
+        p.0.finish();
+    }
+    results
 }
 
 /// `sweep.csv`.
@@ -450,6 +517,8 @@ struct Stats<'a> {
     failures: Failures,
     /// Over the runs that completed.
     metrics: Metrics,
+    /// `"batch"` or `"simulation"`: which engine flew the runs.
+    engine: &'static str,
     /// Wall time of the runs, s (all threads).
     wall_time: f64,
     threads: usize,
@@ -462,6 +531,7 @@ impl<'a> Stats<'a> {
         base: &quatcopter_scenario::Scenario,
         vary: &'a [Vary],
         results: &[RunResult],
+        engine: &'static str,
         wall_time: f64,
     ) -> Self {
         let ok: Vec<&RunResult> = results
@@ -507,6 +577,7 @@ impl<'a> Stats<'a> {
                         .map(|e| e.max_attitude_estimate_error)
                 }),
             },
+            engine,
             wall_time,
             threads: rayon::current_num_threads(),
             quatcopter_version: env!("CARGO_PKG_VERSION"),
