@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 mod common;
 
-use common::{quatcopter, scenario, text};
+use common::{quatcopter, run_ok, scenario, text};
 
 /// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
@@ -15,18 +15,7 @@ fn scratch(name: &str) -> PathBuf {
 fn run_writes_log_summary_and_replay_deterministically() {
     let (a, b) = (scratch("det-a"), scratch("det-b"));
     for dir in [&a, &b] {
-        let out = quatcopter(&[
-            "run",
-            &scenario("paper-loop"),
-            "--out",
-            dir.to_str().unwrap(),
-            "--quiet",
-        ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        run_ok(&scenario("paper-loop"), dir);
     }
     let log = std::fs::read(a.join("log.csv")).unwrap();
     assert_eq!(

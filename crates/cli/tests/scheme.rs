@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 mod common;
 
-use common::{quatcopter, scenario};
+use common::{quatcopter, run_ok, scenario};
 
 /// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
@@ -16,18 +16,7 @@ fn scratch(name: &str) -> PathBuf {
 /// Runs `name` into a fresh folder; its log's header and rows.
 fn run(name: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let dir = scratch(name);
-    let out = quatcopter(&[
-        "run",
-        &scenario(name),
-        "--out",
-        dir.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&scenario(name), &dir);
     let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let mut lines = log
