@@ -1,5 +1,8 @@
 //! Bad scenarios give errors that name the key, the file and the line.
 
+mod common;
+
+use common::check;
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -32,23 +35,11 @@ attitude = [1.0, 0.0, 0.0, 0.0]
 
 /// Line (1-based) of the first line of GOOD containing `needle`.
 fn line_of(needle: &str) -> usize {
-    GOOD.lines().position(|l| l.contains(needle)).unwrap() + 1
+    common::line_of(GOOD, needle)
 }
 
 fn fails(from: &str, to: &str) -> ScenarioError {
-    assert!(GOOD.contains(from), "{from}");
-    let text = GOOD.replacen(from, to, 1);
-    parse(&text, "bad.toml").expect_err("should be rejected")
-}
-
-fn check(e: &ScenarioError, key: &str, line: usize, says: &str) {
-    assert_eq!(e.file, "bad.toml");
-    assert_eq!(e.key.as_deref(), Some(key), "{e}");
-    assert_eq!(e.line, Some(line), "{e}");
-    assert!(e.message.contains(says), "{e} should say {says:?}");
-    let shown = e.to_string();
-    assert!(shown.starts_with(&format!("bad.toml:{line}:")), "{shown}");
-    assert!(shown.contains(key), "{shown}");
+    common::fails(GOOD, from, to)
 }
 
 #[test]

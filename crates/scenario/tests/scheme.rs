@@ -3,6 +3,8 @@
 //! presets is `crates/cli/tests/scheme.rs`, on the logs.)
 
 use quatcopter_core::sim::Sample;
+mod common;
+
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -49,29 +51,15 @@ kind = "hover"
 position = [0.0, 0.0, 2.0]
 "#;
 
-fn line_of(text: &str, needle: &str) -> usize {
-    text.lines()
-        .position(|l| l.contains(needle))
-        .unwrap_or_else(|| panic!("{needle}"))
-        + 1
-}
-
 /// `GOOD` with `from` replaced by `to`: its error, which must be at the
 /// line of `at` (in the changed text), under `key`, and say every `says`.
 fn fails(from: &str, to: &str, key: &str, at: &str, says: &[&str]) -> ScenarioError {
-    assert!(GOOD.contains(from), "{from}");
-    let text = GOOD.replacen(from, to, 1);
-    let e = parse(&text, "bad.toml").expect_err("should be rejected");
-    assert_eq!(e.file, "bad.toml");
-    assert_eq!(e.key.as_deref(), Some(key), "{e}");
-    assert_eq!(e.line, Some(line_of(&text, at)), "{e}");
+    assert!(!says.is_empty());
+    let e = common::fails(GOOD, from, to);
+    let line = common::line_of(&GOOD.replacen(from, to, 1), at);
     for s in says {
-        assert!(e.message.contains(s), "{e} should say {s:?}");
+        common::check(&e, key, line, s);
     }
-    assert!(
-        e.to_string()
-            .starts_with(&format!("bad.toml:{}:", line_of(&text, at)))
-    );
     e
 }
 

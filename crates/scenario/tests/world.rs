@@ -2,6 +2,9 @@
 //! name the key, the file and the line.
 
 use quatcopter_core::environment::wind::DrydenAltitude;
+mod common;
+
+use common::check;
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -70,23 +73,13 @@ start = 0.3
 value = [0.0, 0.0, 0.01]
 "#;
 
+/// Line (1-based) of the first line of GOOD containing `needle`.
 fn line_of(needle: &str) -> usize {
-    GOOD.lines().position(|l| l.contains(needle)).unwrap() + 1
+    common::line_of(GOOD, needle)
 }
 
 fn fails(from: &str, to: &str) -> ScenarioError {
-    assert!(GOOD.contains(from), "{from}");
-    parse(&GOOD.replacen(from, to, 1), "bad.toml").expect_err("should be rejected")
-}
-
-fn check(e: &ScenarioError, key: &str, line: usize, says: &str) {
-    assert_eq!(e.key.as_deref(), Some(key), "{e}");
-    assert_eq!(e.line, Some(line), "{e}");
-    assert!(e.message.contains(says), "{e} should say {says:?}");
-    assert!(
-        e.to_string().starts_with(&format!("bad.toml:{line}:")),
-        "{e}"
-    );
+    common::fails(GOOD, from, to)
 }
 
 #[test]
