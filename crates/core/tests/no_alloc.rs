@@ -216,17 +216,23 @@ fn sensing_allocates_once_per_run_not_per_step() {
     assert!(short <= 1, "{short} allocations");
 }
 
+/// At the circle's start, hovering, a little tilted.
+fn tilted_on_the_circle(vehicle: &Vehicle, environment: &Environment) -> State {
+    let mut state = State::at_rest(
+        Vector3::new(3.0, 0.0, 2.0),
+        vehicle.hover_speed(environment.gravity()),
+    );
+    state.attitude_ib = UnitQuaternion::from_euler_angles(0.05, -0.03, 0.2);
+    state
+}
+
 #[test]
 fn cascade_compute_does_not_allocate() {
     let vehicle = vehicle();
     let environment = Environment::default();
     let cascade = Cascade::new(CascadeConfig::paper(), &vehicle, &environment);
     let trajectory = circle();
-    let mut state = State::at_rest(
-        Vector3::new(3.0, 0.0, 2.0),
-        vehicle.hover_speed(environment.gravity()),
-    );
-    state.attitude_ib = UnitQuaternion::from_euler_angles(0.05, -0.03, 0.2);
+    let state = tilted_on_the_circle(&vehicle, &environment);
     let count = count_allocations(|| {
         let mut acc = 0.0;
         for i in 0..10_000 {
@@ -301,11 +307,7 @@ fn scheme_compute_does_not_allocate() {
     );
     let mut scheme = Scheme::build(&spec).unwrap();
     let trajectory = circle();
-    let mut state = State::at_rest(
-        Vector3::new(3.0, 0.0, 2.0),
-        vehicle.hover_speed(environment.gravity()),
-    );
-    state.attitude_ib = UnitQuaternion::from_euler_angles(0.05, -0.03, 0.2);
+    let state = tilted_on_the_circle(&vehicle, &environment);
     let count = count_allocations(|| {
         let mut acc = 0.0;
         for i in 0..10_000 {
