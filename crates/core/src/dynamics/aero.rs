@@ -25,7 +25,7 @@
 use nalgebra::{Vector3, Vector4};
 
 use crate::dynamics::State;
-use crate::vehicle::{ParamError, RotorGeometry};
+use crate::vehicle::{ParamError, RotorGeometry, non_negative};
 
 /// Aerodynamic coefficients of a vehicle (every term off at zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,22 +50,12 @@ impl Aero {
     /// # Errors
     /// A [`ParamError`] naming the coefficient.
     pub fn validated(self) -> Result<Self, ParamError> {
-        let nonneg = |field: &'static str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(ParamError::new(
-                    field,
-                    format!("must be a finite number >= 0, got {v}"),
-                ))
-            }
-        };
         for i in 0..3 {
-            nonneg("body_drag_linear", self.body_drag_linear[i])?;
-            nonneg("body_drag_quadratic", self.body_drag_quadratic[i])?;
+            non_negative("body_drag_linear", self.body_drag_linear[i])?;
+            non_negative("body_drag_quadratic", self.body_drag_quadratic[i])?;
         }
-        nonneg("rotor_drag", self.rotor_drag)?;
-        nonneg("rotor_drag_axial", self.rotor_drag_axial)?;
+        non_negative("rotor_drag", self.rotor_drag)?;
+        non_negative("rotor_drag_axial", self.rotor_drag_axial)?;
         for j in [self.gyroscopic_inertia, self.reaction_inertia]
             .into_iter()
             .flatten()

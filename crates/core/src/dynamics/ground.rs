@@ -27,7 +27,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use super::State;
 use crate::math::quaternion::body_z_up_component;
 
-use crate::vehicle::{ParamError, positive};
+use crate::vehicle::{ParamError, non_negative, positive};
 
 /// The ground plane and its limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,12 +75,7 @@ impl Ground {
     /// # Errors
     /// `friction`, `crash_speed` or `crash_tilt` out of range.
     pub fn new(friction: f64, crash_speed: f64, crash_tilt: f64) -> Result<Self, ParamError> {
-        if !(friction.is_finite() && friction >= 0.0) {
-            return Err(ParamError::new(
-                "friction",
-                format!("must be a finite number >= 0, got {friction}"),
-            ));
-        }
+        non_negative("friction", friction)?;
         positive("crash_speed", crash_speed)?;
         positive("crash_tilt", crash_tilt)?;
         if crash_tilt > core::f64::consts::PI {

@@ -1,8 +1,8 @@
 //! The sensor suite of a run, validated against the physics step.
 
 use super::{AccelerometerParams, BarometerParams, GyroParams, MagnetometerParams, PositionParams};
-use crate::sim::Clock;
-use crate::vehicle::{ParamError, positive};
+use crate::sim::{Clock, steps_per_sample};
+use crate::vehicle::{ParamError, non_negative};
 
 /// Which sensors fly and their figures (the scenario's `[sensors]`), with
 /// each rate and latency checked to be a whole number of physics steps.
@@ -74,14 +74,14 @@ impl SensorsConfig {
         non_negative("sensors.accelerometer.noise_density", a.noise_density)?;
         non_negative("sensors.accelerometer.bias_random_walk", a.bias_random_walk)?;
         finite3("sensors.accelerometer.initial_bias", &a.initial_bias)?;
-        let imu_every = every("sensors.imu_rate", self.imu_rate, dt)?;
+        let imu_every = steps_per_sample("sensors.imu_rate", self.imu_rate, dt)?;
         let (position_every, position_latency) = match &self.position {
             None => (0, 0),
             Some(p) => {
                 for i in 0..3 {
                     non_negative("sensors.position.noise_std", p.noise_std[i])?;
                 }
-                let n = every("sensors.position.rate", p.rate, dt)?;
+                let n = steps_per_sample("sensors.position.rate", p.rate, dt)?;
                 non_negative("sensors.position.latency", p.latency)?;
                 let latency = if p.latency == 0.0 {
                     0
@@ -103,14 +103,14 @@ impl SensorsConfig {
             None => 0,
             Some(b) => {
                 non_negative("sensors.barometer.noise_std", b.noise_std)?;
-                every("sensors.barometer.rate", b.rate, dt)?
+                steps_per_sample("sensors.barometer.rate", b.rate, dt)?
             }
         };
         let magnetometer_every = match &self.magnetometer {
             None => 0,
             Some(m) => {
                 non_negative("sensors.magnetometer.heading_std", m.heading_std)?;
-                every("sensors.magnetometer.rate", m.rate, dt)?
+                steps_per_sample("sensors.magnetometer.rate", m.rate, dt)?
             }
         };
         Ok(SensorTicks {
@@ -123,17 +123,6 @@ impl SensorsConfig {
     }
 }
 
-fn non_negative(field: &'static str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            field,
-            format!("must be a finite number >= 0, got {v}"),
-        ))
-    }
-}
-
 fn finite3(field: &'static str, v: &nalgebra::Vector3<f64>) -> Result<(), ParamError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -142,20 +131,5 @@ fn finite3(field: &'static str, v: &nalgebra::Vector3<f64>) -> Result<(), ParamE
             field,
             format!("must be finite, got [{}, {}, {}]", v.x, v.y, v.z),
         ))
-    }
-}
-
-/// Ticks between samples at `rate` [Hz] with step `dt` [s].
-fn every(field: &'static str, rate: f64, dt: f64) -> Result<u64, ParamError> {
-    positive(field, rate)?;
-    match crate::sim::whole_ticks(1.0 / (rate * dt)) {
-        Some(n) if n >= 1 => Ok(n),
-        _ => Err(ParamError::new(
-            field,
-            format!(
-                "{rate} Hz does not divide the step rate {} Hz into whole steps",
-                1.0 / dt
-            ),
-        )),
     }
 }

@@ -44,23 +44,10 @@ impl Clock {
                 format!("{duration} s is not a whole number of steps of dt = {dt} s"),
             )
         })?;
-        let every = |field: &'static str, rate: f64| -> Result<u64, ParamError> {
-            positive(field, rate)?;
-            match whole(1.0 / (rate * dt)) {
-                Some(n) if n >= 1 => Ok(n),
-                _ => Err(ParamError::new(
-                    field,
-                    format!(
-                        "{rate} Hz does not divide the step rate {} Hz into whole steps",
-                        1.0 / dt
-                    ),
-                )),
-            }
-        };
-        let log_every = every("sim.log_rate", log_rate)?;
+        let log_every = steps_per_sample("sim.log_rate", log_rate, dt)?;
         let control_every = match control_rate {
             None => 1,
-            Some(r) => every("controller.rate", r)?,
+            Some(r) => steps_per_sample("controller.rate", r, dt)?,
         };
         Ok(Self {
             dt,
@@ -109,6 +96,22 @@ impl Clock {
 }
 
 /// `x` rounded, if it is within tolerance of a whole number ≥ 1.
+/// Steps of `dt` [s] between samples at `rate` [Hz]: a whole number, at
+/// least 1, or an error naming `field`.
+pub(crate) fn steps_per_sample(field: &'static str, rate: f64, dt: f64) -> Result<u64, ParamError> {
+    positive(field, rate)?;
+    match whole(1.0 / (rate * dt)) {
+        Some(n) if n >= 1 => Ok(n),
+        _ => Err(ParamError::new(
+            field,
+            format!(
+                "{rate} Hz does not divide the step rate {} Hz into whole steps",
+                1.0 / dt
+            ),
+        )),
+    }
+}
+
 pub(crate) fn whole(x: f64) -> Option<u64> {
     if !(0.5..=1e15).contains(&x) {
         return None;

@@ -13,7 +13,7 @@ mod sensing;
 mod summary;
 
 pub use clock::Clock;
-pub(crate) use clock::whole as whole_ticks;
+pub(crate) use clock::{steps_per_sample, whole as whole_ticks};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub use summary::Summary;

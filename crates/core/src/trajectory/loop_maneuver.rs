@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use super::{AttitudePoint, PathPoint, Reference};
 use crate::math::EulerZyx;
-use crate::vehicle::{ParamError, positive};
+use crate::vehicle::{ParamError, non_negative, positive};
 
 /// The loop, in three phases (`DESIGN.md`, the paper's example 2 with its
 /// misprint corrected):
@@ -60,12 +60,7 @@ impl LoopManeuver {
         if !recovery.iter().all(|v| v.is_finite()) {
             return Err(ParamError::new("trajectory.recovery", "must be finite"));
         }
-        if !(approach_time.is_finite() && approach_time >= 0.0) {
-            return Err(ParamError::new(
-                "trajectory.approach_time",
-                format!("must be a finite number >= 0, got {approach_time}"),
-            ));
-        }
+        non_negative("trajectory.approach_time", approach_time)?;
         positive("trajectory.turn_end", turn_end)?;
         if turn_end <= approach_time {
             return Err(ParamError::new(
@@ -128,17 +123,6 @@ impl LoopManeuver {
             thrust_to_weight,
             euler: Some(euler),
         })
-    }
-}
-
-fn non_negative(field: &'static str, v: f64) -> Result<f64, ParamError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(ParamError::new(
-            field,
-            format!("must be a finite number >= 0, got {v}"),
-        ))
     }
 }
 

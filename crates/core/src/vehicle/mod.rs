@@ -45,6 +45,18 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, ParamErro
     }
 }
 
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number >= 0, got {value}"),
+        ))
+    }
+}
+
 /// A quad-X vehicle: rigid body, four rotors, four identical DC motors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
