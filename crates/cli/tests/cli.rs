@@ -188,11 +188,7 @@ fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
         "--quiet",
         "--plots",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     for name in [
         "position",
         "tracking_error",
@@ -214,11 +210,7 @@ fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
         "--out",
         again.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     assert_eq!(
         std::fs::read(again.join("path3d.svg")).unwrap(),
         std::fs::read(dir.join("plots").join("path3d.svg")).unwrap()
@@ -246,11 +238,7 @@ fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
             dir.to_str().unwrap(),
             "--quiet",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::assert_ok(&out);
     }
     let table = text(&a.join("sweep.csv"));
     assert_eq!(

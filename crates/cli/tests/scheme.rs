@@ -91,11 +91,7 @@ fn scheme_prints_and_draws_the_diagram() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("position (position_control, eq. 9)"),
@@ -116,11 +112,7 @@ fn scheme_prints_and_draws_the_diagram() {
 fn scheme_of_a_preset_scenario_draws_the_equivalent_scheme() {
     let dir = scratch("preset");
     let out = quatcopter(&["scheme", "paper-loop", "--out", dir.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("the preset cascade, drawn as the scheme"),

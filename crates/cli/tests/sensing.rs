@@ -73,11 +73,7 @@ fn a_sweep_of_the_noisy_circle_reports_the_estimate_error_per_seed() {
         .arg("--quiet")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.ends_with(",rms_position_estimate_error,max_attitude_estimate_error"));

@@ -122,11 +122,7 @@ fn a_noisy_scenario_falls_back_to_simulation_and_the_batch_engine_refuses_it() {
     let args = ["--runs", "2", "--vary", "sim.duration=1..1", "--quiet"];
     let dir = scratch("noisy-auto");
     let out = sweep(&noisy, "auto", &args, &dir);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::assert_ok(&out);
     assert_eq!(engine_of(&dir), "simulation");
     // The estimate's columns are there, as ever with [sensors].
     assert!(text(&dir.join("sweep.csv")).contains("rms_position_estimate_error"));

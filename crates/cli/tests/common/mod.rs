@@ -33,6 +33,15 @@ pub fn text(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap()
 }
 
+/// Asserts that `out` exited with 0, showing its stderr if not.
+pub fn assert_ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// Runs `scenario` into `dir`, quietly, and asserts it succeeded.
 pub fn run_ok(scenario: &str, dir: &Path) {
     let out = quatcopter(&["run", scenario, "--out", dir.to_str().unwrap(), "--quiet"]);
