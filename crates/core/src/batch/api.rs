@@ -376,7 +376,10 @@ impl Batch {
                 .reference(time)
                 .position()
                 .map(|p| (state.position_i - p).norm());
-            stats.record(up, state.position_i.z, error);
+            // The batch tracks no saturation, speed or rotor envelope:
+            // those summary fields stay at their defaults.
+            stats.control(error, false);
+            stats.state(up, state.position_i.z, 0.0, 0.0);
             if let Some(e) = error
                 && e > b.params.divergence.0[i]
             {

@@ -18,6 +18,7 @@
 //! ([`super::Batch::outcome`]), without changing the lane.
 
 use super::lanes::LANES;
+use crate::sim::Accumulator;
 
 /// The running sums of a block's lanes, one array entry per lane.
 #[derive(Debug, Clone, Copy)]
@@ -74,67 +75,16 @@ impl LaneStats {
         }
     }
 
-    /// Lane `i`'s sums as one vehicle's.
-    pub(crate) fn lane(&self, i: usize) -> One {
-        One {
-            error_sq_sum: self.error_sq_sum[i],
-            error_count: self.error_count[i],
-            max_error: self.max_error[i],
-            last_error: self.last_error[i],
-            min_up: self.min_up[i],
-            min_altitude: self.min_altitude[i],
-        }
-    }
-}
-
-/// One lane's sums, taken out of the block to add a last sample and finish.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct One {
-    error_sq_sum: f64,
-    error_count: u64,
-    max_error: f64,
-    last_error: f64,
-    min_up: f64,
-    min_altitude: f64,
-}
-
-impl One {
-    /// Adds a sample, as [`LaneStats::record`].
-    pub(crate) fn record(&mut self, up: f64, altitude: f64, error: Option<f64>) {
-        self.min_up = self.min_up.min(up);
-        self.min_altitude = self.min_altitude.min(altitude);
-        if let Some(e) = error {
-            self.error_sq_sum += e * e;
-            self.error_count += 1;
-            self.max_error = self.max_error.max(e);
-            self.last_error = e;
-        }
-    }
-
-    /// The [`crate::sim::Summary`] of these sums after `steps` steps
-    /// (`simulated_time` s), with the final state's up-component and speed;
-    /// the fields the batch does not track at their defaults (see
-    /// [`super::Batch::outcome`]).
-    #[allow(clippy::cast_precision_loss)]
-    pub(crate) fn finish(
-        &self,
-        steps: u64,
-        simulated_time: f64,
-        final_up: f64,
-        final_speed: f64,
-    ) -> crate::sim::Summary {
-        let has = self.error_count > 0;
-        crate::sim::Summary {
-            rms_position_error: has.then(|| (self.error_sq_sum / self.error_count as f64).sqrt()),
-            max_position_error: has.then_some(self.max_error),
-            final_position_error: has.then_some(self.last_error),
-            max_tilt: self.min_up.clamp(-1.0, 1.0).acos(),
-            final_tilt: final_up.clamp(-1.0, 1.0).acos(),
-            min_altitude: self.min_altitude,
-            final_speed,
-            steps,
-            simulated_time,
-            ..crate::sim::Summary::default()
-        }
+    /// Lane `i`'s sums as `Simulation::run`'s accumulator holds them, to
+    /// add a last sample and finish the summary as it does.
+    pub(crate) fn lane(&self, i: usize) -> Accumulator {
+        Accumulator::from_tracking(
+            self.error_sq_sum[i],
+            self.error_count[i],
+            self.max_error[i],
+            (self.error_count[i] > 0).then_some(self.last_error[i]),
+            self.min_up[i],
+            self.min_altitude[i],
+        )
     }
 }

@@ -82,6 +82,28 @@ impl Accumulator {
         }
     }
 
+    /// The sums the batch engine keeps per lane (`crate::batch`): the
+    /// tracking errors' square sum, count, largest and last (`None` without
+    /// one), and the smallest up-component and altitude; the rest as new.
+    pub(crate) fn from_tracking(
+        error_sq_sum: f64,
+        error_count: u64,
+        max_error: f64,
+        last_error: Option<f64>,
+        min_up: f64,
+        min_altitude: f64,
+    ) -> Self {
+        Self {
+            error_sq_sum,
+            error_count,
+            max_error,
+            last_error,
+            min_up,
+            min_altitude,
+            ..Self::new()
+        }
+    }
+
     /// At each control step: the tracking error (if any) and saturation.
     #[inline]
     pub(crate) fn control(&mut self, error: Option<f64>, saturated: bool) {
