@@ -110,9 +110,8 @@ pub fn columns(simulation: &Simulation) -> Vec<String> {
     names
 }
 
-/// The values of one row, `None` for an empty field.
+/// Appends the values of one row to `out`, `None` for an empty field.
 pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
-    out.clear();
     let st = s.state;
     let c = s.control;
     let q = st.attitude_ib.quaternion();
@@ -171,12 +170,11 @@ type Chunk = Vec<Option<f64>>;
 /// to `log.csv`.
 ///
 /// Logging stays off the simulation's hot path: [`LogWriter::write`] only
-/// copies the row's values into a chunk; a writer thread formats full chunks
+/// appends the row's values to a chunk; a writer thread formats full chunks
 /// (shortest round-trip decimal, `ryu`) into a buffered file and hands the
 /// emptied chunks back for reuse, so a long run allocates nothing per row.
 /// Rows reach the file in order, so the bytes are the same run to run.
 pub struct LogWriter {
-    values: Vec<Option<f64>>,
     chunk: Chunk,
     width: usize,
     to_writer: Option<SyncSender<Chunk>>,
@@ -218,7 +216,6 @@ impl LogWriter {
             })
             .map_err(CliError::write(&tmp))?;
         Ok(Self {
-            values: Vec::with_capacity(width),
             chunk: Vec::with_capacity(CHUNK_ROWS * width),
             width,
             to_writer: Some(to_writer),
@@ -232,8 +229,8 @@ impl LogWriter {
 
     /// Appends one sample (a write error is reported by `finish`).
     pub fn write(&mut self, s: &Sample<'_>) {
-        row(s, &mut self.values);
-        self.chunk.extend_from_slice(&self.values);
+        row(s, &mut self.chunk);
+        debug_assert_eq!(self.chunk.len() % self.width, 0, "a row of another width");
         self.rows += 1;
         if self.chunk.len() >= CHUNK_ROWS * self.width {
             self.hand_over();
