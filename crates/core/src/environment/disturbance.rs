@@ -76,6 +76,12 @@ impl Disturbance {
             .map_or(f64::INFINITY, |d| self.start + d.max(dt));
         t + 0.5 * dt >= self.start && t + 0.5 * dt < end
     }
+
+    /// Whether it has stopped acting by time `t` [s] (a step never does).
+    #[must_use]
+    pub fn ended_by(&self, t: f64) -> bool {
+        self.duration.is_some_and(|d| self.start + d < t)
+    }
 }
 
 /// The sum of the active disturbances, by frame.

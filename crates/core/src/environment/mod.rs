@@ -67,6 +67,17 @@ impl Environment {
         self
     }
 
+    /// Replaces the wind (`None`: calm).
+    pub fn set_wind(&mut self, wind: Option<WindConfig>) {
+        self.wind = wind;
+    }
+
+    /// Adds a disturbance, dropping those that ended before time `now` [s].
+    pub fn add_disturbance(&mut self, disturbance: Disturbance, now: f64) {
+        self.disturbances.retain(|d| !d.ended_by(now));
+        self.disturbances.push(disturbance);
+    }
+
     /// `g`, m/s².
     #[must_use]
     pub fn gravity(&self) -> f64 {

@@ -10,6 +10,7 @@
 mod clock;
 mod run;
 mod sensing;
+mod stepper;
 mod summary;
 
 pub use clock::Clock;
@@ -17,4 +18,5 @@ pub(crate) use clock::{steps_per_sample, whole as whole_ticks};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub(crate) use summary::Accumulator;
+pub use stepper::Run;
 pub use summary::Summary;

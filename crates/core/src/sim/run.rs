@@ -2,13 +2,11 @@
 
 use nalgebra::Vector3;
 
-use super::summary::{Accumulator, Summary};
-use super::{Clock, Sensing, SensingRun};
+use super::summary::Summary;
+use super::{Clock, Run, Sensing};
 use crate::control::{ControlOutput, Controller};
-use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with, rk4_step};
-use crate::environment::wind::Wind;
-use crate::environment::{Environment, Loads};
-use crate::math::quaternion::body_z_up_component;
+use crate::dynamics::State;
+use crate::environment::Environment;
 use crate::trajectory::{Reference, Trajectory};
 use crate::vehicle::Vehicle;
 
@@ -137,146 +135,25 @@ pub struct Simulation {
 impl Simulation {
     /// Runs from `initial` to the end of the clock (or until the state goes
     /// non-finite, diverges or crashes on the ground), showing each log
-    /// sample to `observer`.
+    /// sample to `observer`: [`Run::step`] until it ends.
     ///
     /// Each step the wind is evaluated once at the step's start and held,
     /// with the disturbances, over the RK4 step; the ground contact
     /// projects the state after it ([`Ground`](crate::dynamics::Ground)).
     /// Without wind, aerodynamics and disturbances the step is the paper's
-    /// plant alone, [`derivative`].
+    /// plant alone, [`derivative`](crate::dynamics::derivative).
     ///
     /// Deterministic: the same simulation and initial state give the same
     /// samples, bit for bit.
     pub fn run(&self, initial: State, observer: &mut impl Observer) -> Outcome {
-        let clock = &self.clock;
-        let dt = clock.dt();
-        let mut acc = Accumulator::new();
-        let mut state = initial;
-        let mut reference = self.trajectory.reference(0.0);
-        // A scheme's dynamic blocks carry state: each run starts from a copy.
-        let mut controller = self.controller.clone();
-        let mut control = ControlOutput::default();
-        let mut status = Status::Completed;
-        let mut tick: u64 = 0;
-        let mut sensing = self
-            .sensing
-            .as_ref()
-            .map(|s| s.start(&initial, self.environment.gravity()));
-        let environment = &self.environment;
-        let mut wind = environment.wind().map(Wind::new);
-        let ground = environment.ground();
-        // The paper's plant alone: no air-relative term, no external load.
-        let plain = wind.is_none()
-            && self.vehicle.aero().is_none()
-            && environment.disturbances().is_empty();
-        loop {
-            let wind_i = wind
-                .as_ref()
-                .map(|w| w.velocity(clock.time(tick), state.position_i.z));
-            // Wind and loads, held over the step that starts here.
-            let exogenous = (!plain).then(|| Exogenous {
-                wind_i: wind_i.unwrap_or_else(Vector3::zeros),
-                loads: Loads::at(environment.disturbances(), clock.time(tick), dt),
-            });
-            if let Some(s) = sensing.as_mut() {
-                let applied = Input {
-                    voltages: control.voltages,
-                };
-                s.update(
-                    tick,
-                    &state,
-                    &applied,
-                    &self.vehicle,
-                    environment,
-                    exogenous.as_ref(),
-                );
-            }
-            if status.is_ok() && tick.is_multiple_of(clock.control_every()) {
-                reference = self.trajectory.reference(clock.time(tick));
-                let sensed = sensing.as_ref().map_or(&state, SensingRun::estimate);
-                control = controller.compute(clock.time(tick), &reference, sensed);
-                let error = reference.position().map(|p| (state.position_i - p).norm());
-                acc.control(error, control.saturated);
-                if let Some(e) = error
-                    && e > self.divergence_distance
-                {
-                    status = Status::Diverged {
-                        time: clock.time(tick),
-                        position_error: e,
-                    };
-                }
-            }
-            acc.state(
-                body_z_up_component(&state.attitude_ib),
-                state.position_i.z,
-                state.velocity_i.norm_squared(),
-                state.rotor_speeds.max(),
-            );
-            let last = tick == clock.steps() || !status.is_ok();
-            if tick.is_multiple_of(clock.log_every()) || last {
-                observer.sample(&Sample {
-                    tick,
-                    time: clock.time(tick),
-                    state: &state,
-                    estimate: sensing.as_ref().map(SensingRun::estimate),
-                    reference: &reference,
-                    control: &control,
-                    probes: controller.probe_values(),
-                    wind_i,
-                });
-            }
-            if last {
-                break;
-            }
-            let input = Input {
-                voltages: control.voltages,
-            };
-            let mut next = match &exogenous {
-                None => rk4_step(&state, dt, |s| {
-                    derivative(s, &input, &self.vehicle, environment)
-                }),
-                Some(x) => rk4_step(&state, dt, |s| {
-                    derivative_with(s, &input, &self.vehicle, environment, x)
-                }),
-            };
-            if let Some(w) = &mut wind {
-                w.advance(dt, state.position_i.z);
-            }
-            if let Some(g) = ground
-                && let Some(contact) = g.constrain(&state, &mut next)
-            {
-                if let Some(speed) = contact.touchdown_speed {
-                    acc.touchdown(speed, clock.time(tick + 1));
-                }
-                if g.crashed(&contact) {
-                    status = Status::Crashed {
-                        time: clock.time(tick + 1),
-                        speed: contact.touchdown_speed,
-                        tilt: contact.tilt,
-                    };
-                }
-            }
-            if !next.is_finite() {
-                status = Status::NonFinite {
-                    time: clock.time(tick + 1),
-                };
-                break;
-            }
-            acc.rotate(&state.rates_b, &next.rates_b, dt);
-            state = next;
-            tick += 1;
-        }
-        let mut summary = acc.finish(
-            tick,
-            clock.time(tick),
-            body_z_up_component(&state.attitude_ib),
-            state.velocity_i.norm(),
-        );
-        summary.estimation = sensing.as_ref().map(SensingRun::summary);
-        Outcome {
-            status,
-            summary,
-            final_state: state,
-        }
+        let mut run = Run::new(self.clone(), initial);
+        while run.step(observer).is_none() {}
+        run.outcome()
+    }
+
+    /// A run from `initial`, stepped by the caller ([`Run`]).
+    #[must_use]
+    pub fn start(&self, initial: State) -> Run {
+        Run::new(self.clone(), initial)
     }
 }

@@ -66,19 +66,25 @@ impl WindConfig {
 
 /// The wind of one run: the configuration and the turbulence state.
 #[derive(Debug, Clone)]
-pub struct Wind<'a> {
-    config: &'a WindConfig,
+pub struct Wind {
+    config: WindConfig,
     dryden: Option<Dryden>,
 }
 
-impl<'a> Wind<'a> {
+impl Wind {
     /// The wind at `t = 0`, turbulence in its stationary state.
     #[must_use]
-    pub fn new(config: &'a WindConfig) -> Self {
+    pub fn new(config: &WindConfig) -> Self {
         Self {
-            config,
+            config: config.clone(),
             dryden: config.dryden.as_ref().map(Dryden::new),
         }
+    }
+
+    /// What it is made of.
+    #[must_use]
+    pub fn config(&self) -> &WindConfig {
+        &self.config
     }
 
     /// The wind velocity at time `t` [s] for a vehicle at `altitude` [m]:
