@@ -22,7 +22,6 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 use quatcopter_core::sim::{Sample, Simulation};
-use quatcopter_core::trajectory::Reference;
 
 use crate::error::CliError;
 
@@ -122,10 +121,8 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     out.extend(st.rates_b.iter().map(|v| Some(*v)));
     out.extend(st.rotor_speeds.iter().map(|v| Some(*v)));
     out.extend(c.voltages.iter().map(|v| Some(*v)));
-    let (pos, vel, yaw) = match s.reference {
-        Reference::Path(p) => (Some(p.position), Some(p.velocity), Some(p.yaw)),
-        Reference::Attitude(a) => (None, None, a.euler.map(|e| e.yaw)),
-    };
+    let r = s.reference;
+    let (pos, vel, yaw) = (r.position().copied(), r.velocity().copied(), r.yaw());
     push3(out, pos.as_ref());
     out.push(yaw);
     push3(out, vel.as_ref());

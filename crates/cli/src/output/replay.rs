@@ -30,7 +30,7 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
             return paper_ghost_times(m.path(), duration - offset)
                 .map(|t| t.into_iter().map(|t| t + offset).collect());
         }
-        Trajectory::Hover(_) | Trajectory::Waypoints(_) => return None,
+        Trajectory::Hover(_) | Trajectory::Waypoints(_) | Trajectory::Setpoint(_) => return None,
     };
     Some(times.into_iter().filter(|&t| t <= duration).collect())
 }

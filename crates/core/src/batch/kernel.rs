@@ -338,6 +338,8 @@ fn gather_references(b: &mut Block, dt: f64) {
                 }
                 r.thrust_to_weight.0[i] = ap.thrust_to_weight;
             }
+            // A `Trajectory` yields paths and attitude schedules only.
+            Reference::Velocity(_) | Reference::Rates(_) => {}
         }
     }
     if p.circle.0.iter().all(|&c| c == 0.0) {

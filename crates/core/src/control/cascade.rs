@@ -4,7 +4,7 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::{
     Allocation, AttitudeError, Gains, Mixer, acceleration_command, actuator_voltages,
-    attitude_error, attitude_torque, thrust_tilt_attitude,
+    attitude_error, attitude_torque, thrust_tilt_attitude, velocity_command,
 };
 use crate::dynamics::State;
 use crate::environment::Environment;
@@ -113,31 +113,51 @@ impl Cascade {
     #[inline]
     pub fn compute(&self, reference: &Reference, state: &State) -> ControlOutput {
         let c = &self.config;
+        let path = |a: Vector3<f64>, yaw: f64| {
+            // Eqs. (10)–(12) and (7) with one sin_cos (the same as
+            // `thrust_and_tilt` then `desired_attitude`, to rounding).
+            let (tt, q_d) = thrust_tilt_attitude(&a, yaw, self.mass, self.gravity);
+            let euler = EulerZyx {
+                roll: tt.roll,
+                pitch: tt.pitch,
+                yaw,
+            };
+            (Some(a), tt.thrust, Some(euler), q_d, Vector3::zeros())
+        };
         let (acceleration_d, thrust_d, euler_d, attitude_d, rates_d) = match reference {
-            Reference::Path(p) => {
-                let a = acceleration_command(
+            Reference::Path(p) => path(
+                acceleration_command(
                     &c.position_gains,
                     &state.position_i,
                     &state.velocity_i,
                     p,
                     c.acceleration_feedforward,
-                );
-                // Eqs. (10)–(12) and (7) with one sin_cos (the same as
-                // `thrust_and_tilt` then `desired_attitude`, to rounding).
-                let (tt, q_d) = thrust_tilt_attitude(&a, p.yaw, self.mass, self.gravity);
-                let euler = EulerZyx {
-                    roll: tt.roll,
-                    pitch: tt.pitch,
-                    yaw: p.yaw,
-                };
-                (Some(a), tt.thrust, Some(euler), q_d, Vector3::zeros())
-            }
+                ),
+                p.yaw,
+            ),
+            Reference::Velocity(v) => path(
+                velocity_command(
+                    &c.position_gains,
+                    &state.velocity_i,
+                    v,
+                    c.acceleration_feedforward,
+                ),
+                v.yaw,
+            ),
             Reference::Attitude(s) => {
                 let thrust = s.thrust_to_weight * self.mass * self.gravity;
                 (None, thrust, s.euler, s.attitude, s.rates_b)
             }
+            Reference::Rates(r) => {
+                // No attitude to hold: q_d is the attitude flown, e = 0.
+                let thrust = r.thrust_to_weight * self.mass * self.gravity;
+                (None, thrust, None, state.attitude_ib, r.rates_b)
+            }
         };
-        let error = attitude_error(c.attitude_error, &state.attitude_ib, &attitude_d);
+        let error = match reference {
+            Reference::Rates(_) => Vector3::zeros(),
+            _ => attitude_error(c.attitude_error, &state.attitude_ib, &attitude_d),
+        };
         let torque_d = attitude_torque(
             &c.attitude_gains,
             &self.inertia,

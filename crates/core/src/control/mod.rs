@@ -28,5 +28,5 @@ pub use cascade::{Cascade, CascadeConfig, ControlOutput};
 pub use controller::Controller;
 pub use gains::Gains;
 pub use mixer::{Allocation, Mixer, MixerOutput};
-pub use position::acceleration_command;
+pub use position::{acceleration_command, velocity_command};
 pub use thrust_tilt::{ThrustTilt, desired_attitude, thrust_and_tilt, thrust_tilt_attitude};

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use super::Gains;
-use crate::trajectory::PathPoint;
+use crate::trajectory::{PathPoint, VelocityPoint};
 
 /// Eq. (9): the commanded acceleration `a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d)`,
 /// plus `r̈_d` when `feedforward` is set (not in the paper), m/s², inertial.
@@ -28,6 +28,35 @@ pub fn acceleration_command(
 ) -> Vector3<f64> {
     let a = -gains.kp.component_mul(&(position_i - reference.position))
         - gains.kv.component_mul(&(velocity_i - reference.velocity));
+    if feedforward {
+        a + reference.acceleration
+    } else {
+        a
+    }
+}
+
+/// Eq. (9) with its velocity term only, for a [`VelocityPoint`]:
+/// `a = −K_vt (ṙ − ṙ_d)`, plus `r̈_d` when `feedforward` is set, m/s²,
+/// inertial.
+///
+/// ```
+/// # use quatcopter_core::control::{Gains, velocity_command};
+/// # use quatcopter_core::trajectory::VelocityPoint;
+/// # use nalgebra::Vector3;
+/// let reference = VelocityPoint { velocity: Vector3::new(1.0, 0.0, 0.0),
+///                                 acceleration: Vector3::zeros(), yaw: 0.0 };
+/// let a = velocity_command(&Gains::uniform(0.2, 0.75), &Vector3::zeros(), &reference, false);
+/// assert!((a - Vector3::new(0.75, 0.0, 0.0)).norm() < 1e-15);
+/// ```
+#[must_use]
+#[inline]
+pub fn velocity_command(
+    gains: &Gains,
+    velocity_i: &Vector3<f64>,
+    reference: &VelocityPoint,
+    feedforward: bool,
+) -> Vector3<f64> {
+    let a = -gains.kv.component_mul(&(velocity_i - reference.velocity));
     if feedforward {
         a + reference.acceleration
     } else {

@@ -9,7 +9,7 @@ use super::types::{get1, get3, get4, getq, put3, put4, putq};
 use crate::control::ControlOutput;
 use crate::dynamics::State;
 use crate::math::EulerZyx;
-use crate::trajectory::Reference;
+use crate::trajectory::{PathPoint, Reference};
 
 /// Copies `width` slots from `from` to `to` (`to` after `from` or apart).
 #[inline]
@@ -53,7 +53,7 @@ impl Scheme {
                     put3(s, o[3], &state.rates_b);
                     put4(s, o[4], &state.rotor_speeds);
                 }
-                Block::Trajectory => write_reference(s, o, reference),
+                Block::Trajectory => write_reference(s, o, reference, state),
                 Block::Clock => s[o[0]] = time,
                 Block::Output => {}
                 Block::PositionControl(b) => {
@@ -200,8 +200,8 @@ impl Scheme {
         };
         ControlOutput {
             acceleration_d: match reference {
-                Reference::Path(_) => t[1].map(|at| get3(s, at)),
-                Reference::Attitude(_) => None,
+                Reference::Path(_) | Reference::Velocity(_) => t[1].map(|at| get3(s, at)),
+                Reference::Attitude(_) | Reference::Rates(_) => None,
             },
             thrust_d: one(2),
             euler_d,
@@ -216,21 +216,47 @@ impl Scheme {
     }
 }
 
-/// The `trajectory` block's outputs (see [`Block::Trajectory`]).
+/// The `trajectory` block's outputs (see [`Block::Trajectory`]). A
+/// velocity reference is a path point at the sensed position (no position
+/// error), a rates reference an attitude point at the sensed attitude (no
+/// attitude error).
 #[inline]
-fn write_reference(s: &mut [f64], o: &[usize], reference: &Reference) {
+fn write_reference(s: &mut [f64], o: &[usize], reference: &Reference, sensed: &State) {
+    let path = |s: &mut [f64], p: &PathPoint| {
+        put3(s, o[0], &p.position);
+        put3(s, o[1], &p.velocity);
+        put3(s, o[2], &p.acceleration);
+        s[o[3]] = p.yaw;
+        s[o[4]] = 0.0;
+        s[o[5]] = 0.0;
+        putq(s, o[6], &UnitQuaternion::identity());
+        put3(s, o[7], &Vector3::zeros());
+        s[o[8]] = 0.0;
+        s[o[9]] = 1.0;
+    };
     match reference {
-        Reference::Path(p) => {
-            put3(s, o[0], &p.position);
-            put3(s, o[1], &p.velocity);
-            put3(s, o[2], &p.acceleration);
-            s[o[3]] = p.yaw;
+        Reference::Path(p) => path(s, p),
+        Reference::Velocity(v) => path(
+            s,
+            &PathPoint {
+                position: sensed.position_i,
+                velocity: v.velocity,
+                acceleration: v.acceleration,
+                yaw: v.yaw,
+            },
+        ),
+        Reference::Rates(r) => {
+            let z = Vector3::zeros();
+            put3(s, o[0], &z);
+            put3(s, o[1], &z);
+            put3(s, o[2], &z);
+            s[o[3]] = 0.0;
             s[o[4]] = 0.0;
             s[o[5]] = 0.0;
-            putq(s, o[6], &UnitQuaternion::identity());
-            put3(s, o[7], &Vector3::zeros());
-            s[o[8]] = 0.0;
-            s[o[9]] = 1.0;
+            putq(s, o[6], &sensed.attitude_ib);
+            put3(s, o[7], &r.rates_b);
+            s[o[8]] = r.thrust_to_weight;
+            s[o[9]] = 0.0;
         }
         Reference::Attitude(a) => {
             let z = Vector3::zeros();

@@ -17,6 +17,6 @@ pub use clock::Clock;
 pub(crate) use clock::{steps_per_sample, whole as whole_ticks};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Sensing, SensingRun};
-pub(crate) use summary::Accumulator;
 pub use stepper::Run;
+pub(crate) use summary::Accumulator;
 pub use summary::Summary;

@@ -4,9 +4,9 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use super::SensingRun;
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::summary::Accumulator;
-use super::SensingRun;
 use crate::control::{Cascade, CascadeConfig, ControlOutput, Controller};
 use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with, rk4_step};
 use crate::environment::wind::{Wind, WindConfig};

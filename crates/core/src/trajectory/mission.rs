@@ -51,7 +51,7 @@ impl Mission {
     ) -> Result<Self, ParamError> {
         let start = match path.reference(0.0) {
             Reference::Path(p) => p,
-            Reference::Attitude(_) => {
+            Reference::Velocity(_) | Reference::Attitude(_) | Reference::Rates(_) => {
                 return Err(ParamError::new(
                     "trajectory.kind",
                     "take-off and landing need a path (hover, circle or waypoints), not an attitude schedule",

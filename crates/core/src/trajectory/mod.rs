@@ -3,7 +3,11 @@
 //! A trajectory is a pure function of time. It yields either a
 //! [`PathPoint`] (position, its derivatives and yaw, flown through the whole
 //! cascade) or an [`AttitudePoint`] (attitude, body rates and thrust, fed
-//! straight to attitude control: how the loop manoeuvre flips).
+//! straight to attitude control: how the loop manoeuvre flips). A front end
+//! that flies the vehicle itself may also hand the cascade a
+//! [`VelocityPoint`] (eq. 9 without its position term) or a [`RatesPoint`]
+//! (eq. 8 without its attitude term): [`Reference`] names each stage the
+//! cascade can be entered at.
 
 mod circle;
 mod hover;
@@ -61,22 +65,71 @@ pub struct AttitudePoint {
     pub euler: Option<EulerZyx>,
 }
 
-/// What the cascade is asked to do at one instant.
+/// A velocity to fly: `ṙ_d, r̈_d` (inertial) and `ψ_d`, with no position
+/// to hold (a stick or an offboard velocity setpoint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VelocityPoint {
+    /// `ṙ_d`, m/s.
+    pub velocity: Vector3<f64>,
+    /// `r̈_d`, m/s² (added to eq. 9 when the cascade feeds forward).
+    pub acceleration: Vector3<f64>,
+    /// `ψ_d`, rad.
+    pub yaw: f64,
+}
+
+/// Body rates and a collective thrust, with no attitude to hold (an acro
+/// stick, or an agent's action).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatesPoint {
+    /// `ω_d`, rad/s, body frame.
+    pub rates_b: Vector3<f64>,
+    /// Collective thrust as a multiple of the weight `m g`, N/N.
+    pub thrust_to_weight: f64,
+}
+
+/// What the cascade is asked to do at one instant: the stage of the
+/// paper's Fig. 2 it enters at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Reference {
-    /// Follow a path.
+    /// Follow a path: eq. (9) from position and velocity, then the rest.
     Path(PathPoint),
-    /// Hold an attitude (and rate) with a given thrust.
+    /// Fly a velocity: eq. (9) with its velocity term only (`K_pt` unused).
+    Velocity(VelocityPoint),
+    /// Hold an attitude (and rate) with a given thrust: eq. (8) on.
     Attitude(AttitudePoint),
+    /// Fly body rates with a given thrust: eq. (8) with `e = 0`, i.e.
+    /// `τ = ω × Iω − I K_vr (ω − ω_d)`.
+    Rates(RatesPoint),
 }
 
 impl Reference {
-    /// The desired position, when the reference has one.
+    /// The desired position, when the reference has one (only a path).
     #[must_use]
     pub fn position(&self) -> Option<&Vector3<f64>> {
         match self {
             Self::Path(p) => Some(&p.position),
-            Self::Attitude(_) => None,
+            Self::Velocity(_) | Self::Attitude(_) | Self::Rates(_) => None,
+        }
+    }
+
+    /// The desired velocity, when the reference has one.
+    #[must_use]
+    pub fn velocity(&self) -> Option<&Vector3<f64>> {
+        match self {
+            Self::Path(p) => Some(&p.velocity),
+            Self::Velocity(v) => Some(&v.velocity),
+            Self::Attitude(_) | Self::Rates(_) => None,
+        }
+    }
+
+    /// The desired yaw `ψ_d`, rad, when the reference has one.
+    #[must_use]
+    pub fn yaw(&self) -> Option<f64> {
+        match self {
+            Self::Path(p) => Some(p.yaw),
+            Self::Velocity(v) => Some(v.yaw),
+            Self::Attitude(a) => a.euler.map(|e| e.yaw),
+            Self::Rates(_) => None,
         }
     }
 }
@@ -94,6 +147,10 @@ pub enum Trajectory {
     Waypoints(Waypoints),
     /// A path between a take-off from and a landing on the ground.
     Mission(Box<Mission>),
+    /// One reference at every time, until a front end sets another: a
+    /// setpoint (a position to hold, a velocity, an attitude or body rates
+    /// with a thrust).
+    Setpoint(Reference),
 }
 
 impl Trajectory {
@@ -107,6 +164,7 @@ impl Trajectory {
             Self::Loop(l) => l.sample(t),
             Self::Waypoints(w) => Reference::Path(w.sample(t)),
             Self::Mission(m) => m.sample(t),
+            Self::Setpoint(r) => *r,
         }
     }
 }
