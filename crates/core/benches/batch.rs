@@ -12,7 +12,7 @@
 use divan::Bencher;
 use divan::counter::ItemsCount;
 use quatcopter_core::batch::{Batch, VehicleSpec};
-use quatcopter_core::control::{Cascade, CascadeConfig};
+use quatcopter_core::control::CascadeConfig;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::Environment;
 use quatcopter_core::nalgebra::{Vector2, Vector3};
@@ -40,15 +40,16 @@ fn specs(n: usize) -> Vec<VehicleSpec> {
     let trajectory = Trajectory::Circle(
         Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"),
     );
-    let simulation = Simulation {
-        controller: Cascade::new(CascadeConfig::paper(), &vehicle, &environment).into(),
-        clock: Clock::new(0.001, 60.0, 100.0, None).expect("clock"),
-        divergence_distance: 50.0,
-        vehicle: vehicle.clone(),
-        environment: environment.clone(),
+    let simulation = Simulation::new(
+        vehicle.clone(),
+        environment.clone(),
+        CascadeConfig::paper(),
         trajectory,
-        sensing: None,
-    };
+        Clock::new(0.001, 60.0, 100.0, None).expect("clock"),
+        50.0,
+        None,
+    )
+    .unwrap();
     let hover = vehicle.hover_speed(environment.gravity());
     (0..n)
         .map(|i| {

@@ -70,15 +70,16 @@ fn paper_circle(duration: f64) -> (Simulation, State) {
         .copied()
         .expect("a path");
     let initial = State::at_rest(start, vehicle.hover_speed(environment.gravity()));
-    let simulation = Simulation {
+    let simulation = Simulation::new(
         vehicle,
         environment,
-        controller: cascade.into(),
+        cascade,
         trajectory,
-        clock: Clock::new(DT, duration, 100.0, None).expect("clock"),
-        divergence_distance: 50.0,
-        sensing: None,
-    };
+        Clock::new(DT, duration, 100.0, None).expect("clock"),
+        50.0,
+        None,
+    )
+    .unwrap();
     (simulation, initial)
 }
 
@@ -194,6 +195,6 @@ fn cascade_compute(bencher: Bencher<'_, '_>) {
 #[divan::bench(counters = [ItemsCount::new(RUN_STEPS)])]
 fn simulation_run_1s(bencher: Bencher<'_, '_>) {
     let (simulation, initial) = paper_circle(RUN_STEPS as f64 * DT);
-    assert_eq!(simulation.clock.steps(), RUN_STEPS);
+    assert_eq!(simulation.clock().steps(), RUN_STEPS);
     bencher.bench_local(|| divan::black_box(&simulation).run(divan::black_box(initial), &mut ()));
 }

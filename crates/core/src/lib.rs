@@ -31,9 +31,11 @@ pub mod dynamics;
 pub mod environment;
 pub mod estimation;
 pub mod math;
+pub mod params;
 pub mod scheme;
 pub mod sensors;
 pub mod sim;
+pub mod time;
 pub mod trajectory;
 pub mod vehicle;
 

@@ -10,7 +10,7 @@
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
 use quatcopter_core::batch::{Batch, BatchError, LANES, VehicleSpec, VehicleStatus};
-use quatcopter_core::control::{Allocation, AttitudeError, Cascade, CascadeConfig, Gains};
+use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
 use quatcopter_core::sim::{Clock, Outcome, Sample, Simulation, Status};
@@ -45,15 +45,16 @@ fn simulation(
     config: CascadeConfig,
     trajectory: Trajectory,
 ) -> Simulation {
-    Simulation {
-        controller: Cascade::new(config, &vehicle, &environment).into(),
+    Simulation::new(
         vehicle,
         environment,
+        config,
         trajectory,
-        clock: Clock::new(DT, STEPS as f64 * DT, 1.0 / (EVERY as f64 * DT), None).unwrap(),
-        divergence_distance: 50.0,
-        sensing: None,
-    }
+        Clock::new(DT, STEPS as f64 * DT, 1.0 / (EVERY as f64 * DT), None).unwrap(),
+        50.0,
+        None,
+    )
+    .unwrap()
 }
 
 /// Nine different vehicles, each with its own trajectory and start.
@@ -337,7 +338,7 @@ fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
         for (v, ((sim, _), s)) in fleet.iter().zip(alone.iter_mut()).enumerate() {
             let input = Input { voltages: u[v] };
             *s = rk4_step(s, DT, |x| {
-                derivative(x, &input, &sim.vehicle, &sim.environment)
+                derivative(x, &input, sim.vehicle(), sim.environment())
             });
         }
     }
@@ -414,9 +415,11 @@ fn reset_puts_some_vehicles_back_and_leaves_the_others() {
         assert!((batch.time(v) - 5.0).abs() < 1e-12);
     }
     // The reset ones flew 3 s from where they were put, as alone.
-    let three = |sim: &Simulation| Simulation {
-        clock: Clock::new(DT, 3.0, 1.0, None).unwrap(),
-        ..sim.clone()
+    let three = |sim: &Simulation| {
+        let mut s = sim.clone();
+        s.set_clock(Clock::new(DT, 3.0, 1.0, None).unwrap())
+            .unwrap();
+        s
     };
     let alone1 = three(&fleet[1].0).run(fleet[1].1, &mut ()).final_state;
     let alone5 = three(&fleet[5].0).run(elsewhere, &mut ()).final_state;
@@ -441,7 +444,7 @@ fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
     // Vehicle 7 starts 2 m off its circle: with a 1.5 m limit it stops at once.
     specs[7].divergence_distance = 1.5;
     let mut sim7 = fleet[7].0.clone();
-    sim7.divergence_distance = 1.5;
+    sim7.set_divergence_distance(1.5).unwrap();
     let alone = sim7.run(fleet[7].1, &mut ());
     let mut batch = Batch::new(DT, &specs).unwrap();
     batch.run(1_000);
@@ -528,9 +531,11 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
     batch.write_states(&mut states);
     for (i, s) in states.iter().enumerate() {
         let (sim, x) = &fleet[i % fleet.len()];
-        let short = Simulation {
-            clock: Clock::new(DT, 0.3, 10.0, None).unwrap(),
-            ..sim.clone()
+        let short = {
+            let mut s = sim.clone();
+            s.set_clock(Clock::new(DT, 0.3, 10.0, None).unwrap())
+                .unwrap();
+            s
         };
         assert_close(
             s,
@@ -635,7 +640,7 @@ fn a_diverged_vehicles_statistics_stop_where_it_stopped() {
         let mut specs = specs(&fleet);
         specs[v].divergence_distance = limit;
         let mut sim = fleet[v].0.clone();
-        sim.divergence_distance = limit;
+        sim.set_divergence_distance(limit).unwrap();
         let alone = sim.run(fleet[v].1, &mut ());
         let Status::Diverged { time, .. } = alone.status else {
             panic!("vehicle {v}: alone it should diverge: {:?}", alone.status);
@@ -664,9 +669,11 @@ fn reset_clears_the_statistics() {
     batch.run(2_000);
     batch.reset(&[1, 4]);
     batch.run(3_000);
-    let three = |sim: &Simulation| Simulation {
-        clock: Clock::new(DT, 3.0, 1.0, None).unwrap(),
-        ..sim.clone()
+    let three = |sim: &Simulation| {
+        let mut s = sim.clone();
+        s.set_clock(Clock::new(DT, 3.0, 1.0, None).unwrap())
+            .unwrap();
+        s
     };
     for v in [1, 4] {
         let alone = three(&fleet[v].0).run(fleet[v].1, &mut ());

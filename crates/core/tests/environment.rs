@@ -202,18 +202,19 @@ fn hover_in(wind: WindConfig, duration: f64, gains: (f64, f64)) -> Vec<Row> {
     let cascade = Cascade::new(config, &vehicle, &environment);
     let target = Vector3::new(0.0, 0.0, 2.0);
     let initial = State::at_rest(target, vehicle.hover_speed(environment.gravity()));
-    let sim = Simulation {
+    let sim = Simulation::new(
         vehicle,
         environment,
-        controller: cascade.into(),
-        trajectory: Trajectory::Hover(Hover {
+        cascade,
+        Trajectory::Hover(Hover {
             position: target,
             yaw: 0.0,
         }),
-        clock: Clock::new(0.001, duration, 100.0, None).unwrap(),
-        divergence_distance: 50.0,
-        sensing: None,
-    };
+        Clock::new(0.001, duration, 100.0, None).unwrap(),
+        50.0,
+        None,
+    )
+    .unwrap();
     let mut rows = Vec::new();
     let outcome = sim.run(initial, &mut |s: &Sample<'_>| {
         rows.push((s.time, s.state.position_i - target, s.wind_i));

@@ -6,7 +6,7 @@ mod common;
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use quatcopter_core::control::{Cascade, CascadeConfig};
 use quatcopter_core::dynamics::{
-    Exogenous, Ground, Input, State, derivative, derivative_with, rk4_step,
+    Contacts, Exogenous, Ground, Input, State, derivative, derivative_with, rk4_step,
 };
 use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKind, Loads};
 use quatcopter_core::sim::{Clock, Simulation, Status};
@@ -111,18 +111,19 @@ fn with_ground(initial: State, ground: Ground) -> (Status, quatcopter_core::sim:
     let vehicle = vehicle();
     let environment = earth().with_ground(ground);
     let cascade = Cascade::new(CascadeConfig::paper(), &vehicle, &environment);
-    let sim = Simulation {
+    let sim = Simulation::new(
         vehicle,
         environment,
-        controller: cascade.into(),
-        trajectory: Trajectory::Hover(Hover {
+        cascade,
+        Trajectory::Hover(Hover {
             position: Vector3::new(0.0, 0.0, 2.0),
             yaw: 0.0,
         }),
-        clock: Clock::new(DT, 10.0, 100.0, None).unwrap(),
-        divergence_distance: 50.0,
-        sensing: None,
-    };
+        Clock::new(DT, 10.0, 100.0, None).unwrap(),
+        50.0,
+        None,
+    )
+    .unwrap();
     let outcome = sim.run(initial, &mut ());
     (outcome.status, outcome.summary)
 }

@@ -114,16 +114,17 @@ fn paper_circle(steps: u64) -> (Simulation, State) {
         *trajectory.reference(0.0).position().unwrap(),
         vehicle.hover_speed(environment.gravity()),
     );
-    let simulation = Simulation {
+    let simulation = Simulation::new(
         vehicle,
         environment,
-        controller: cascade.into(),
+        cascade,
         trajectory,
-        clock: Clock::new(0.001, steps as f64 * 0.001, 100.0, None).unwrap(),
-        divergence_distance: 50.0,
-        sensing: None,
-    };
-    assert_eq!(simulation.clock.steps(), steps);
+        Clock::new(0.001, steps as f64 * 0.001, 100.0, None).unwrap(),
+        50.0,
+        None,
+    )
+    .unwrap();
+    assert_eq!(simulation.clock().steps(), steps);
     (simulation, initial)
 }
 
@@ -155,7 +156,7 @@ fn run_reading_observer(steps: u64) -> u64 {
         simulation.run(black_box(initial), &mut observer)
     });
     black_box(checksum);
-    assert_eq!(samples, simulation.clock.log_rows());
+    assert_eq!(samples, simulation.clock().log_rows());
     count
 }
 
@@ -198,8 +199,9 @@ fn run_with_sensing(steps: u64) -> u64 {
         magnetometer: Some(MagnetometerParams::default()),
         ..SensorsConfig::default()
     };
-    simulation.sensing =
-        Some(Sensing::new(sensors, EstimatorConfig::default(), 1, &simulation.clock).unwrap());
+    let sensing =
+        Sensing::new(sensors, EstimatorConfig::default(), 1, &simulation.clock()).unwrap();
+    simulation.set_sensing(Some(sensing)).unwrap();
     count_allocations(|| {
         let outcome = simulation.run(black_box(initial), &mut ());
         assert!(outcome.status.is_ok());

@@ -7,13 +7,13 @@ use core::f64::consts::PI;
 
 use common::{earth, vehicle};
 use quatcopter_core::control::{
-    Allocation, AttitudeError, Cascade, CascadeConfig, ControlOutput, Controller, Gains,
+    Allocation, AttitudeError, Cascade, CascadeConfig, ControlOutput, Gains,
 };
 use quatcopter_core::dynamics::State;
 use quatcopter_core::nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
 use quatcopter_core::scheme::Scheme;
 use quatcopter_core::scheme::preset::{References, cascade_spec};
-use quatcopter_core::sim::{Clock, Sample, Simulation};
+use quatcopter_core::sim::{Clock, Controller, Sample, Simulation};
 use quatcopter_core::trajectory::{Circle, LoopManeuver, Trajectory, Yaw};
 
 fn configs() -> Vec<CascadeConfig> {
@@ -152,19 +152,21 @@ fn whole_runs_match_the_cascade_sample_for_sample() {
         (circle(), Vector3::new(3.0, 0.0, 2.0), 6.0),
         (looping(), Vector3::new(0.0, 0.0, 10.0), 4.0),
     ] {
-        let preset = Simulation {
-            vehicle: v.clone(),
-            environment: e.clone(),
-            controller: Cascade::new(config, &v, &e).into(),
+        let preset = Simulation::new(
+            v.clone(),
+            e.clone(),
+            config,
             trajectory,
-            clock: Clock::new(0.001, duration, 100.0, Some(500.0)).unwrap(),
-            divergence_distance: 50.0,
-            sensing: None,
-        };
+            Clock::new(0.001, duration, 100.0, Some(500.0)).unwrap(),
+            50.0,
+            None,
+        )
+        .unwrap();
         let spec = cascade_spec(&config, &v, &e, References::PathsAndSchedules);
-        let scheme = Simulation {
-            controller: Controller::Scheme(Box::new(Scheme::build(&spec).unwrap())),
-            ..preset.clone()
+        let scheme = {
+            let mut s = preset.clone();
+            s.set_controller(Controller::Scheme(Box::new(Scheme::build(&spec).unwrap())));
+            s
         };
         let initial = State::at_rest(start, v.hover_speed(e.gravity()));
         let (a, b) = (fly(&preset, initial), fly(&scheme, initial));

@@ -4,7 +4,7 @@
 mod common;
 
 use nalgebra::{Vector2, Vector3, Vector4};
-use quatcopter_core::control::{Cascade, CascadeConfig, Gains};
+use quatcopter_core::control::{CascadeConfig, Gains};
 use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKind};
 use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
@@ -16,15 +16,16 @@ const DT: f64 = 1e-3;
 
 fn simulation(trajectory: Trajectory, duration: f64) -> Simulation {
     let (v, env) = (vehicle(), earth());
-    Simulation {
-        controller: Cascade::new(CascadeConfig::paper(), &v, &env).into(),
-        vehicle: v,
-        environment: env,
+    Simulation::new(
+        v,
+        env,
+        CascadeConfig::paper(),
         trajectory,
-        clock: Clock::new(DT, duration, 100.0, None).unwrap(),
-        divergence_distance: 50.0,
-        sensing: None,
-    }
+        Clock::new(DT, duration, 100.0, None).unwrap(),
+        50.0,
+        None,
+    )
+    .unwrap()
 }
 
 fn hover_at(p: Vector3<f64>) -> Trajectory {

@@ -24,7 +24,7 @@
 //! position = [0.0, 0.0, 2.0]
 //! "#;
 //! let scenario = quatcopter_scenario::parse(text, "hover.toml").unwrap();
-//! assert_eq!(scenario.simulation.clock.steps(), 1000);
+//! assert_eq!(scenario.simulation.clock().steps(), 1000);
 //!
 //! let bad = text.replace("mass = 1.0", "mass = -1.0");
 //! let err = quatcopter_scenario::parse(&bad, "hover.toml").unwrap_err();

@@ -113,7 +113,7 @@ pub(crate) fn validate(
         Some(s) => {
             let dt = clock.dt() * clock.control_every() as f64;
             let scheme = crate::scheme::build(s, text, file, &vehicle, &environment, dt)?;
-            quatcopter_core::control::Controller::Scheme(Box::new(scheme))
+            quatcopter_core::sim::Controller::Scheme(Box::new(scheme))
         }
     };
     let (trajectory, objects) = trajectory(&raw.trajectory, &cx)?;
@@ -122,17 +122,21 @@ pub(crate) fn validate(
     let sensing = crate::validate_sensors::sensing(&raw, &cx, &clock)?;
     crate::validate_world::check_initial(&raw, &cx, &initial)?;
 
+    // Everything was checked above, each error at its key; a refusal here
+    // would be a check missing there.
+    let simulation = Simulation::new(
+        vehicle,
+        environment,
+        controller,
+        trajectory,
+        clock,
+        raw.sim.divergence_distance,
+        sensing,
+    )
+    .map_err(|e| cx.err("", e))?;
     Ok(Scenario {
         seed: raw.sim.seed,
-        simulation: Simulation {
-            vehicle,
-            environment,
-            controller,
-            trajectory,
-            clock,
-            divergence_distance: raw.sim.divergence_distance,
-            sensing,
-        },
+        simulation,
         initial,
         objects,
         raw,

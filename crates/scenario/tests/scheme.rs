@@ -71,7 +71,7 @@ fn the_good_scheme_flies_its_constant_voltages_and_probes() {
         seen.push((x.control.voltages, x.probes.to_vec()));
     });
     assert_eq!(
-        s.simulation.controller.probe_names(),
+        s.simulation.controller().probe_names(),
         ["hover.out.1", "hover.out.2", "hover.out.3", "hover.out.4"]
     );
     assert_eq!(seen.len(), 51);

@@ -47,10 +47,10 @@ fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
 #[test]
 fn the_noisy_circle_flies_on_the_estimate_and_the_estimate_tracks_the_truth() {
     let s = parse(NOISY, "paper-circle-noisy.toml").unwrap();
-    assert!(s.simulation.sensing.is_some());
+    assert!(s.simulation.sensing().is_some());
     let (outcome, rows) = fly(&s);
     assert!(outcome.status.is_ok(), "{:?}", outcome.status);
-    let tenth = s.simulation.clock.duration() / 10.0;
+    let tenth = s.simulation.clock().duration() / 10.0;
     let max_after = rows
         .iter()
         .filter(|r| r.t >= tenth)
@@ -130,7 +130,7 @@ fn other_seeds_fly_the_circle_too() {
 #[test]
 fn without_sensors_the_controller_reads_the_truth() {
     let s = parse(CIRCLE, "paper-circle.toml").unwrap();
-    assert!(s.simulation.sensing.is_none());
+    assert!(s.simulation.sensing().is_none());
     let mut saw_estimate = false;
     let short = CIRCLE.replace("duration = 60.0", "duration = 0.5");
     let s2 = parse(&short, "c.toml").unwrap();
@@ -161,9 +161,9 @@ fn every_sensor_key_defaults_and_check_prints_them() {
     // The printed file parses back to the same scenario.
     let again = parse(&printed, "printed.toml").unwrap();
     assert_eq!(again.raw, s.raw);
-    assert_eq!(again.simulation.sensing, s.simulation.sensing);
+    assert_eq!(again.simulation.sensing(), s.simulation.sensing());
     // The accelerometer's defaults are its own, not the gyro's.
-    let cfg = s.simulation.sensing.unwrap();
+    let cfg = s.simulation.sensing().unwrap();
     assert!(cfg.sensors().accelerometer.noise_density > 5.0 * cfg.sensors().gyro.noise_density);
 }
 

@@ -85,7 +85,7 @@ fn fails(from: &str, to: &str) -> ScenarioError {
 #[test]
 fn the_world_parses_and_resolves_its_defaults() {
     let s = parse(GOOD, "good.toml").unwrap();
-    let env = &s.simulation.environment;
+    let env = s.simulation.environment();
     let wind = env.wind().unwrap();
     assert_eq!(wind.gusts().len(), 2);
     let d = wind.dryden().unwrap();
@@ -96,7 +96,7 @@ fn the_world_parses_and_resolves_its_defaults() {
     assert_eq!(d.altitude(), DrydenAltitude::Vehicle);
     assert_eq!(env.ground().unwrap().friction(), 0.5);
     assert_eq!(env.disturbances().len(), 2);
-    let aero = s.simulation.vehicle.aero().unwrap();
+    let aero = s.simulation.vehicle().aero().unwrap();
     // The rotor inertia defaults to the motor's passport value.
     assert_eq!(aero.gyroscopic_inertia, Some(2.0e-5));
     assert_eq!(aero.reaction_inertia, None);
@@ -180,7 +180,7 @@ fn rotor_inertia_is_needed_for_the_gyroscopic_torque() {
     );
     let s = parse(&ok, "ok.toml").unwrap();
     assert_eq!(
-        s.simulation.vehicle.aero().unwrap().gyroscopic_inertia,
+        s.simulation.vehicle().aero().unwrap().gyroscopic_inertia,
         Some(3.0e-5)
     );
 }

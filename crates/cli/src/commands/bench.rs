@@ -48,9 +48,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use quatcopter_core::control::Controller;
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::nalgebra::{Vector3, Vector4};
+use quatcopter_core::sim::Controller;
 use quatcopter_core::sim::Sample;
 use quatcopter_scenario::Scenario;
 use serde::Serialize;
@@ -156,8 +156,8 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
     assert!(repeats >= 1, "at least one run");
     let label = format!("{SCENARIO} (built-in)");
     let s = quatcopter_scenario::parse(text, &label)?;
-    let steps = s.simulation.clock.steps();
-    let simulated = s.simulation.clock.duration();
+    let steps = s.simulation.clock().steps();
+    let simulated = s.simulation.clock().duration();
 
     let per_s = |seconds: &[f64]| {
         let rates: Vec<f64> = seconds.iter().map(|t| steps as f64 / t).collect();
@@ -214,8 +214,8 @@ fn timed(repeats: usize, mut run: impl FnMut() -> f64) -> Vec<f64> {
 /// Seconds for `steps` RK4 steps of the plant, voltages held at hover.
 fn dynamics_seconds(s: &Scenario, steps: u64) -> f64 {
     let sim = &s.simulation;
-    let (vehicle, environment) = (&sim.vehicle, &sim.environment);
-    let dt = sim.clock.dt();
+    let (vehicle, environment) = (sim.vehicle(), sim.environment());
+    let dt = sim.clock().dt();
     let hover = vehicle.hover_speed(environment.gravity()) / vehicle.motor().idle_speed();
     let input = Input {
         voltages: Vector4::repeat(hover),
@@ -238,12 +238,12 @@ fn dynamics_seconds(s: &Scenario, steps: u64) -> f64 {
 /// is hoisted out of the loop).
 fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
     let sim = &s.simulation;
-    let reference = sim.trajectory.reference(1.0);
+    let reference = sim.trajectory().reference(1.0);
     let state = State {
         velocity_i: Vector3::zeros(),
         ..s.initial
     };
-    let Controller::Preset(cascade) = &sim.controller else {
+    let Controller::Preset(cascade) = sim.controller() else {
         unreachable!("the bench scenario flies the preset cascade")
     };
     let start = Instant::now();
@@ -256,11 +256,11 @@ fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
 /// Seconds for `steps` computations of the scheme of `scheme` on the inputs
 /// of [`cascade_seconds`] (taken from `s`, the preset scenario).
 fn scheme_seconds(scheme: &Scenario, s: &Scenario, steps: u64) -> f64 {
-    let Some(built) = scheme.simulation.controller.scheme() else {
+    let Some(built) = scheme.simulation.controller().scheme() else {
         unreachable!("{SCHEME_SCENARIO} is a scheme")
     };
     let mut built = built.clone();
-    let reference = s.simulation.trajectory.reference(1.0);
+    let reference = s.simulation.trajectory().reference(1.0);
     let state = State {
         velocity_i: Vector3::zeros(),
         ..s.initial

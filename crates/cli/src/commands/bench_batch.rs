@@ -95,7 +95,7 @@ pub fn measure(
     work: u64,
     repeats: usize,
 ) -> Result<BatchReport, CliError> {
-    let dt = s.simulation.clock.dt();
+    let dt = s.simulation.clock().dt();
     let mut figures = Vec::with_capacity(sizes.len());
     for &n in sizes {
         let mut batch = Batch::new(dt, &specs(s, n)?).map_err(bench_error)?;

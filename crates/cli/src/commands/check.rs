@@ -8,9 +8,9 @@ pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let sim = &s.simulation;
-    let v = &sim.vehicle;
-    let g = sim.environment.gravity();
-    let clock = &sim.clock;
+    let v = sim.vehicle();
+    let g = sim.environment().gravity();
+    let clock = sim.clock();
     let hover = v.hover_speed(g);
     let max = v.motor().max_speed();
     println!(

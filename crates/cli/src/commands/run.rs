@@ -25,7 +25,7 @@ pub fn run(
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
-    let clock = s.simulation.clock;
+    let clock = s.simulation.clock();
     let mut log = LogWriter::create(&dir, &log::columns(&s.simulation))?;
     let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
     let mut progress = Progress::new(clock.steps(), quiet);

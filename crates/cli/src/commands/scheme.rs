@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use quatcopter_core::control::Controller;
 use quatcopter_core::scheme::Scheme;
 use quatcopter_core::scheme::preset::{References, cascade_spec};
+use quatcopter_core::sim::Controller;
 
 use crate::error::CliError;
 use crate::output::diagram;
@@ -16,13 +16,13 @@ pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> 
     let source = super::load(scenario)?;
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let sim = &s.simulation;
-    let (scheme, note) = match &sim.controller {
+    let (scheme, note) = match sim.controller() {
         Controller::Scheme(scheme) => ((**scheme).clone(), ""),
         Controller::Preset(cascade) => {
             let spec = cascade_spec(
                 cascade.config(),
-                &sim.vehicle,
-                &sim.environment,
+                sim.vehicle(),
+                sim.environment(),
                 References::PathsAndSchedules,
             );
             let scheme = Scheme::build(&spec).map_err(|e| {

@@ -99,13 +99,13 @@ pub const ESTIMATE_COLUMNS: [&str; 13] = [
 #[must_use]
 pub fn columns(simulation: &Simulation) -> Vec<String> {
     let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
-    if simulation.environment.wind().is_some() {
+    if simulation.environment().wind().is_some() {
         names.extend(WIND_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
-    if simulation.sensing.is_some() {
+    if simulation.sensing().is_some() {
         names.extend(ESTIMATE_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
-    names.extend(simulation.controller.probe_names().iter().cloned());
+    names.extend(simulation.controller().probe_names().iter().cloned());
     names
 }
 

@@ -37,7 +37,7 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
 
 impl ReplayCollector {
     pub fn new(title: &str, scenario: &Scenario, rows: usize) -> Self {
-        let rotors = scenario.simulation.vehicle.rotors();
+        let rotors = scenario.simulation.vehicle().rotors();
         let objects = scenario
             .objects
             .iter()
@@ -70,8 +70,8 @@ impl ReplayCollector {
             },
             last_desired: None,
             ghosts: paper_ghost_times(
-                &scenario.simulation.trajectory,
-                scenario.simulation.clock.duration(),
+                scenario.simulation.trajectory(),
+                scenario.simulation.clock().duration(),
             ),
         }
     }

@@ -7,8 +7,8 @@ use super::spec::VehicleSpec;
 use crate::control::{Allocation, AttitudeError};
 use crate::dynamics::State;
 use crate::math::quaternion::body_z_up_component;
+use crate::params::{ParamError, positive};
 use crate::sim::{Outcome, Status, Summary};
-use crate::vehicle::{ParamError, positive};
 use nalgebra::Vector4;
 
 /// Why a batch cannot be built.

@@ -1,9 +1,10 @@
 //! What one vehicle of a batch is made of.
 
 use super::BatchError;
-use crate::control::{CascadeConfig, Controller};
+use crate::control::CascadeConfig;
 use crate::dynamics::State;
 use crate::environment::Environment;
+use crate::sim::Controller;
 use crate::sim::Simulation;
 use crate::trajectory::Trajectory;
 use crate::vehicle::Vehicle;
@@ -45,27 +46,27 @@ impl VehicleSpec {
         initial: State,
         seed: u64,
     ) -> Result<Self, BatchError> {
-        if simulation.clock.control_every() != 1 {
+        if simulation.clock().control_every() != 1 {
             return Err(BatchError::Unsupported {
                 vehicle: 0,
                 what: "a control rate below the step rate",
             });
         }
         let unsupported = |what| BatchError::Unsupported { vehicle: 0, what };
-        let Controller::Preset(cascade) = &simulation.controller else {
+        let Controller::Preset(cascade) = simulation.controller() else {
             return Err(unsupported("a block-diagram scheme"));
         };
-        if simulation.sensing.is_some() {
+        if simulation.sensing().is_some() {
             return Err(unsupported("[sensors]"));
         }
         Ok(Self {
-            vehicle: simulation.vehicle.clone(),
-            environment: simulation.environment.clone(),
+            vehicle: simulation.vehicle().clone(),
+            environment: simulation.environment().clone(),
             controller: *cascade.config(),
-            trajectory: simulation.trajectory.clone(),
+            trajectory: simulation.trajectory().clone(),
             initial,
             seed,
-            divergence_distance: simulation.divergence_distance,
+            divergence_distance: simulation.divergence_distance(),
         })
     }
 }

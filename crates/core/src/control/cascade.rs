@@ -189,3 +189,22 @@ impl Cascade {
         }
     }
 }
+
+impl Default for ControlOutput {
+    /// Nothing commanded: zero thrust, torque and voltages, level attitude.
+    fn default() -> Self {
+        use nalgebra::{UnitQuaternion, Vector3, Vector4};
+        Self {
+            acceleration_d: None,
+            thrust_d: 0.0,
+            euler_d: None,
+            attitude_d: UnitQuaternion::identity(),
+            rates_d: Vector3::zeros(),
+            attitude_error: Vector3::zeros(),
+            torque_d: Vector3::zeros(),
+            rotor_speeds_d: Vector4::zeros(),
+            saturated: false,
+            voltages: Vector4::zeros(),
+        }
+    }
+}

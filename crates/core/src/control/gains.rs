@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// A pair of diagonal gain matrices `(K_p, K_v)` of a second-order loop,
 /// one value per axis.

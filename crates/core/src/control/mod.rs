@@ -16,7 +16,6 @@
 mod actuator;
 mod attitude;
 mod cascade;
-mod controller;
 mod gains;
 mod mixer;
 mod position;
@@ -25,7 +24,6 @@ mod thrust_tilt;
 pub use actuator::actuator_voltages;
 pub use attitude::{AttitudeError, attitude_error, attitude_torque};
 pub use cascade::{Cascade, CascadeConfig, ControlOutput};
-pub use controller::Controller;
 pub use gains::Gains;
 pub use mixer::{Allocation, Mixer, MixerOutput};
 pub use position::{acceleration_command, velocity_command};

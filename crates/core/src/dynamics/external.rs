@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 
+use super::aero::AeroLoads;
 use super::derivative::{Input, derivative};
 use super::state::{State, StateDot};
 use crate::environment::{Environment, Loads};

@@ -2,7 +2,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::vehicle::ParamError;
+use crate::params::ParamError;
 
 /// What a disturbance pushes with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,7 +53,7 @@ impl Disturbance {
             ));
         }
         if let Some(d) = duration {
-            crate::vehicle::positive("duration", d)?;
+            crate::params::positive("duration", d)?;
         }
         if !value.iter().all(|v| v.is_finite()) {
             return Err(ParamError::new("value", "must be finite"));

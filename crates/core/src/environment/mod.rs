@@ -2,12 +2,13 @@
 //! the ground plane and external disturbances.
 
 mod disturbance;
+mod ground;
 pub mod wind;
 
 pub use disturbance::{Disturbance, DisturbanceFrame, DisturbanceKind, Loads};
+pub use ground::Ground;
 
-use crate::dynamics::Ground;
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 use wind::WindConfig;
 
 /// Standard gravity, m/s².

@@ -1,6 +1,6 @@
 //! The estimator's settings.
 
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// The initial uncertainty of the [`super::Ekf`] (the scenario's
 /// `[estimator]`): one standard deviation per error state group, applied on

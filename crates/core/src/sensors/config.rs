@@ -1,8 +1,8 @@
 //! The sensor suite of a run, validated against the physics step.
 
 use super::{AccelerometerParams, BarometerParams, GyroParams, MagnetometerParams, PositionParams};
-use crate::sim::{Clock, steps_per_sample};
-use crate::vehicle::{ParamError, non_negative};
+use crate::params::{ParamError, non_negative};
+use crate::time::{Clock, steps_per_sample, whole_ticks};
 
 /// Which sensors fly and their figures (the scenario's `[sensors]`), with
 /// each rate and latency checked to be a whole number of physics steps.
@@ -86,7 +86,7 @@ impl SensorsConfig {
                 let latency = if p.latency == 0.0 {
                     0
                 } else {
-                    crate::sim::whole_ticks(p.latency / dt).ok_or_else(|| {
+                    whole_ticks(p.latency / dt).ok_or_else(|| {
                         ParamError::new(
                             "sensors.position.latency",
                             format!(

@@ -7,14 +7,15 @@
 //! disturbances, when there are any) held, and the ground contact, when
 //! there is one, projects the result.
 
-mod clock;
+mod controller;
 mod run;
 mod sensing;
 mod stepper;
 mod summary;
 
-pub use clock::Clock;
-pub(crate) use clock::{steps_per_sample, whole as whole_ticks};
+/// Also reachable here: the clock lives in [`crate::time`], the bottom layer.
+pub use crate::time::Clock;
+pub use controller::{Controller, ControllerChoice};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Sensing, SensingRun};
 pub use stepper::Run;

@@ -3,10 +3,13 @@
 use nalgebra::Vector3;
 
 use super::summary::Summary;
-use super::{Clock, Run, Sensing};
-use crate::control::{ControlOutput, Controller};
+use super::{Controller, ControllerChoice};
+use super::{Run, Sensing};
+use crate::control::{Cascade, ControlOutput};
 use crate::dynamics::State;
 use crate::environment::Environment;
+use crate::params::{ParamError, positive};
+use crate::time::Clock;
 use crate::trajectory::{Reference, Trajectory};
 use crate::vehicle::Vehicle;
 
@@ -114,25 +117,170 @@ pub struct Outcome {
 }
 
 /// Everything one run needs: vehicle, world, controller, reference, clock.
+///
+/// Built by [`Simulation::new`], which derives what the parts imply (the
+/// preset cascade's vehicle and gravity terms, the sensors' schedule in
+/// ticks of the clock); the parts are read through accessors named as they
+/// are, and replaced through setters that derive again, so nothing cached
+/// goes stale.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    /// The plant's parameters.
-    pub vehicle: Vehicle,
-    /// The world.
-    pub environment: Environment,
-    /// The controller (the preset cascade or a scheme).
-    pub controller: Controller,
-    /// The reference.
-    pub trajectory: Trajectory,
-    /// Step, duration and rates.
-    pub clock: Clock,
-    /// A run stops as diverged when `‖r − r_d‖` exceeds this, m.
-    pub divergence_distance: f64,
-    /// Sensors and estimator; `None`: the controller reads the true state.
-    pub sensing: Option<Sensing>,
+    pub(super) vehicle: Vehicle,
+    pub(super) environment: Environment,
+    pub(super) controller: Controller,
+    pub(super) trajectory: Trajectory,
+    pub(super) clock: Clock,
+    pub(super) divergence_distance: f64,
+    pub(super) sensing: Option<Sensing>,
 }
 
 impl Simulation {
+    /// A simulation of `vehicle` in `environment`, flown by `controller`
+    /// along `trajectory` on `clock`, stopped as diverged beyond
+    /// `divergence_distance` (m, from the desired position), on the true state
+    /// or (`sensing`) on the estimate.
+    ///
+    /// Derived here: the preset cascade from its settings
+    /// ([`ControllerChoice`]) for this vehicle and environment, and the
+    /// sensing's schedule for this clock. A scheme is kept as given (its
+    /// blocks hold their own parameters).
+    ///
+    /// # Errors
+    /// `sim.divergence_distance` unless finite and positive; a `sensors.*`
+    /// key whose rate or latency is not a whole number of this clock's steps.
+    pub fn new(
+        vehicle: Vehicle,
+        environment: Environment,
+        controller: impl Into<ControllerChoice>,
+        trajectory: Trajectory,
+        clock: Clock,
+        divergence_distance: f64,
+        sensing: Option<Sensing>,
+    ) -> Result<Self, ParamError> {
+        positive("sim.divergence_distance", divergence_distance)?;
+        let sensing = sensing.map(|s| s.for_clock(&clock)).transpose()?;
+        let controller = controller.into().derive(&vehicle, &environment);
+        Ok(Self {
+            vehicle,
+            environment,
+            controller,
+            trajectory,
+            clock,
+            divergence_distance,
+            sensing,
+        })
+    }
+
+    /// The plant's parameters.
+    #[must_use]
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The world.
+    #[must_use]
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// The controller (the preset cascade or a scheme).
+    #[must_use]
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// The reference.
+    #[must_use]
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
+    /// Step, duration and rates.
+    #[must_use]
+    pub fn clock(&self) -> Clock {
+        self.clock
+    }
+
+    /// A run stops as diverged when `‖r − r_d‖` exceeds this, m.
+    #[must_use]
+    pub fn divergence_distance(&self) -> f64 {
+        self.divergence_distance
+    }
+
+    /// Sensors and estimator; `None`: the controller reads the true state.
+    #[must_use]
+    pub fn sensing(&self) -> Option<&Sensing> {
+        self.sensing.as_ref()
+    }
+
+    /// Replaces the vehicle (a preset cascade is derived again for it).
+    pub fn set_vehicle(&mut self, vehicle: Vehicle) {
+        self.vehicle = vehicle;
+        self.rederive();
+    }
+
+    /// Replaces the world (a preset cascade is derived again for its gravity).
+    pub fn set_environment(&mut self, environment: Environment) {
+        self.environment = environment;
+        self.rederive();
+    }
+
+    /// Replaces the controller (a preset's cascade derived for this vehicle).
+    pub fn set_controller(&mut self, controller: impl Into<ControllerChoice>) {
+        self.controller = controller.into().derive(&self.vehicle, &self.environment);
+    }
+
+    /// A preset cascade derived again for the current vehicle and world.
+    fn rederive(&mut self) {
+        if let Controller::Preset(c) = &self.controller {
+            self.controller =
+                Controller::Preset(Cascade::new(*c.config(), &self.vehicle, &self.environment));
+        }
+    }
+
+    /// The controller, for a front end that changes a scheme's parameters.
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    /// Replaces the reference.
+    pub fn set_trajectory(&mut self, trajectory: Trajectory) {
+        self.trajectory = trajectory;
+    }
+
+    /// Replaces the clock (the sensing's schedule derived again for it).
+    ///
+    /// # Errors
+    /// As [`Simulation::new`]; the simulation is unchanged then.
+    pub fn set_clock(&mut self, clock: Clock) -> Result<(), ParamError> {
+        let sensing = self
+            .sensing
+            .as_ref()
+            .map(|s| s.for_clock(&clock))
+            .transpose()?;
+        self.clock = clock;
+        self.sensing = sensing;
+        Ok(())
+    }
+
+    /// Replaces the divergence distance, m.
+    ///
+    /// # Errors
+    /// `sim.divergence_distance` unless finite and positive.
+    pub fn set_divergence_distance(&mut self, distance: f64) -> Result<(), ParamError> {
+        self.divergence_distance = positive("sim.divergence_distance", distance)?;
+        Ok(())
+    }
+
+    /// Replaces the sensing (its schedule derived for this clock).
+    ///
+    /// # Errors
+    /// As [`Simulation::new`]; the simulation is unchanged then.
+    pub fn set_sensing(&mut self, sensing: Option<Sensing>) -> Result<(), ParamError> {
+        self.sensing = sensing.map(|s| s.for_clock(&self.clock)).transpose()?;
+        Ok(())
+    }
+
     /// Runs from `initial` to the end of the clock (or until the state goes
     /// non-finite, diverges or crashes on the ground), showing each log
     /// sample to `observer`: [`Run::step`] until it ends.

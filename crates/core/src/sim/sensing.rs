@@ -12,15 +12,16 @@ use std::collections::VecDeque;
 
 use nalgebra::Vector3;
 
-use super::Clock;
 use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with};
 use crate::environment::Environment;
 use crate::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
 use crate::math::quaternion::geodesic_error;
+use crate::params::ParamError;
 use crate::sensors::{
     Accelerometer, Barometer, Gyro, Magnetometer, PositionSensor, SensorTicks, SensorsConfig,
 };
-use crate::vehicle::{ParamError, Vehicle};
+use crate::time::Clock;
+use crate::vehicle::Vehicle;
 
 /// The sensing of a run: sensors, estimator, seed and schedule, validated.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +54,20 @@ impl Sensing {
             ticks,
             dt: clock.dt(),
         })
+    }
+
+    /// The same sensing on the ticks of `clock`.
+    ///
+    /// # Errors
+    /// As [`Sensing::new`].
+    pub fn for_clock(&self, clock: &Clock) -> Result<Self, ParamError> {
+        Self::new(self.sensors, self.estimator, self.seed, clock)
+    }
+
+    /// The seed every noise is drawn from.
+    #[must_use]
+    pub fn seed(&self) -> u64 {
+        self.seed
     }
 
     /// The sensors.

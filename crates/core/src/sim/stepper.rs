@@ -4,16 +4,17 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use super::Controller;
 use super::SensingRun;
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::summary::Accumulator;
-use crate::control::{Cascade, CascadeConfig, ControlOutput, Controller};
-use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with, rk4_step};
+use crate::control::{Cascade, CascadeConfig, ControlOutput};
+use crate::dynamics::{Contacts, Exogenous, Input, State, derivative, derivative_with, rk4_step};
 use crate::environment::wind::{Wind, WindConfig};
 use crate::environment::{Disturbance, Loads};
 use crate::math::quaternion::body_z_up_component;
+use crate::params::ParamError;
 use crate::trajectory::{Reference, Trajectory};
-use crate::vehicle::ParamError;
 
 /// One run in progress: [`Simulation::start`] makes it, [`Run::step`]
 /// advances it one tick, and the setters change what it flies from the next

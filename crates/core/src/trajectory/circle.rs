@@ -5,7 +5,7 @@ use core::f64::consts::TAU;
 use nalgebra::{Vector2, Vector3};
 
 use super::PathPoint;
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// How the yaw reference moves along the circle.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use super::{AttitudePoint, PathPoint, Reference};
 use crate::math::EulerZyx;
-use crate::vehicle::{ParamError, non_negative, positive};
+use crate::params::{ParamError, non_negative, positive};
 
 /// The loop, in three phases (`DESIGN.md`, the paper's example 2 with its
 /// misprint corrected):

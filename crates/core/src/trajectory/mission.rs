@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use super::{Reference, Trajectory, Waypoint, Waypoints};
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// When and how a [`Mission`] lands.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use super::PathPoint;
-use crate::vehicle::ParamError;
+use crate::params::ParamError;
 
 /// A point to pass at a given time.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,6 @@
 //! The DC motor of the paper's eq. (6).
 
-use super::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// A voltage-driven DC motor with its rotor (paper eq. 6):
 ///

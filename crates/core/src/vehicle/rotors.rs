@@ -2,7 +2,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
-use super::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// Collective thrust along `z_B` and torque about the body axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -34,7 +34,7 @@ pub(super) fn batch<'a>(
     let mut specs = Vec::new();
     let mut clock: Option<(f64, u64)> = None;
     for (i, (seed, simulation, initial)) in runs.enumerate() {
-        let (dt, steps) = (simulation.clock.dt(), simulation.clock.steps());
+        let (dt, steps) = (simulation.clock().dt(), simulation.clock().steps());
         let (dt0, steps0) = *clock.get_or_insert((dt, steps));
         if dt.to_bits() != dt0.to_bits() {
             return Err(format!(

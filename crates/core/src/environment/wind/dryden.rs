@@ -56,7 +56,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// The random stream of the Dryden turbulence: ASCII "wind".
 pub const DRYDEN_STREAM: u64 = 0x7769_6e64;

@@ -4,7 +4,7 @@ use core::f64::consts::PI;
 
 use nalgebra::Vector3;
 
-use crate::vehicle::ParamError;
+use crate::params::ParamError;
 
 /// The gust's time profile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,7 +48,7 @@ impl Gust {
                 format!("must be a finite time >= 0 s, got {start}"),
             ));
         }
-        crate::vehicle::positive("duration", duration)?;
+        crate::params::positive("duration", duration)?;
         if !amplitude_i.iter().all(|v| v.is_finite()) {
             return Err(ParamError::new("amplitude", "must be finite"));
         }

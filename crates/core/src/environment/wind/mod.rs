@@ -16,7 +16,7 @@ pub use gust::{Gust, GustShape};
 
 use nalgebra::Vector3;
 
-use crate::vehicle::ParamError;
+use crate::params::ParamError;
 
 /// What the wind is made of (validated; no state).
 #[derive(Debug, Clone, PartialEq)]

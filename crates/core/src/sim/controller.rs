@@ -1,9 +1,12 @@
-//! The controller a simulation flies: the built-in cascade or a scheme.
+//! The controller a simulation flies: the built-in cascade or a scheme (the
+//! choice is the run loop's, above both).
 
-use super::{Cascade, ControlOutput};
+use crate::control::{Cascade, CascadeConfig, ControlOutput};
 use crate::dynamics::State;
+use crate::environment::Environment;
 use crate::scheme::Scheme;
 use crate::trajectory::Reference;
+use crate::vehicle::Vehicle;
 
 /// The controller: the paper's cascade composed in code (the fast default),
 /// or a block-diagram [`Scheme`] read from the scenario.
@@ -64,21 +67,53 @@ impl From<Cascade> for Controller {
     }
 }
 
-impl Default for ControlOutput {
-    /// Nothing commanded: zero thrust, torque and voltages, level attitude.
-    fn default() -> Self {
-        use nalgebra::{UnitQuaternion, Vector3, Vector4};
-        Self {
-            acceleration_d: None,
-            thrust_d: 0.0,
-            euler_d: None,
-            attitude_d: UnitQuaternion::identity(),
-            rates_d: Vector3::zeros(),
-            attitude_error: Vector3::zeros(),
-            torque_d: Vector3::zeros(),
-            rotor_speeds_d: Vector4::zeros(),
-            saturated: false,
-            voltages: Vector4::zeros(),
+/// What a [`Simulation`](super::Simulation) is flown by before it is derived
+/// for its vehicle and world: the preset cascade's settings, or a built
+/// scheme. [`Simulation::new`](super::Simulation::new) takes anything that
+/// converts into it: a [`CascadeConfig`], a [`Cascade`] (its settings), a
+/// [`Controller`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerChoice {
+    /// The preset cascade with these settings.
+    Preset(CascadeConfig),
+    /// A scheme, as built (its blocks hold their own parameters).
+    Scheme(Box<Scheme>),
+}
+
+impl From<CascadeConfig> for ControllerChoice {
+    fn from(c: CascadeConfig) -> Self {
+        Self::Preset(c)
+    }
+}
+
+impl From<Cascade> for ControllerChoice {
+    fn from(c: Cascade) -> Self {
+        Self::Preset(*c.config())
+    }
+}
+
+impl From<Controller> for ControllerChoice {
+    fn from(c: Controller) -> Self {
+        match c {
+            Controller::Preset(c) => Self::Preset(*c.config()),
+            Controller::Scheme(s) => Self::Scheme(s),
+        }
+    }
+}
+
+impl From<Box<Scheme>> for ControllerChoice {
+    fn from(s: Box<Scheme>) -> Self {
+        Self::Scheme(s)
+    }
+}
+
+impl ControllerChoice {
+    /// The controller for `vehicle` in `environment`.
+    #[must_use]
+    pub fn derive(self, vehicle: &Vehicle, environment: &Environment) -> Controller {
+        match self {
+            Self::Preset(c) => Controller::Preset(Cascade::new(c, vehicle, environment)),
+            Self::Scheme(s) => Controller::Scheme(s),
         }
     }
 }

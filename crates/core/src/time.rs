@@ -1,6 +1,6 @@
-//! Simulated time in integer ticks.
+//! Simulated time in integer ticks: the bottom layer, with the parameters.
 
-use crate::vehicle::{ParamError, positive};
+use crate::params::{ParamError, positive};
 
 /// Relative tolerance for "is an integer multiple of dt".
 const TICK_TOLERANCE: f64 = 1e-9;
@@ -38,7 +38,7 @@ impl Clock {
                 format!("{dt} s is larger than sim.duration {duration} s"),
             ));
         }
-        let steps = whole(duration / dt).ok_or_else(|| {
+        let steps = whole_ticks(duration / dt).ok_or_else(|| {
             ParamError::new(
                 "sim.duration",
                 format!("{duration} s is not a whole number of steps of dt = {dt} s"),
@@ -95,12 +95,11 @@ impl Clock {
     }
 }
 
-/// `x` rounded, if it is within tolerance of a whole number ≥ 1.
-/// Steps of `dt` [s] between samples at `rate` [Hz]: a whole number, at
+/// Steps of `dt` (s) between samples at `rate` (Hz): a whole number, at
 /// least 1, or an error naming `field`.
 pub(crate) fn steps_per_sample(field: &'static str, rate: f64, dt: f64) -> Result<u64, ParamError> {
     positive(field, rate)?;
-    match whole(1.0 / (rate * dt)) {
+    match whole_ticks(1.0 / (rate * dt)) {
         Some(n) if n >= 1 => Ok(n),
         _ => Err(ParamError::new(
             field,
@@ -112,7 +111,9 @@ pub(crate) fn steps_per_sample(field: &'static str, rate: f64, dt: f64) -> Resul
     }
 }
 
-pub(crate) fn whole(x: f64) -> Option<u64> {
+/// `x` rounded, if it is within tolerance of a whole number (at least 0.5,
+/// at most 1e15).
+pub(crate) fn whole_ticks(x: f64) -> Option<u64> {
     if !(0.5..=1e15).contains(&x) {
         return None;
     }

@@ -1,0 +1,84 @@
+//! One vehicle flown by `Simulation::run` for a given number of steps: the
+//! paper circle (the PX4 SIH quad of `scenarios/paper-circle.toml`, the
+//! paper's gains, R = 3 m, H = 2 m, T = 60 s, yaw following, dt = 1 ms).
+//! For instruction counts, against the straight-line kernel of
+//! `shared/bench/plain-kernel`:
+//!
+//! ```text
+//! cargo build --release -p quatcopter-core --example steps
+//! valgrind --tool=callgrind target/release/examples/steps 100000
+//! valgrind --tool=callgrind target/release/examples/steps 200000
+//! ```
+//!
+//! The difference of the two counts over 100 000 is the cost of one step
+//! (the set-up cancels).
+
+use quatcopter_core::control::CascadeConfig;
+use quatcopter_core::dynamics::State;
+use quatcopter_core::environment::Environment;
+use quatcopter_core::nalgebra::{Vector2, Vector3};
+use quatcopter_core::sim::{Clock, Simulation};
+use quatcopter_core::trajectory::{Circle, Trajectory, Yaw};
+use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+
+fn main() {
+    let steps: u64 = std::env::args()
+        .nth(1)
+        .map_or(100_000, |a| a.parse().expect("a number of steps"));
+    let vehicle = Vehicle::new(
+        1.0,
+        Vector3::new(0.025, 0.025, 0.030),
+        RotorGeometry::new(0.17, 0.17, 5.0e-6, 1.0e-7).expect("rotors"),
+        Motor::from_time_constant(1000.0, 0.05).expect("motor"),
+    )
+    .expect("vehicle");
+    let environment = Environment::default();
+    let trajectory = Trajectory::Circle(
+        Circle::new(Vector2::zeros(), 3.0, 2.0, 60.0, Yaw::Follow).expect("circle"),
+    );
+    let initial = State::at_rest(
+        Vector3::new(3.0, 0.0, 2.0),
+        vehicle.hover_speed(environment.gravity()),
+    );
+    let simulation = Simulation::new(
+        vehicle,
+        environment,
+        CascadeConfig::paper(),
+        trajectory,
+        Clock::new(0.001, steps as f64 * 0.001, 100.0, None).expect("clock"),
+        50.0,
+        None,
+    )
+    .unwrap();
+    if let Some(n) = std::env::args().nth(2) {
+        let n: usize = n.parse().expect("a number of vehicles");
+        let spec = quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, initial, 1)
+            .expect("spec");
+        let specs: Vec<_> = (0..n)
+            .map(|i| {
+                let mut s = spec.clone();
+                s.initial.position_i.x += 1e-3 * i as f64;
+                s
+            })
+            .collect();
+        let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).expect("batch");
+        let start = std::time::Instant::now();
+        batch.run(steps);
+        let seconds = start.elapsed().as_secs_f64();
+        println!(
+            "{n} vehicles x {steps} steps in {seconds:.3} s = {:.2} M vehicle-steps/s; {:?}",
+            (n as u64 * steps) as f64 / seconds / 1e6,
+            batch.state(0).position_i
+        );
+        return;
+    }
+    let start = std::time::Instant::now();
+    let outcome = simulation.run(initial, &mut ());
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "{steps} steps in {seconds:.3} s = {:.2} M steps/s; {}, final r {:?}",
+        steps as f64 / seconds / 1e6,
+        outcome.status.name(),
+        outcome.final_state.position_i
+    );
+}
