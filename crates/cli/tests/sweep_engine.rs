@@ -117,23 +117,78 @@ fn the_batch_engine_writes_the_simulation_engines_table() {
 }
 
 #[test]
-fn a_noisy_scenario_falls_back_to_simulation_and_the_batch_engine_refuses_it() {
-    let noisy = scenario("paper-circle-noisy");
+fn the_world_scenarios_fly_in_the_batch_with_the_simulation_engines_table() {
+    // Turbulence, drag, sensors and the EKF; a take-off and a landing on the
+    // ground. Each vehicle of the batch runs its single run's code, so the
+    // tables are the same bytes (the requirement is 1e-9).
+    for (name, duration) in [
+        ("paper-circle-turbulence-noisy", "4..4"),
+        ("takeoff-circle-land", "80..80"),
+    ] {
+        let path = scenario(name);
+        let vary = format!("sim.duration={duration}");
+        let args = [
+            "--runs",
+            "9",
+            "--vary",
+            "vehicle.mass=0.95..1.05",
+            "--vary",
+            &vary,
+            "--quiet",
+        ];
+        let (b, s, a) = (
+            scratch(&format!("{name}-batch")),
+            scratch(&format!("{name}-simulation")),
+            scratch(&format!("{name}-auto")),
+        );
+        for (engine, dir) in [("batch", &b), ("simulation", &s), ("auto", &a)] {
+            common::assert_ok(&sweep(&path, engine, &args, dir));
+        }
+        assert_eq!(engine_of(&a), "batch", "{name}: auto takes the batch");
+        assert_eq!(engine_of(&b), "batch");
+        assert_eq!(engine_of(&s), "simulation");
+        let (batch, simulation) = (text(&b.join("sweep.csv")), text(&s.join("sweep.csv")));
+        assert_eq!(batch, text(&a.join("sweep.csv")));
+        let rows: Vec<(&str, &str)> = batch.lines().zip(simulation.lines()).collect();
+        assert_eq!(rows.len(), 10, "{name}: header and 9 runs");
+        assert_eq!(batch.lines().count(), simulation.lines().count());
+        let header: Vec<&str> = rows[0].0.split(',').collect();
+        let status = header.iter().position(|h| *h == "status").unwrap();
+        for (rb, rs) in &rows[1..] {
+            let (cb, cs): (Vec<&str>, Vec<&str>) =
+                (rb.split(',').collect(), rs.split(',').collect());
+            assert_eq!(cb[..=status], cs[..=status], "{name}: {rb} vs {rs}");
+            for k in status + 1..header.len() {
+                let (x, y): (f64, f64) = (cb[k].parse().unwrap(), cs[k].parse().unwrap());
+                assert!(close(x, y), "{name}: {}: {x} vs {y}", header[k]);
+            }
+        }
+        assert_eq!(batch, simulation, "{name}: bit for bit, the same bytes");
+        if name.contains("noisy") {
+            assert!(batch.contains("rms_position_estimate_error"));
+        }
+        for d in [b, s, a] {
+            let _ = std::fs::remove_dir_all(d);
+        }
+    }
+}
+
+#[test]
+fn a_scheme_falls_back_to_simulation_and_the_batch_engine_refuses_it() {
+    let scheme = scenario("paper-circle-scheme");
     let args = ["--runs", "2", "--vary", "sim.duration=1..1", "--quiet"];
-    let dir = scratch("noisy-auto");
-    let out = sweep(&noisy, "auto", &args, &dir);
+    let dir = scratch("scheme-auto");
+    let out = sweep(&scheme, "auto", &args, &dir);
     common::assert_ok(&out);
     assert_eq!(engine_of(&dir), "simulation");
-    // The estimate's columns are there, as ever with [sensors].
-    assert!(text(&dir.join("sweep.csv")).contains("rms_position_estimate_error"));
     let _ = std::fs::remove_dir_all(&dir);
 
-    let dir = scratch("noisy-batch");
-    let out = sweep(&noisy, "batch", &args, &dir);
+    let dir = scratch("scheme-batch");
+    let out = sweep(&scheme, "batch", &args, &dir);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("[sensors]") && err.contains("batch engine") && err.contains("run 0"),
+        err.contains("scheme") && err.contains("batch engine") && err.contains("run 0"),
         "{err}"
     );
     assert!(!dir.exists(), "a refused sweep wrote {}", dir.display());

@@ -50,26 +50,54 @@ fn main() {
         None,
     )
     .unwrap();
-    if let Some(n) = std::env::args().nth(2) {
-        let n: usize = n.parse().expect("a number of vehicles");
-        let spec = quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, initial, 1)
-            .expect("spec");
-        let specs: Vec<_> = (0..n)
-            .map(|i| {
-                let mut s = spec.clone();
-                s.initial.position_i.x += 1e-3 * i as f64;
-                s
-            })
-            .collect();
-        let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).expect("batch");
-        let start = std::time::Instant::now();
-        batch.run(steps);
-        let seconds = start.elapsed().as_secs_f64();
-        println!(
-            "{n} vehicles x {steps} steps in {seconds:.3} s = {:.2} M vehicle-steps/s; {:?}",
-            (n as u64 * steps) as f64 / seconds / 1e6,
-            batch.state(0).position_i
+    // Parts alone, for instruction counts: `steps N rk4|cascade|reference`.
+    if let Some(part) = std::env::args().nth(2) {
+        use std::hint::black_box;
+        let plant =
+            quatcopter_core::dynamics::Plant::new(simulation.vehicle(), simulation.environment());
+        let mut acc = 0.0;
+        let mut state = initial;
+        let cascade = quatcopter_core::control::Cascade::new(
+            CascadeConfig::paper(),
+            simulation.vehicle(),
+            simulation.environment(),
         );
+        for k in 0..steps {
+            let t = k as f64 * 0.001;
+            match part.as_str() {
+                "rk4" => {
+                    let u = quatcopter_core::nalgebra::Vector4::repeat(0.7);
+                    state = quatcopter_core::dynamics::rk4_step(black_box(&state), 0.001, |x| {
+                        plant.derivative(x, &u, None)
+                    });
+                }
+                "cascade" => {
+                    let r = simulation.trajectory().reference(1.0);
+                    acc += cascade.compute(black_box(&r), black_box(&state)).voltages[0];
+                }
+                "sincos" => acc += probe_sin_cos(black_box(t)).0,
+                "atan2" => acc += quatcopter_core::math::trig::atan2(black_box(t), black_box(0.3)),
+                "tt" => {
+                    let a = quatcopter_core::nalgebra::Vector3::new(black_box(0.1), 0.2, 0.3);
+                    acc +=
+                        quatcopter_core::control::thrust_tilt_attitude(&a, black_box(t), 1.0, 9.81)
+                            .1
+                            .w;
+                }
+                "geo" => {
+                    let q = black_box(state.attitude_ib);
+                    acc += quatcopter_core::math::quaternion::geodesic_error(&q, black_box(&q)).x;
+                }
+                _ => {
+                    acc += simulation
+                        .trajectory()
+                        .reference(black_box(t))
+                        .yaw()
+                        .unwrap()
+                }
+            }
+        }
+        println!("{acc} {:?}", state.position_i);
         return;
     }
     let start = std::time::Instant::now();
@@ -81,4 +109,18 @@ fn main() {
         outcome.status.name(),
         outcome.final_state.position_i
     );
+}
+
+/// For reading the machine code of the project's `sin_cos` on `f64`.
+#[inline(never)]
+#[must_use]
+pub fn probe_sin_cos(x: f64) -> (f64, f64) {
+    quatcopter_core::math::trig::sin_cos(x)
+}
+
+/// For reading the machine code of the project's `atan2` on `f64`.
+#[inline(never)]
+#[must_use]
+pub fn probe_atan2(y: f64, x: f64) -> f64 {
+    quatcopter_core::math::trig::atan2(y, x)
 }

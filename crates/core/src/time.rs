@@ -81,7 +81,7 @@ impl Clock {
     #[must_use]
     #[inline]
     pub fn time(&self, tick: u64) -> f64 {
-        tick as f64 * self.dt
+        seconds(tick, self.dt)
     }
     /// Simulated duration, s.
     #[must_use]
@@ -93,6 +93,15 @@ impl Clock {
     pub fn log_rows(&self) -> u64 {
         self.steps / self.log_every + 1 + u64::from(!self.steps.is_multiple_of(self.log_every))
     }
+}
+
+/// The time of `tick` at step `dt`, s: `tick · dt` (ticks below 2⁵³ are
+/// exact as `f64`; converted through `i64`, one instruction on x86-64).
+#[inline(always)]
+#[must_use]
+pub(crate) fn seconds(tick: u64, dt: f64) -> f64 {
+    let t = i64::try_from(tick).unwrap_or(i64::MAX);
+    t as f64 * dt
 }
 
 /// Steps of `dt` (s) between samples at `rate` (Hz): a whole number, at

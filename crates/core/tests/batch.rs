@@ -3,13 +3,14 @@
 //! A fleet of different vehicles (masses, inertias, arms, motors, gains,
 //! gravity, initial states, and hover, circle, waypoint and loop
 //! trajectories) flies 10 s at dt = 1 ms in one batch and, one at a time,
-//! through `Simulation::run`. The plant step alone is the scalar arithmetic
-//! and must agree bit for bit; the closed loop computes the desired
-//! quaternion without trigonometry and the geodesic angle with a rational
-//! atan, so it agrees to rounding: within 1e-9 m over the 10 s.
+//! through `Simulation::run`. The batch runs the single run's code over its
+//! lanes (the same operations, the same `sin_cos` and `atan2`), so every
+//! state, status and summary agrees bit for bit. The world's features (wind,
+//! turbulence, drag, ground, disturbances, sensors, missions) are checked
+//! the same way in `batch_world.rs`.
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
-use quatcopter_core::batch::{Batch, BatchError, LANES, VehicleSpec, VehicleStatus};
+use quatcopter_core::batch::{Batch, BatchError, Kernel, LANES, VehicleSpec, VehicleStatus};
 use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
@@ -255,17 +256,26 @@ fn diff(a: &State, b: &State) -> [f64; 5] {
     ]
 }
 
-/// Tolerances for [`diff`] over a 10 s closed-loop flight.
-const TOL: [f64; 5] = [1e-9, 1e-9, 1e-9, 1e-8, 1e-7];
+/// Every component of a state, as bits.
+fn bits(s: &State) -> Vec<u64> {
+    s.position_i
+        .iter()
+        .chain(s.velocity_i.iter())
+        .chain(s.attitude_ib.coords.iter())
+        .chain(s.rates_b.iter())
+        .chain(s.rotor_speeds.iter())
+        .map(|x| x.to_bits())
+        .collect()
+}
 
+/// The same state, bit for bit (the differences printed when not).
 fn assert_close(a: &State, b: &State, what: &str) {
-    let d = diff(a, b);
-    for (k, (d, t)) in d.iter().zip(TOL).enumerate() {
-        assert!(
-            d <= &t,
-            "{what}: component {k} differs by {d:e} (tolerance {t:e}): {a:?} vs {b:?}"
-        );
-    }
+    assert_eq!(
+        bits(a),
+        bits(b),
+        "{what}: differences {:?}: {a:?} vs {b:?}",
+        diff(a, b)
+    );
 }
 
 #[test]
@@ -307,8 +317,7 @@ fn every_vehicle_flies_as_it_does_alone() {
         );
         assert_eq!(batch.seed(v), 100 + v as u64);
     }
-    // The differences are rounding, not zero everywhere nor near the bound.
-    eprintln!("worst differences over the fleet: {worst:?}");
+    assert_eq!(worst, [0.0; 5], "bit for bit");
     // They are also real flights: the circle vehicle went a sixth of the way round.
     let p = batch.state(0).position_i;
     assert!(
@@ -334,7 +343,7 @@ fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
     };
     for step in 0..2_000 {
         let u: Vec<_> = (0..fleet.len()).map(|v| volts(step, v)).collect();
-        batch.step_with_voltages(&u);
+        batch.step_with_voltages(&u).unwrap();
         for (v, ((sim, _), s)) in fleet.iter().zip(alone.iter_mut()).enumerate() {
             let input = Input { voltages: u[v] };
             *s = rk4_step(s, DT, |x| {
@@ -344,16 +353,6 @@ fn the_open_loop_plant_step_is_the_scalar_one_bit_for_bit() {
     }
     for (v, s) in alone.iter().enumerate() {
         let b = batch.state(v);
-        let bits = |s: &State| -> Vec<u64> {
-            s.position_i
-                .iter()
-                .chain(s.velocity_i.iter())
-                .chain(s.attitude_ib.coords.iter())
-                .chain(s.rates_b.iter())
-                .chain(s.rotor_speeds.iter())
-                .map(|x| x.to_bits())
-                .collect()
-        };
         assert_eq!(bits(&b), bits(s), "vehicle {v}: {b:?} vs {s:?}");
         assert!((batch.time(v) - 2.0).abs() < 1e-12);
     }
@@ -369,18 +368,36 @@ fn every_kernel_build_and_the_thread_split_agree_bit_for_bit() {
     for _ in 0..1500 {
         stepped.step();
     }
-    for kernel in ["avx512f", "avx2", "baseline"] {
+    let mut ran = Vec::new();
+    for kernel in Kernel::ALL {
         let mut b = Batch::new(DT, &specs).unwrap();
-        let used = b.run_with_kernel(kernel, 1500);
-        eprintln!("{kernel}: ran {used}");
+        match b.run_with_kernel(kernel, 1500) {
+            Ok(()) => ran.push(kernel),
+            Err(e) => {
+                assert_eq!(e, BatchError::Unavailable(kernel));
+                assert!(!kernel.is_available());
+                // Not a silent pass: the run says what it could not check.
+                eprintln!("SKIPPED: the {kernel} build (this CPU lacks it)");
+                continue;
+            }
+        }
         for v in 0..fleet.len() {
             assert_eq!(
-                b.state(v),
-                threaded.state(v),
-                "vehicle {v}: {used} and Batch::run"
+                bits(&b.state(v)),
+                bits(&threaded.state(v)),
+                "vehicle {v}: the {kernel} build and Batch::run"
             );
         }
     }
+    eprintln!(
+        "kernel builds compared: {ran:?} (Batch::run used {})",
+        Batch::kernel()
+    );
+    assert!(ran.contains(&Kernel::Baseline) && ran.contains(&Batch::kernel()));
+    assert_eq!(
+        ran.len(),
+        Kernel::ALL.iter().filter(|k| k.is_available()).count()
+    );
     for v in 0..fleet.len() {
         assert_eq!(
             stepped.state(v),
@@ -477,7 +494,7 @@ fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
 }
 
 #[test]
-fn settings_the_kernel_lacks_are_refused() {
+fn bad_settings_are_refused_and_the_paper_error_and_prioritized_mixer_fly() {
     let fleet = fleet();
     let mut specs = specs(&fleet);
     assert_eq!(Batch::new(DT, &[]).unwrap_err(), BatchError::Empty);
@@ -485,31 +502,31 @@ fn settings_the_kernel_lacks_are_refused() {
         Batch::new(-1.0, &specs),
         Err(BatchError::Param(_))
     ));
+    specs[2].control_every = 0;
+    assert!(matches!(Batch::new(DT, &specs), Err(BatchError::Param(_))));
+    specs[2].control_every = 1;
+    // What the old kernel refused, the one implementation flies.
     specs[3].controller.attitude_error = AttitudeError::Paper;
-    assert_eq!(
-        Batch::new(DT, &specs).unwrap_err(),
-        BatchError::Unsupported {
-            vehicle: 3,
-            what: "attitude_error = \"paper\""
-        }
-    );
-    specs[3].controller.attitude_error = AttitudeError::Geodesic;
     specs[4].controller.allocation = Allocation::Prioritized;
-    assert!(matches!(
-        Batch::new(DT, &specs),
-        Err(BatchError::Unsupported { vehicle: 4, .. })
-    ));
-    // The batch flies the paper's plant: a world beyond it is refused.
-    specs[4].controller.allocation = Allocation::Clamp;
-    specs[5].environment = specs[5]
-        .environment
-        .clone()
-        .with_ground(quatcopter_core::dynamics::Ground::default());
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    batch.run(2_000);
+    for v in [3, 4] {
+        let s = &specs[v];
+        let alone = s
+            .simulation(Clock::new(DT, 2.0, 10.0, None).unwrap())
+            .unwrap()
+            .run(s.initial, &mut ());
+        assert_eq!(batch.outcome(v), alone, "vehicle {v}");
+    }
+    let wrong = batch
+        .step_with_voltages(&[Vector4::zeros(); 2])
+        .unwrap_err();
     assert_eq!(
-        Batch::new(DT, &specs).unwrap_err(),
-        BatchError::Unsupported {
-            vehicle: 5,
-            what: "[ground]"
+        wrong,
+        BatchError::Length {
+            what: "voltages",
+            got: 2,
+            vehicles: 9
         }
     );
 }
@@ -528,7 +545,7 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
     let mut batch = Batch::new(DT, &specs).unwrap();
     batch.run(300);
     let mut states = vec![fleet[0].1; n];
-    batch.write_states(&mut states);
+    batch.write_states(&mut states).unwrap();
     for (i, s) in states.iter().enumerate() {
         let (sim, x) = &fleet[i % fleet.len()];
         let short = {
@@ -545,69 +562,9 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
     }
 }
 
-/// `|a − b| ≤ 1e-9 max(|a|, |b|)`.
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
-}
-
-/// The batch's outcome of a vehicle against `Simulation::run`'s: the same
-/// status (name, time, error), steps and time, and the statistics the sweep
-/// writes to 1e-9 relative.
+/// The batch's outcome of a vehicle is `Simulation::run`'s, bit for bit.
 fn assert_outcome_matches(batch: &Outcome, alone: &Outcome, what: &str) {
-    let (b, a) = (&batch.summary, &alone.summary);
-    assert_eq!(batch.status.name(), alone.status.name(), "{what}: status");
-    match (batch.status, alone.status) {
-        (
-            Status::Diverged {
-                time: tb,
-                position_error: eb,
-            },
-            Status::Diverged {
-                time: ta,
-                position_error: ea,
-            },
-        ) => assert!(tb == ta && close(eb, ea), "{what}: {batch:?} vs {alone:?}"),
-        (Status::NonFinite { time: tb }, Status::NonFinite { time: ta }) => {
-            assert_eq!(tb, ta, "{what}");
-        }
-        _ => {}
-    }
-    assert_eq!(
-        (b.steps, b.simulated_time),
-        (a.steps, a.simulated_time),
-        "{what}"
-    );
-    let opt = [
-        (
-            "rms_position_error",
-            b.rms_position_error,
-            a.rms_position_error,
-        ),
-        (
-            "max_position_error",
-            b.max_position_error,
-            a.max_position_error,
-        ),
-        (
-            "final_position_error",
-            b.final_position_error,
-            a.final_position_error,
-        ),
-    ];
-    for (name, x, y) in opt {
-        assert_eq!(x.is_some(), y.is_some(), "{what}: {name} {x:?} vs {y:?}");
-        if let (Some(x), Some(y)) = (x, y) {
-            assert!(close(x, y), "{what}: {name} {x:e} vs {y:e}");
-        }
-    }
-    for (name, x, y) in [
-        ("max_tilt", b.max_tilt, a.max_tilt),
-        ("min_altitude", b.min_altitude, a.min_altitude),
-        ("final_tilt", b.final_tilt, a.final_tilt),
-        ("final_speed", b.final_speed, a.final_speed),
-    ] {
-        assert!(close(x, y), "{what}: {name} {x:e} vs {y:e}");
-    }
+    assert_eq!(batch, alone, "{what}");
 }
 
 #[test]

@@ -6,7 +6,7 @@ mod common;
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use quatcopter_core::control::{Cascade, CascadeConfig};
 use quatcopter_core::dynamics::{
-    Contacts, Exogenous, Ground, Input, State, derivative, derivative_with, rk4_step,
+    Exogenous, Ground, Input, State, derivative, derivative_with, rk4_step,
 };
 use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKind, Loads};
 use quatcopter_core::sim::{Clock, Simulation, Status};

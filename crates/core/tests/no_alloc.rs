@@ -20,6 +20,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;
 
+use quatcopter_core::batch::Batch;
 use quatcopter_core::control::{Cascade, CascadeConfig};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
@@ -334,8 +335,8 @@ fn batch_steps_do_not_allocate() {
             quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, start, 1).unwrap()
         })
         .collect();
-    let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).unwrap();
-    let count = count_allocations(|| batch.run_with_kernel("avx512f", 1_000));
+    let mut batch = Batch::new(0.001, &specs).unwrap();
+    let count = count_allocations(|| batch.run_with_kernel(Batch::kernel(), 1_000).unwrap());
     assert_eq!(
         count, 0,
         "1 000 steps of 20 vehicles allocated {count} times"

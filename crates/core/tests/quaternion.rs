@@ -150,7 +150,7 @@ fn the_paper_log_does_not_take_the_short_way() {
 
 #[test]
 fn log_of_the_identity_and_of_minus_identity() {
-    assert_eq!(paper_ln(&Quaternion::identity()), Vector3::zeros());
+    assert_eq!(paper_ln(&Quaternion::<f64>::identity()), Vector3::zeros());
     // −1: q_v = 0, so eq. (1)'s second case: 0 (the axis is undefined).
-    assert_eq!(paper_ln(&-Quaternion::identity()), Vector3::zeros());
+    assert_eq!(paper_ln(&-Quaternion::<f64>::identity()), Vector3::zeros());
 }

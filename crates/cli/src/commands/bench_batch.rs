@@ -134,7 +134,7 @@ pub fn measure(
         });
     }
     Ok(BatchReport {
-        kernel: Batch::kernel(),
+        kernel: Batch::kernel().name(),
         lanes: LANES,
         threads: Batch::threads(),
         bytes_per_vehicle: Batch::bytes_per_vehicle(),

@@ -30,16 +30,13 @@
 //! Engines (`--engine`, `engine.rs`): `batch` flies all the runs together
 //! in the batch engine ([`quatcopter_core::batch`]: the runs in SIMD lanes,
 //! blocks of lanes over the cores), `simulation` flies each run by
-//! `Simulation::run`, the runs over the cores. The batch takes the paper's
-//! plant and preset cascade only (geodesic error, clamping mixer, control at
-//! every step; no scheme, `[sensors]`, wind, aerodynamics, ground or
-//! disturbances) and one `sim.dt` and duration for all runs; `auto` (the
-//! default) uses it when every run qualifies and `simulation` otherwise;
-//! `batch` with a run that does not qualify is an error naming the run and
-//! the setting. Both engines write the same columns, and numbers that agree
-//! to rounding (1e-9 relative, `tests/sweep_engine.rs`): the batch computes
-//! the desired attitude without trigonometry, not bit for bit as
-//! `Simulation::run`.
+//! `Simulation::run`, the runs over the cores. The batch flies every
+//! simulation but a block-diagram scheme (`quatcopter_core::batch::flies`)
+//! and needs one `sim.dt` and duration for all runs; `auto` (the default)
+//! uses it when every run qualifies and `simulation` otherwise; `batch` with
+//! a run that does not qualify is an error naming the run and the setting.
+//! Both engines write the same table, bit for bit (each vehicle of the
+//! batch runs its single run's code; `tests/sweep_engine.rs`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

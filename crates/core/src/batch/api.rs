@@ -1,32 +1,48 @@
 //! The batch's API: build, step, reset, read.
 
-use super::kernel;
-use super::lanes::{LANES, V};
-use super::soa::Block;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+
+use super::block::Block;
+use super::kernel::{self, Closed, Kernel, Open, Referenced};
 use super::spec::VehicleSpec;
-use crate::control::{Allocation, AttitudeError};
 use crate::dynamics::State;
-use crate::math::quaternion::body_z_up_component;
+use crate::math::lanes::LANES;
+use crate::math::real::PerLane;
 use crate::params::{ParamError, positive};
 use crate::sim::{Outcome, Status, Summary};
-use nalgebra::Vector4;
+use crate::time::whole_ticks;
+use crate::trajectory::Reference;
 
-/// Why a batch cannot be built.
+/// Why a batch cannot be built, or a call refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BatchError {
-    /// A parameter is out of range (`dt`, `divergence_distance`).
+    /// A parameter is out of range (`dt`, `divergence_distance`,
+    /// `control_every`).
     #[error(transparent)]
     Param(#[from] ParamError),
     /// No vehicles.
     #[error("a batch needs at least one vehicle")]
     Empty,
-    /// A vehicle's controller uses a setting the batch kernel does not have.
+    /// A vehicle uses something the batch engine does not fly.
     #[error("vehicle {vehicle}: {what} is not supported by the batch engine")]
     Unsupported {
         /// Index of the vehicle.
         vehicle: usize,
-        /// The setting.
+        /// What it is.
         what: &'static str,
+    },
+    /// This CPU lacks the kernel build asked for.
+    #[error("this CPU lacks the {0} kernel build")]
+    Unavailable(Kernel),
+    /// A per-vehicle input of the wrong length.
+    #[error("{what}: {got} given for {vehicles} vehicles")]
+    Length {
+        /// The input.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The batch's.
+        vehicles: usize,
     },
 }
 
@@ -35,18 +51,28 @@ pub enum BatchError {
 pub enum VehicleStatus {
     /// Flying (or done flying without a problem).
     Flying,
-    /// The state went non-finite in the step ending at `time` [s] (since
-    /// the last reset); the vehicle keeps its last finite state.
+    /// The state went non-finite in the step ending at `time` (s), or the
+    /// controller's output at the control step at `time` (since the last
+    /// reset); the vehicle keeps its last finite state.
     NonFinite {
         /// s.
         time: f64,
     },
-    /// `‖r − r_d‖` exceeded the divergence distance at `time` [s].
+    /// `‖r − r_d‖` exceeded the divergence distance at `time` (s).
     Diverged {
         /// s.
         time: f64,
         /// m.
         position_error: f64,
+    },
+    /// It hit the ground too fast or too tilted at `time` (s).
+    Crashed {
+        /// s.
+        time: f64,
+        /// Touchdown speed, m/s (`None`: it was already on the ground).
+        speed: Option<f64>,
+        /// Tilt at contact, rad.
+        tilt: f64,
     },
 }
 
@@ -58,7 +84,7 @@ impl VehicleStatus {
     }
 
     /// The status as the files name it, as [`Status::name`]: `ok` (flying),
-    /// `nonfinite`, `diverged`.
+    /// `nonfinite`, `diverged`, `crashed`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         Status::from(*self).name()
@@ -79,11 +105,65 @@ impl From<VehicleStatus> for Status {
                 time,
                 position_error,
             },
+            VehicleStatus::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
+        }
+    }
+}
+
+impl From<Status> for VehicleStatus {
+    fn from(s: Status) -> Self {
+        match s {
+            Status::Completed => Self::Flying,
+            Status::NonFinite { time } => Self::NonFinite { time },
+            Status::Diverged {
+                time,
+                position_error,
+            } => Self::Diverged {
+                time,
+                position_error,
+            },
+            Status::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
         }
     }
 }
 
 /// `N` vehicles stepped together (see [`crate::batch`]).
+///
+/// ```
+/// use quatcopter_core::batch::{Batch, VehicleSpec};
+/// use quatcopter_core::control::CascadeConfig;
+/// use quatcopter_core::dynamics::State;
+/// use quatcopter_core::environment::Environment;
+/// use quatcopter_core::sim::{Clock, Simulation};
+/// use quatcopter_core::trajectory::{Hover, Trajectory};
+/// use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+/// use nalgebra::Vector3;
+///
+/// let vehicle = Vehicle::new(1.0, Vector3::new(0.025, 0.025, 0.03),
+///     RotorGeometry::new(0.17, 0.17, 5e-6, 1e-7).unwrap(),
+///     Motor::from_time_constant(1000.0, 0.05).unwrap()).unwrap();
+/// let earth = Environment::default();
+/// let hover = Trajectory::Hover(Hover { position: Vector3::new(0.0, 0.0, 2.0), yaw: 0.0 });
+/// let clock = Clock::new(0.001, 1.0, 10.0, None).unwrap();
+/// let sim = Simulation::new(vehicle.clone(), earth.clone(), CascadeConfig::paper(),
+///     hover, clock, 50.0, None).unwrap();
+/// // Ten vehicles, each a metre further out, each pulled to the hover point.
+/// let specs: Vec<_> = (0..10)
+///     .map(|i| {
+///         let start = State::at_rest(Vector3::new(f64::from(i), 0.0, 2.0),
+///                                    vehicle.hover_speed(earth.gravity()));
+///         VehicleSpec::from_simulation(&sim, start, 7).unwrap()
+///     })
+///     .collect();
+/// let mut batch = Batch::new(0.001, &specs).unwrap();
+/// batch.run(1000);
+/// for v in 0..batch.len() {
+///     // Each vehicle flew what Simulation::run flies for it, bit for bit.
+///     let alone = sim.run(specs[v].initial, &mut ());
+///     assert_eq!(batch.outcome(v), alone);
+/// }
+/// assert!(batch.state(9).position_i.x < 9.0);
+/// ```
 #[derive(Debug, Clone)]
 pub struct Batch {
     blocks: Vec<Block>,
@@ -91,16 +171,21 @@ pub struct Batch {
     dt: f64,
 }
 
+/// The columns of [`Batch::state_rows`], in order.
+pub const STATE_COLUMNS: [&str; 18] = [
+    "t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "omega1",
+    "omega2", "omega3", "omega4",
+];
+
 impl Batch {
-    /// A batch of `specs`, stepped at `dt` [s], every vehicle at its initial
+    /// A batch of `specs`, stepped at `dt` (s), every vehicle at its initial
     /// state at time 0.
     ///
     /// # Errors
     /// [`BatchError::Empty`] without vehicles; `sim.dt` unless finite and
-    /// positive; `divergence_distance` likewise; [`BatchError::Unsupported`]
-    /// for the `paper` attitude error, the prioritised mixer, wind,
-    /// aerodynamics, ground contact or disturbances (the batch flies the
-    /// paper's plant).
+    /// positive; `divergence_distance` likewise; `control_every` unless at
+    /// least 1; [`BatchError::Unsupported`] for sensing scheduled for
+    /// another `dt`.
     pub fn new(dt: f64, specs: &[VehicleSpec]) -> Result<Self, BatchError> {
         positive("sim.dt", dt)?;
         if specs.is_empty() {
@@ -108,26 +193,16 @@ impl Batch {
         }
         for (vehicle, s) in specs.iter().enumerate() {
             positive("divergence_distance", s.divergence_distance)?;
-            if s.controller.attitude_error != AttitudeError::Geodesic {
+            if s.control_every == 0 {
+                return Err(ParamError::new("control_every", "must be at least 1 step").into());
+            }
+            if let Some(sensing) = &s.sensing
+                && sensing.dt().to_bits() != dt.to_bits()
+            {
                 return Err(BatchError::Unsupported {
                     vehicle,
-                    what: "attitude_error = \"paper\"",
+                    what: "[sensors] scheduled for another sim.dt",
                 });
-            }
-            if s.controller.allocation != Allocation::Clamp {
-                return Err(BatchError::Unsupported {
-                    vehicle,
-                    what: "the prioritized mixer",
-                });
-            }
-            let world = [
-                (s.environment.wind().is_some(), "[wind]"),
-                (s.vehicle.aero().is_some(), "[aero]"),
-                (s.environment.ground().is_some(), "[ground]"),
-                (!s.environment.disturbances().is_empty(), "[[disturbance]]"),
-            ];
-            if let Some((_, what)) = world.into_iter().find(|(on, _)| *on) {
-                return Err(BatchError::Unsupported { vehicle, what });
             }
         }
         Ok(Self {
@@ -156,18 +231,18 @@ impl Batch {
     }
 
     /// Memory per vehicle, bytes: one block's size over [`LANES`] (state,
-    /// parameters, reference, voltages, bookkeeping, trajectory; not the
-    /// heap-held waypoints of waypoint trajectories).
+    /// parameters, statistics, bookkeeping; not what lives on the heap: the
+    /// sensors and the filter when some vehicle of the block senses, the
+    /// disturbance lists, waypoints).
     #[must_use]
     pub fn bytes_per_vehicle() -> usize {
         size_of::<Block>() / LANES
     }
 
-    /// The kernel build this CPU runs: `"avx512f"`, `"avx2"` or
-    /// `"baseline"` (all compute the same bits).
+    /// The kernel build this CPU runs (all compute the same bits).
     #[must_use]
-    pub fn kernel() -> &'static str {
-        kernel::kernel_name()
+    pub fn kernel() -> Kernel {
+        Kernel::detect()
     }
 
     /// Threads [`Batch::run`] shares the blocks over (1 without the
@@ -184,66 +259,118 @@ impl Batch {
         }
     }
 
-    /// One step of every flying vehicle.
-    pub fn step(&mut self) {
-        self.run(1);
-    }
-
-    /// `steps` steps of every flying vehicle. With the `parallel` feature the
-    /// blocks are shared out over rayon's threads. Same result, bit for bit,
-    /// as `steps` calls of [`Batch::step`], whatever the thread count.
-    pub fn run(&mut self, steps: u64) {
-        let dt = self.dt;
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            self.blocks
-                .par_chunks_mut(1)
-                .for_each(|b| kernel::run_blocks(b, dt, steps));
-        }
-        #[cfg(not(feature = "parallel"))]
-        kernel::run_blocks(&mut self.blocks, dt, steps);
-    }
-
-    /// One step of every flying vehicle with the motor voltages
-    /// `voltages[v]` (normalised, `U ∈ [0, 1]` as eq. 6 expects) held over
-    /// the step, in place of the cascade: for a front end that flies the
-    /// motors itself. The plant step is `rk4_step` of
-    /// [`crate::dynamics::derivative`], bit for bit. No divergence check
-    /// (there is no reference); a non-finite result stops the vehicle.
-    ///
-    /// # Panics
-    /// When `voltages.len() != self.len()`.
-    pub fn step_with_voltages(&mut self, voltages: &[Vector4<f64>]) {
-        assert_eq!(voltages.len(), self.len, "one voltage vector per vehicle");
-        let dt = self.dt;
-        let run = |(b, u): (&mut Block, &[Vector4<f64>])| {
-            let lane = |i: usize| &u[i.min(u.len() - 1)];
-            let u: [V; 4] = core::array::from_fn(|r| V(core::array::from_fn(|i| lane(i)[r])));
-            kernel::step_open(b, dt, &u);
-        };
+    /// Each block through `f`, over rayon's threads with the `parallel`
+    /// feature.
+    fn each_block(&mut self, f: impl Fn(usize, &mut Block) + Sync + Send) {
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
             self.blocks
                 .par_iter_mut()
-                .zip(voltages.par_chunks(LANES))
-                .for_each(run);
+                .enumerate()
+                .for_each(|(k, b)| f(k, b));
         }
         #[cfg(not(feature = "parallel"))]
-        self.blocks
-            .iter_mut()
-            .zip(voltages.chunks(LANES))
-            .for_each(run);
+        for (k, b) in self.blocks.iter_mut().enumerate() {
+            f(k, b);
+        }
     }
 
-    /// `run` on one thread with the kernel build named `kernel`
-    /// (`"avx512f"`, `"avx2"`, `"baseline"`; the baseline when the CPU lacks
-    /// the one named), returning the build it used: for tests that check
-    /// that every build computes the same bits.
-    #[doc(hidden)]
-    pub fn run_with_kernel(&mut self, kernel: &str, steps: u64) -> &'static str {
-        kernel::run_blocks_with(kernel, &mut self.blocks, self.dt, steps)
+    /// One step of every flying vehicle.
+    pub fn step(&mut self) {
+        self.run(1);
+    }
+
+    /// `steps` steps of every flying vehicle, each on its trajectory. With
+    /// the `parallel` feature the blocks are shared out over rayon's
+    /// threads. Same result, bit for bit, as `steps` calls of
+    /// [`Batch::step`], whatever the thread count and the kernel build.
+    pub fn run(&mut self, steps: u64) {
+        let dt = self.dt;
+        self.each_block(|_, b| {
+            kernel::run(&mut Closed {
+                blocks: core::slice::from_mut(b),
+                dt,
+                steps,
+            });
+        });
+    }
+
+    /// [`Batch::run`] on one thread with the kernel build `kernel`: for
+    /// tests that check that every build computes the same bits.
+    ///
+    /// # Errors
+    /// [`BatchError::Unavailable`] (nothing run) when this CPU lacks it.
+    pub fn run_with_kernel(&mut self, kernel: Kernel, steps: u64) -> Result<(), BatchError> {
+        let mut w = Closed {
+            blocks: &mut self.blocks,
+            dt: self.dt,
+            steps,
+        };
+        if kernel::run_with(kernel, &mut w) {
+            Ok(())
+        } else {
+            Err(BatchError::Unavailable(kernel))
+        }
+    }
+
+    /// One step of every flying vehicle with the motor voltages
+    /// `voltages[v]` (normalised, clamped to `[0, 1]` as the actuator law's
+    /// range, a clamp counting as saturation) held over the step in place of
+    /// the cascade: for a front end that flies the motors itself. The world,
+    /// the sensors and the checks are as in [`Batch::run`] (a non-finite
+    /// voltage stops the vehicle as non-finite); no divergence check (there
+    /// is no reference).
+    ///
+    /// # Errors
+    /// [`BatchError::Length`] (nothing stepped) unless there is one voltage
+    /// vector per vehicle.
+    pub fn step_with_voltages(&mut self, voltages: &[Vector4<f64>]) -> Result<(), BatchError> {
+        self.check_len("voltages", voltages.len())?;
+        let dt = self.dt;
+        self.each_block(|k, b| {
+            let at = k * LANES;
+            kernel::run(&mut Open {
+                block: b,
+                dt,
+                voltages: &voltages[at..(at + LANES).min(voltages.len())],
+            });
+        });
+        Ok(())
+    }
+
+    /// One step of every flying vehicle with its reference `references[v]`
+    /// for this step, through the whole cascade in place of its trajectory
+    /// (at the vehicle's control ticks; a path's distance to the vehicle is
+    /// checked against the divergence distance as on the trajectory).
+    ///
+    /// # Errors
+    /// [`BatchError::Length`] (nothing stepped) unless there is one
+    /// reference per vehicle.
+    pub fn step_with_references(&mut self, references: &[Reference]) -> Result<(), BatchError> {
+        self.check_len("references", references.len())?;
+        let dt = self.dt;
+        self.each_block(|k, b| {
+            let at = k * LANES;
+            kernel::run(&mut Referenced {
+                block: b,
+                dt,
+                references: &references[at..(at + LANES).min(references.len())],
+            });
+        });
+        Ok(())
+    }
+
+    fn check_len(&self, what: &'static str, got: usize) -> Result<(), BatchError> {
+        if got == self.len {
+            Ok(())
+        } else {
+            Err(BatchError::Length {
+                what,
+                got,
+                vehicles: self.len,
+            })
+        }
     }
 
     fn lane(&self, vehicle: usize) -> (&Block, usize) {
@@ -265,27 +392,82 @@ impl Batch {
     }
 
     /// Puts each of `vehicles` back at its initial state, time 0, flying,
-    /// its statistics ([`Batch::outcome`]) cleared.
+    /// its statistics ([`Batch::outcome`]) cleared, its wind and sensors
+    /// started again from its seed.
     ///
     /// # Panics
     /// When an index is out of range.
     pub fn reset(&mut self, vehicles: &[usize]) {
         for &v in vehicles {
             let (b, i) = self.lane_mut(v);
-            let initial = b.initial[i];
-            b.reset_lane(i, &initial);
+            let initial = b.specs[i].initial;
+            b.reset_lane(i, &initial, 0);
         }
     }
 
-    /// Puts `vehicle` at `state`, time 0, flying, its statistics cleared
-    /// (its initial state for
-    /// later [`Batch::reset`]s is unchanged).
+    /// Puts `vehicle` at `state`, time 0, as [`Batch::reset`] does (its
+    /// initial state for later resets is unchanged).
     ///
     /// # Panics
     /// When the index is out of range.
     pub fn reset_to(&mut self, vehicle: usize, state: &State) {
         let (b, i) = self.lane_mut(vehicle);
-        b.reset_lane(i, state);
+        b.reset_lane(i, state, 0);
+    }
+
+    /// Puts every vehicle at the state of its row of `rows` (in the order of
+    /// [`STATE_COLUMNS`], `N × 18` numbers), at the row's time `t` (a whole
+    /// number of steps, ≥ 0), as [`Batch::reset_to`] does; the quaternion is
+    /// normalised.
+    ///
+    /// # Errors
+    /// [`BatchError::Length`] unless `rows` holds `N × 18` numbers;
+    /// `state.t` for a time that is not a whole number of steps; `state` for
+    /// a row that is not finite. Nothing is changed then.
+    pub fn reset_to_rows(&mut self, rows: &[f64]) -> Result<(), BatchError> {
+        let n = STATE_COLUMNS.len();
+        if rows.len() != self.len * n {
+            return Err(BatchError::Length {
+                what: "state rows (18 numbers a vehicle)",
+                got: rows.len(),
+                vehicles: self.len,
+            });
+        }
+        let dt = self.dt;
+        let mut parsed = Vec::with_capacity(self.len);
+        for row in rows.chunks(n) {
+            if !row.iter().all(|x| x.is_finite()) {
+                return Err(
+                    ParamError::new("state", "every number of a row must be finite").into(),
+                );
+            }
+            let tick = if row[0] == 0.0 {
+                0
+            } else {
+                whole_ticks(row[0] / dt).ok_or_else(|| {
+                    ParamError::new(
+                        "state.t",
+                        format!("{} s is not a whole number of steps of {dt} s", row[0]),
+                    )
+                })?
+            };
+            let q = Quaternion::new(row[7], row[8], row[9], row[10]);
+            parsed.push((
+                tick,
+                State {
+                    position_i: Vector3::new(row[1], row[2], row[3]),
+                    velocity_i: Vector3::new(row[4], row[5], row[6]),
+                    attitude_ib: UnitQuaternion::from_quaternion(q),
+                    rates_b: Vector3::new(row[11], row[12], row[13]),
+                    rotor_speeds: Vector4::new(row[14], row[15], row[16], row[17]),
+                },
+            ));
+        }
+        for (v, (tick, state)) in parsed.iter().enumerate() {
+            let (b, i) = self.lane_mut(v);
+            b.reset_lane(i, state, *tick);
+        }
+        Ok(())
     }
 
     /// The state of `vehicle`.
@@ -295,28 +477,57 @@ impl Batch {
     #[must_use]
     pub fn state(&self, vehicle: usize) -> State {
         let (b, i) = self.lane(vehicle);
-        b.get_state(i)
+        b.state(i)
     }
 
     /// Every vehicle's state into `out` (`out.len() == self.len()`).
     ///
-    /// # Panics
-    /// When the lengths differ.
-    pub fn write_states(&self, out: &mut [State]) {
-        assert_eq!(out.len(), self.len, "one state per vehicle");
+    /// # Errors
+    /// [`BatchError::Length`] when the lengths differ.
+    pub fn write_states(&self, out: &mut [State]) -> Result<(), BatchError> {
+        self.check_len("states", out.len())?;
         for (v, o) in out.iter_mut().enumerate() {
             *o = self.state(v);
         }
+        Ok(())
     }
 
-    /// The voltages `U1..U4` the controller applied over `vehicle`'s last step.
+    /// Every vehicle's time and state into `out`, one row of
+    /// [`STATE_COLUMNS`] (18 numbers) a vehicle, row-major, without
+    /// allocation: the layout of a NumPy `(N, 18)` array.
+    ///
+    /// # Errors
+    /// [`BatchError::Length`] unless `out` holds `N × 18` numbers.
+    pub fn state_rows(&self, out: &mut [f64]) -> Result<(), BatchError> {
+        let n = STATE_COLUMNS.len();
+        if out.len() != self.len * n {
+            return Err(BatchError::Length {
+                what: "state rows (18 numbers a vehicle)",
+                got: out.len(),
+                vehicles: self.len,
+            });
+        }
+        for (v, row) in out.chunks_mut(n).enumerate() {
+            let s = self.state(v);
+            let q = s.attitude_ib.as_ref().coords;
+            row[0] = self.time(v);
+            row[1..4].copy_from_slice(s.position_i.as_slice());
+            row[4..7].copy_from_slice(s.velocity_i.as_slice());
+            row[7..11].copy_from_slice(&[q.w, q.x, q.y, q.z]);
+            row[11..14].copy_from_slice(s.rates_b.as_slice());
+            row[14..18].copy_from_slice(s.rotor_speeds.as_slice());
+        }
+        Ok(())
+    }
+
+    /// The voltages `U1..U4` applied over `vehicle`'s last step.
     ///
     /// # Panics
     /// When the index is out of range.
     #[must_use]
     pub fn voltages(&self, vehicle: usize) -> Vector4<f64> {
         let (b, i) = self.lane(vehicle);
-        b.get_voltages(i)
+        b.flight.voltages.pick(i)
     }
 
     /// `vehicle`'s status.
@@ -326,79 +537,40 @@ impl Batch {
     #[must_use]
     pub fn status(&self, vehicle: usize) -> VehicleStatus {
         let (b, i) = self.lane(vehicle);
-        b.status[i]
+        b.status(i).into()
     }
 
-    /// `vehicle`'s time since its last reset, s.
+    /// Every vehicle's status, in order.
+    pub fn statuses(&self) -> impl Iterator<Item = VehicleStatus> + '_ {
+        (0..self.len).map(|v| self.status(v))
+    }
+
+    /// `vehicle`'s time, s.
     ///
     /// # Panics
     /// When the index is out of range.
     #[must_use]
     pub fn time(&self, vehicle: usize) -> f64 {
         let (b, i) = self.lane(vehicle);
-        b.tick[i] as f64 * self.dt
+        crate::sim::flight::seconds(b.flight.books[i].tick, self.dt)
     }
 
     /// What `Simulation::run` reports for `vehicle`'s flight so far: the
-    /// outcome of a run from its last reset to its current time, as if that
-    /// were the end of the clock.
-    ///
-    /// The status is the vehicle's ([`VehicleStatus`] into [`Status`]),
-    /// except that a flying vehicle also gets `Simulation::run`'s check at
-    /// its last tick: one whose `‖r − r_d‖` now exceeds its divergence
-    /// distance is reported diverged now (the batch itself is unchanged).
-    ///
-    /// The summary's tracked fields equal `Simulation::run`'s to rounding
-    /// (`tests/batch.rs`: 1e-9 relative): `rms_position_error`,
-    /// `max_position_error`, `final_position_error` (over the control steps
-    /// with a desired position, ticks 0 to the last included), `max_tilt`,
-    /// `min_altitude` (over the states of those ticks), `final_tilt`,
-    /// `final_speed`, `steps` and `simulated_time`. Not tracked, left at
-    /// their defaults: `total_rotation` (zero), `max_speed`,
-    /// `max_rotor_speed`, `saturated_fraction` (0), `touchdown_speed`,
-    /// `touchdown_time`, `estimation` (`None`; the batch has no ground nor
-    /// sensors).
+    /// outcome of the run from its last reset to its current time, as if
+    /// that were the end of the clock (its current tick flown as that run's
+    /// last: the sensors, the controller on its trajectory and its checks,
+    /// the statistics, on a copy; the batch is unchanged). Equal to
+    /// `Simulation::run`'s [`Outcome`], bit for bit (`tests/batch.rs`).
     ///
     /// # Panics
     /// When the index is out of range.
     #[must_use]
     pub fn outcome(&self, vehicle: usize) -> Outcome {
         let (b, i) = self.lane(vehicle);
-        let state = b.get_state(i);
-        let up = body_z_up_component(&state.attitude_ib);
-        let tick = b.tick[i];
-        let time = tick as f64 * self.dt;
-        let mut stats = b.stats.lane(i);
-        let mut status = Status::from(b.status[i]);
-        if b.status[i].is_flying() {
-            // The sample `Simulation::run` takes at its last tick.
-            let error = b.trajectory[i]
-                .reference(time)
-                .position()
-                .map(|p| (state.position_i - p).norm());
-            // The batch tracks no saturation, speed or rotor envelope:
-            // those summary fields stay at their defaults.
-            stats.control(error, false);
-            stats.state(up, state.position_i.z, 0.0, 0.0);
-            if let Some(e) = error
-                && e > b.params.divergence.0[i]
-            {
-                status = Status::Diverged {
-                    time,
-                    position_error: e,
-                };
-            }
-        }
-        Outcome {
-            status,
-            summary: stats.finish(tick, time, up, state.velocity_i.norm()),
-            final_state: state,
-        }
+        b.outcome(i, self.dt)
     }
 
-    /// `vehicle`'s run statistics: [`Batch::outcome`]'s summary (which
-    /// fields it tracks, and which it leaves at their defaults, is said
-    /// there).
+    /// `vehicle`'s run statistics: [`Batch::outcome`]'s summary.
     ///
     /// # Panics
     /// When the index is out of range.
@@ -414,6 +586,6 @@ impl Batch {
     #[must_use]
     pub fn seed(&self, vehicle: usize) -> u64 {
         let (b, i) = self.lane(vehicle);
-        b.seed[i]
+        b.specs[i].seed
     }
 }

@@ -1,58 +1,58 @@
 //! Many vehicles stepped together: the batch engine.
 //!
-//! A [`Batch`] flies `N` independent vehicles, each with its own vehicle and
-//! motor parameters, gains, environment, trajectory, initial state and seed
-//! ([`VehicleSpec`]), with the physics and control of
-//! [`crate::sim::Simulation::run`]: eqs. (3)–(6) with the motors, RK4 at the
-//! batch's `dt` with the voltages held and the quaternion renormalised, and
-//! the paper's cascade (eqs. 9, 10–12, 7, 8 geodesic, mixer clamp, 13) at
-//! every step. Vehicles stop as `Simulation::run` stops them (diverged,
-//! non-finite) and keep their last state.
+//! A [`Batch`] flies `N` independent vehicles, each with its own vehicle
+//! and motor parameters, gains, world, trajectory, initial state, sensors
+//! and seed ([`VehicleSpec`]), with the physics and control of
+//! [`Simulation::run`](crate::sim::Simulation::run) — not a copy of them:
+//! the one flight tick of `sim/flight.rs` (the plant, RK4, the cascade,
+//! the trajectories, the wind and turbulence, drag, the ground, the
+//! disturbances, the sensors and the EKF, the stop checks), written once
+//! over a [`Real`](crate::math::Real) scalar and run here over the lane
+//! type [`V`](crate::math::V), [`LANES`] vehicles at a time. What flies in
+//! the batch is what [`flies`] accepts: everything but a block-diagram
+//! scheme.
 //!
-//! Layout and speed:
+//! What this module adds is only the batch's own:
 //!
-//! - **Structure of arrays**: vehicles (`spec.rs`) are grouped in blocks of
-//!   [`LANES`] (`soa.rs`); each state and parameter field of a block is
-//!   `[f64; LANES]`, so one vector instruction serves four vehicles.
-//! - **Lanes** (`lanes.rs`, `kernel.rs`): the kernel is plain element-wise
-//!   loops, compiled twice, for the baseline CPU and with AVX2, and chosen at
-//!   run time (`is_x86_feature_detected!`): a portable binary, no
-//!   `target-cpu` flag. Both builds compute the same bits (no FMA).
-//! - **Cores**: with the `parallel` feature (default) the blocks are shared
-//!   out over rayon's threads; each block runs all the steps of a call
-//!   while its data is in cache, so the cost is linear in `N` and in the
-//!   number of steps.
+//! - **gather and scatter** (`block.rs`): vehicles grouped in blocks of
+//!   [`LANES`], each vehicle's parameters derived as `Simulation::new`
+//!   derives them and packed into its lane; a circle trajectory sampled
+//!   over the lanes, every other reference (waypoints, missions, the loop,
+//!   given references) and every per-vehicle random stream (turbulence,
+//!   sensor noise: ChaCha streams as in the single run) drawn lane by lane
+//!   through the `f64` code;
+//! - **masks**: each lane takes its own branch (its reference kind, its
+//!   sensor schedule — the filter predicts where a lane's IMU samples, so
+//!   vehicles of different schedules share a block —, its contact, its
+//!   stop); a lane that has stopped is no longer stepped;
+//! - **the CPU dispatch** (`kernel.rs`): the same code compiled for
+//!   AVX-512, AVX2 and the baseline, chosen at run time ([`Kernel`]);
+//! - **threads**: with the `parallel` feature (default) the blocks are
+//!   shared out over rayon's threads, each running all the steps of a call
+//!   while its data is in cache.
 //!
-//! Agreement with `Simulation::run` (`tests/batch.rs`): the plant step is the
-//! scalar arithmetic operation for operation and agrees bit for bit; the
-//! cascade computes the desired quaternion from the thrust direction by
-//! half-angle formulas (no `asin`/`atan2`/`sin_cos` of roll and pitch) and
-//! the geodesic angle with a rational `atan`, so it agrees to rounding, and a
-//! 10 s flight to well under 1e-9 m.
-//!
-//! Memory: [`Batch::bytes_per_vehicle`] (about 1 KB: the state, the
-//! parameters, the current reference and voltages, the initial state and the
-//! trajectory of each lane), plus the waypoints of waypoint trajectories.
+//! Agreement with `Simulation::run`: the lanes and the `f64` run execute
+//! the same operations (IEEE, no fused multiply-add, no reassociation; the
+//! project's own `sin_cos` and `atan2` in both), so each vehicle's states,
+//! statuses and statistics are its single run's bit for bit
+//! (`tests/batch.rs`, `tests/batch_world.rs`), in every kernel build.
 //!
 //! The API is the one a Python or RL front end needs: build with
-//! [`Batch::new`], advance with [`Batch::step`] or [`Batch::run`], put some
-//! vehicles back with [`Batch::reset`] / [`Batch::reset_to`], read with
-//! [`Batch::state`], [`Batch::write_states`], [`Batch::status`],
-//! [`Batch::time`], and [`Batch::outcome`] / [`Batch::summary`]: per vehicle
-//! the `Simulation::run` outcome and the statistics a Monte Carlo sweep
-//! reports (RMS, largest and last position error, largest tilt, lowest
-//! altitude), accumulated in the kernel per lane (`stats.rs`).
-//!
-//! Not supported (a [`BatchError`] says so): the `paper` attitude error, the
-//! prioritised mixer, a control rate below the step rate.
+//! [`Batch::new`], advance with [`Batch::run`] (trajectories),
+//! [`Batch::step_with_references`] or [`Batch::step_with_voltages`], put
+//! vehicles back with [`Batch::reset`], [`Batch::reset_to`],
+//! [`Batch::reset_to_rows`], read with [`Batch::state`],
+//! [`Batch::state_rows`] (one contiguous `N × 18` array, columns
+//! [`STATE_COLUMNS`]), [`Batch::status`], [`Batch::time`], and
+//! [`Batch::outcome`] / [`Batch::summary`]: per vehicle the
+//! `Simulation::run` outcome. Nothing is allocated per step.
 
 mod api;
+mod block;
 mod kernel;
-mod lanes;
-mod soa;
 mod spec;
-mod stats;
 
-pub use api::{Batch, BatchError, VehicleStatus};
-pub use lanes::LANES;
-pub use spec::VehicleSpec;
+pub use crate::math::LANES;
+pub use api::{Batch, BatchError, STATE_COLUMNS, VehicleStatus};
+pub use kernel::Kernel;
+pub use spec::{VehicleSpec, flies};

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector4;
 
+use crate::math::Real;
 use crate::vehicle::Motor;
 
 /// Eq. (13): `Ui = ((1 − t_c k_m) Ωi + t_c k_m Ω_d,i) / Ω_idle`, clamped to
@@ -26,9 +27,25 @@ pub fn actuator_voltages(
     speeds: &Vector4<f64>,
     speeds_d: &Vector4<f64>,
 ) -> Vector4<f64> {
-    let tk = motor.time_constant() * motor_gain;
-    let inv_idle = 1.0 / motor.idle_speed();
+    motor_voltages(
+        motor.time_constant() * motor_gain,
+        1.0 / motor.idle_speed(),
+        speeds,
+        speeds_d,
+    )
+}
+
+/// Eq. (13) over any scalar, from `t_c k_m` and `1/Ω_idle`.
+#[must_use]
+#[inline(always)]
+pub(crate) fn motor_voltages<T: Real>(
+    tk: T,
+    inverse_idle: T,
+    speeds: &Vector4<T>,
+    speeds_d: &Vector4<T>,
+) -> Vector4<T> {
+    let (zero, one) = (T::splat(0.0), T::splat(1.0));
     Vector4::from_fn(|i, _| {
-        (((1.0 - tk) * speeds[i] + tk * speeds_d[i]) * inv_idle).clamp(0.0, 1.0)
+        (((one - tk) * speeds[i] + tk * speeds_d[i]) * inverse_idle).clamp(zero, one)
     })
 }

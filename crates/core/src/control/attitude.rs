@@ -4,6 +4,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 use super::Gains;
 use crate::math::quaternion::{geodesic_error, paper_rotation_vector};
+use crate::math::real::{Mask, Real, select};
 
 /// How the attitude error `e` of eq. (8) is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -36,9 +37,27 @@ pub fn attitude_error(
     q: &UnitQuaternion<f64>,
     q_d: &UnitQuaternion<f64>,
 ) -> Vector3<f64> {
-    match kind {
-        AttitudeError::Geodesic => geodesic_error(q, q_d),
-        AttitudeError::Paper => paper_rotation_vector(q) - paper_rotation_vector(q_d),
+    error_of(kind == AttitudeError::Paper, q, q_d)
+}
+
+/// [`attitude_error`] over any scalar: the paper's form in the lanes
+/// `paper` sets, the geodesic one in the others.
+#[must_use]
+#[inline(always)]
+pub(crate) fn error_of<T: Real>(
+    paper: T::Mask,
+    q: &UnitQuaternion<T>,
+    q_d: &UnitQuaternion<T>,
+) -> Vector3<T> {
+    let literal = || paper_rotation_vector(q) - paper_rotation_vector(q_d);
+    if paper.all() {
+        return literal();
+    }
+    let geodesic = geodesic_error(q, q_d);
+    if paper.any() {
+        select(paper, literal(), geodesic)
+    } else {
+        geodesic
     }
 }
 
@@ -50,14 +69,14 @@ pub fn attitude_error(
 /// prints the gains without `I`; with its gains (100, 20) and a real inertia
 /// that form saturates every motor.
 #[must_use]
-#[inline]
-pub fn attitude_torque(
-    gains: &Gains,
-    inertia: &Vector3<f64>,
-    rates_b: &Vector3<f64>,
-    error: &Vector3<f64>,
-    rates_d: &Vector3<f64>,
-) -> Vector3<f64> {
+#[inline(always)]
+pub fn attitude_torque<T: Real>(
+    gains: &Gains<T>,
+    inertia: &Vector3<T>,
+    rates_b: &Vector3<T>,
+    error: &Vector3<T>,
+    rates_d: &Vector3<T>,
+) -> Vector3<T> {
     let gyroscopic = rates_b.cross(&inertia.component_mul(rates_b));
     let wanted = -gains.kp.component_mul(error) - gains.kv.component_mul(&(rates_b - rates_d));
     gyroscopic + inertia.component_mul(&wanted)

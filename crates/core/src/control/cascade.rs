@@ -2,15 +2,19 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
+use super::actuator::motor_voltages;
+use super::attitude::error_of;
 use super::{
-    Allocation, AttitudeError, Gains, Mixer, acceleration_command, actuator_voltages,
-    attitude_error, attitude_torque, thrust_tilt_attitude, velocity_command,
+    Allocation, AttitudeError, Gains, Mixer, Tilt, acceleration_command, attitude_torque,
+    tilt_attitude, velocity_command,
 };
 use crate::dynamics::State;
 use crate::environment::Environment;
 use crate::math::EulerZyx;
-use crate::trajectory::Reference;
-use crate::vehicle::{Motor, Vehicle, Wrench};
+use crate::math::lanes::lanes_fields;
+use crate::math::real::{Mask, Real, select, select_fields};
+use crate::trajectory::{Reference, Target, VelocityPoint};
+use crate::vehicle::{Vehicle, Wrench};
 
 /// The settings of the cascade (the scenario's `[controller]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,25 +84,28 @@ pub struct ControlOutput {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cascade {
     config: CascadeConfig,
-    mass: f64,
-    gravity: f64,
-    inertia: Vector3<f64>,
-    motor: Motor,
-    mixer: Mixer,
+    law: CascadeLaw<f64>,
 }
 
 impl Cascade {
     /// The cascade for `vehicle` in `environment`.
     #[must_use]
     pub fn new(config: CascadeConfig, vehicle: &Vehicle, environment: &Environment) -> Self {
-        let motor = *vehicle.motor();
+        let motor = vehicle.motor();
         Self {
             config,
-            mass: vehicle.mass(),
-            gravity: environment.gravity(),
-            inertia: *vehicle.inertia(),
-            motor,
-            mixer: Mixer::new(*vehicle.rotors(), motor.max_speed(), config.allocation),
+            law: CascadeLaw {
+                position_gains: config.position_gains,
+                attitude_gains: config.attitude_gains,
+                tk: motor.time_constant() * config.motor_gain,
+                inverse_idle: 1.0 / motor.idle_speed(),
+                mass: vehicle.mass(),
+                gravity: environment.gravity(),
+                inertia: *vehicle.inertia(),
+                mixer: Mixer::new(*vehicle.rotors(), motor.max_speed(), config.allocation),
+                feedforward: config.acceleration_feedforward,
+                paper_error: config.attitude_error == AttitudeError::Paper,
+            },
         }
     }
 
@@ -108,80 +115,210 @@ impl Cascade {
         &self.config
     }
 
+    /// The law it computes, over `f64` (the batch packs it into lanes).
+    #[must_use]
+    pub(crate) fn law(&self) -> &CascadeLaw<f64> {
+        &self.law
+    }
+
     /// One control step: the voltages for `reference` from the sensed `state`.
     #[must_use]
     #[inline]
     pub fn compute(&self, reference: &Reference, state: &State) -> ControlOutput {
-        let c = &self.config;
-        let path = |a: Vector3<f64>, yaw: f64| {
-            // Eqs. (10)–(12) and (7) with one sin_cos (the same as
-            // `thrust_and_tilt` then `desired_attitude`, to rounding).
-            let (tt, q_d) = thrust_tilt_attitude(&a, yaw, self.mass, self.gravity);
-            let euler = EulerZyx {
-                roll: tt.roll,
-                pitch: tt.pitch,
+        self.law
+            .compute(&Target::from(reference), state)
+            .output(reference)
+    }
+}
+
+impl CascadeOutput<f64> {
+    /// The signals as a [`ControlOutput`] for `reference` (the tilt angles
+    /// computed here).
+    #[must_use]
+    pub(crate) fn output(&self, reference: &Reference) -> ControlOutput {
+        let o = self;
+        let euler = |yaw| {
+            Some(EulerZyx {
+                roll: o.tilt.roll(),
+                pitch: o.tilt.pitch(),
                 yaw,
-            };
-            (Some(a), tt.thrust, Some(euler), q_d, Vector3::zeros())
+            })
         };
-        let (acceleration_d, thrust_d, euler_d, attitude_d, rates_d) = match reference {
-            Reference::Path(p) => path(
-                acceleration_command(
-                    &c.position_gains,
-                    &state.position_i,
+        let (acceleration_d, euler_d) = match reference {
+            Reference::Path(p) => (Some(o.acceleration_d), euler(p.yaw)),
+            Reference::Velocity(v) => (Some(o.acceleration_d), euler(v.yaw)),
+            Reference::Attitude(a) => (None, a.euler),
+            Reference::Rates(_) => (None, None),
+        };
+        ControlOutput {
+            acceleration_d,
+            thrust_d: o.tilt.thrust,
+            euler_d,
+            attitude_d: o.attitude_d,
+            rates_d: o.rates_d,
+            attitude_error: o.attitude_error,
+            torque_d: o.torque_d,
+            rotor_speeds_d: o.rotor_speeds_d,
+            saturated: o.saturated,
+            voltages: o.voltages,
+        }
+    }
+}
+
+/// The cascade's law over any scalar: its settings and the vehicle terms
+/// it needs, derived once ([`Cascade::new`]) and packed into lanes by the
+/// batch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CascadeLaw<T: Real> {
+    position_gains: Gains<T>,
+    attitude_gains: Gains<T>,
+    /// `t_c k_m` of eq. (13).
+    tk: T,
+    /// `1/Ω_idle`.
+    inverse_idle: T,
+    mass: T,
+    gravity: T,
+    inertia: Vector3<T>,
+    mixer: Mixer<T>,
+    feedforward: T::Mask,
+    paper_error: T::Mask,
+}
+
+lanes_fields!(CascadeLaw {
+    position_gains,
+    attitude_gains,
+    tk,
+    inverse_idle,
+    mass,
+    gravity,
+    inertia,
+    mixer,
+    feedforward,
+    paper_error
+});
+
+/// What the cascade asks of attitude control, from a path or a schedule.
+#[derive(Debug, Clone, Copy)]
+struct Demand<T: Real> {
+    acceleration_d: Vector3<T>,
+    tilt: Tilt<T>,
+    attitude_d: UnitQuaternion<T>,
+    rates_d: Vector3<T>,
+}
+
+select_fields!(Demand {
+    acceleration_d,
+    tilt,
+    attitude_d,
+    rates_d
+});
+
+/// Every signal of the cascade's law for one control step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CascadeOutput<T: Real> {
+    pub acceleration_d: Vector3<T>,
+    /// The thrust (`thrust`) and the tilt's sines (the angles on demand).
+    pub tilt: Tilt<T>,
+    pub attitude_d: UnitQuaternion<T>,
+    pub rates_d: Vector3<T>,
+    pub attitude_error: Vector3<T>,
+    pub torque_d: Vector3<T>,
+    pub rotor_speeds_d: Vector4<T>,
+    pub saturated: T::Mask,
+    pub voltages: Vector4<T>,
+}
+
+impl<T: Real> CascadeLaw<T> {
+    /// The cascade for each lane's `target` from its sensed `state`.
+    #[must_use]
+    #[inline(always)]
+    pub(crate) fn compute(&self, target: &Target<T>, state: &State<T>) -> CascadeOutput<T> {
+        let zero = T::splat(0.0);
+        let zero3 = Vector3::new(zero, zero, zero);
+        let tracks = target.path | target.velocity_only;
+        // A schedule (attitude or rates): its thrust, attitude and rates.
+        let schedule = || Demand {
+            acceleration_d: zero3,
+            tilt: Tilt::level(target.thrust_to_weight * self.mass * self.gravity),
+            attitude_d: select(target.rates, state.attitude_ib, target.attitude_d),
+            rates_d: target.rates_d,
+        };
+        // A path or a velocity: eq. (9) (its velocity term alone for a
+        // velocity), then eqs. (10)–(12) and (7).
+        let path = || {
+            let p = &target.point;
+            let mut a = acceleration_command(
+                &self.position_gains,
+                &state.position_i,
+                &state.velocity_i,
+                p,
+                self.feedforward,
+            );
+            if target.velocity_only.any() {
+                let v = VelocityPoint {
+                    velocity: p.velocity,
+                    acceleration: p.acceleration,
+                    yaw: p.yaw,
+                };
+                let only = velocity_command(
+                    &self.position_gains,
                     &state.velocity_i,
-                    p,
-                    c.acceleration_feedforward,
-                ),
-                p.yaw,
-            ),
-            Reference::Velocity(v) => path(
-                velocity_command(
-                    &c.position_gains,
-                    &state.velocity_i,
-                    v,
-                    c.acceleration_feedforward,
-                ),
-                v.yaw,
-            ),
-            Reference::Attitude(s) => {
-                let thrust = s.thrust_to_weight * self.mass * self.gravity;
-                (None, thrust, s.euler, s.attitude, s.rates_b)
+                    &v,
+                    self.feedforward,
+                );
+                a = select(target.velocity_only, only, a);
             }
-            Reference::Rates(r) => {
-                // No attitude to hold: q_d is the attitude flown, e = 0.
-                let thrust = r.thrust_to_weight * self.mass * self.gravity;
-                (None, thrust, None, state.attitude_ib, r.rates_b)
+            let (tilt, q) = tilt_attitude(&a, p.yaw, self.mass, self.gravity);
+            Demand {
+                acceleration_d: a,
+                tilt,
+                attitude_d: q,
+                rates_d: zero3,
             }
         };
-        let error = match reference {
-            Reference::Rates(_) => Vector3::zeros(),
-            _ => attitude_error(c.attitude_error, &state.attitude_ib, &attitude_d),
+        let Demand {
+            acceleration_d,
+            tilt,
+            attitude_d,
+            rates_d,
+        } = if tracks.all() {
+            path()
+        } else if !tracks.any() {
+            schedule()
+        } else {
+            select(tracks, path(), schedule())
+        };
+        // Eq. (8); body rates alone hold no attitude (e = 0).
+        let attitude_error = if target.rates.all() {
+            zero3
+        } else {
+            let e = error_of(self.paper_error, &state.attitude_ib, &attitude_d);
+            select(target.rates, zero3, e)
         };
         let torque_d = attitude_torque(
-            &c.attitude_gains,
+            &self.attitude_gains,
             &self.inertia,
             &state.rates_b,
-            &error,
+            &attitude_error,
             &rates_d,
         );
+        let thrust_d = tilt.thrust;
         let mixed = self.mixer.mix(&Wrench {
             thrust: thrust_d,
             torque_b: torque_d,
         });
-        let voltages = actuator_voltages(
-            &self.motor,
-            c.motor_gain,
+        let voltages = motor_voltages(
+            self.tk,
+            self.inverse_idle,
             &state.rotor_speeds,
             &mixed.rotor_speeds_d,
         );
-        ControlOutput {
+        CascadeOutput {
             acceleration_d,
-            thrust_d,
-            euler_d,
+            tilt,
             attitude_d,
             rates_d,
-            attitude_error: error,
+            attitude_error,
             torque_d,
             rotor_speeds_d: mixed.rotor_speeds_d,
             saturated: mixed.saturated,

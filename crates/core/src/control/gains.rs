@@ -2,17 +2,21 @@
 
 use nalgebra::Vector3;
 
+use crate::math::Real;
+use crate::math::lanes::lanes_fields;
 use crate::params::{ParamError, positive};
 
 /// A pair of diagonal gain matrices `(K_p, K_v)` of a second-order loop,
 /// one value per axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Gains {
+pub struct Gains<T: Real = f64> {
     /// `K_p`, per axis (1/s² for the acceleration-form laws).
-    pub kp: Vector3<f64>,
+    pub kp: Vector3<T>,
     /// `K_v`, per axis (1/s).
-    pub kv: Vector3<f64>,
+    pub kv: Vector3<T>,
 }
+
+lanes_fields!(Gains { kp, kv });
 
 impl Gains {
     /// Gains checked finite and positive; `field` names them in errors

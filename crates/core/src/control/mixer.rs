@@ -2,7 +2,9 @@
 
 use nalgebra::Vector4;
 
-use crate::vehicle::{RotorGeometry, Wrench};
+use crate::math::lanes::lanes_fields;
+use crate::math::real::{Mask, Real, select};
+use crate::vehicle::{RotorGeometry, Wrench, rotor_squares};
 
 /// What the mixer does when the exact inverse of eq. (3) asks a rotor for a
 /// speed outside `[0, Ω_max]`.
@@ -18,20 +20,32 @@ pub enum Allocation {
 
 /// Rotor speeds the mixer asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MixerOutput {
+pub struct MixerOutput<T: Real = f64> {
     /// `Ω_d,1..4`, rad/s, in `[0, Ω_max]`.
-    pub rotor_speeds_d: Vector4<f64>,
+    pub rotor_speeds_d: Vector4<T>,
     /// Whether the exact inverse was out of range and had to be limited.
-    pub saturated: bool,
+    pub saturated: T::Mask,
 }
 
-/// The inverse of eq. (3) for one vehicle.
+/// The inverse of eq. (3) for one vehicle (or lanes of them).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mixer {
-    geometry: RotorGeometry,
-    max_square: f64,
-    allocation: Allocation,
+pub struct Mixer<T: Real = f64> {
+    k: T,
+    k_ly: T,
+    k_lx: T,
+    b: T,
+    max_square: T,
+    prioritized: T::Mask,
 }
+
+lanes_fields!(Mixer {
+    k,
+    k_ly,
+    k_lx,
+    b,
+    max_square,
+    prioritized
+});
 
 /// Directions, in `Ω²` space, along which each wrench component moves the
 /// four rotors (columns of the inverse of eq. 3, times 4).
@@ -41,78 +55,102 @@ const YAW: [f64; 4] = [-1.0, 1.0, -1.0, 1.0];
 
 impl Mixer {
     /// A mixer for `geometry` with rotor speeds limited to `[0, max_speed]`
-    /// [rad/s].
+    /// (rad/s).
     #[must_use]
     pub fn new(geometry: RotorGeometry, max_speed: f64, allocation: Allocation) -> Self {
+        let k = geometry.thrust_coefficient();
         Self {
-            geometry,
+            k,
+            k_ly: k * geometry.ly(),
+            k_lx: k * geometry.lx(),
+            b: geometry.drag_coefficient(),
             max_square: max_speed * max_speed,
-            allocation,
+            prioritized: allocation == Allocation::Prioritized,
         }
     }
+}
 
+impl<T: Real> Mixer<T> {
     /// Rotor speeds for the wrench `(F, τ)`.
     ///
     /// Within the limits, `geometry.wrench(mix(w).rotor_speeds_d) == w`.
     #[must_use]
-    #[inline]
-    pub fn mix(&self, wrench: &Wrench) -> MixerOutput {
-        let squares = self.geometry.squares_for(wrench);
-        let m = self.max_square;
-        let inside = squares.iter().all(|&s| (0.0..=m).contains(&s));
-        let limited = if inside {
+    #[inline(always)]
+    pub fn mix(&self, wrench: &Wrench<T>) -> MixerOutput<T> {
+        let squares = rotor_squares(self.k, self.k_ly, self.k_lx, self.b, wrench);
+        let (zero, m) = (T::splat(0.0), self.max_square);
+        let mut inside = T::Mask::splat(true);
+        for i in 0..4 {
+            inside = inside & squares[i].ge(zero) & squares[i].le(m);
+        }
+        let limited = if inside.all() {
             squares
         } else {
-            match self.allocation {
-                Allocation::Clamp => squares.map(|s| s.clamp(0.0, m)),
-                Allocation::Prioritized => self.prioritized(wrench),
-            }
+            let clamped = Vector4::new(
+                squares[0].clamp(zero, m),
+                squares[1].clamp(zero, m),
+                squares[2].clamp(zero, m),
+                squares[3].clamp(zero, m),
+            );
+            let limited = if self.prioritized.any() {
+                select(self.prioritized, self.prioritized(wrench), clamped)
+            } else {
+                clamped
+            };
+            select(inside, squares, limited)
         };
         MixerOutput {
-            rotor_speeds_d: limited.map(f64::sqrt),
+            rotor_speeds_d: Vector4::new(
+                limited[0].sqrt(),
+                limited[1].sqrt(),
+                limited[2].sqrt(),
+                limited[3].sqrt(),
+            ),
             saturated: !inside,
         }
     }
 
     /// Roll and pitch first, then yaw, then thrust (see [`Allocation::Prioritized`]).
-    fn prioritized(&self, wrench: &Wrench) -> Vector4<f64> {
-        let g = &self.geometry;
-        let m = self.max_square;
-        let thrust = 0.25 * wrench.thrust / g.thrust_coefficient();
-        let b = 0.25 * wrench.torque_b.x / (g.thrust_coefficient() * g.ly());
-        let c = 0.25 * wrench.torque_b.y / (g.thrust_coefficient() * g.lx());
-        let d = 0.25 * wrench.torque_b.z / g.drag_coefficient();
-        let mut rp: [f64; 4] = core::array::from_fn(|i| b * ROLL[i] + c * PITCH[i]);
-        let (mut lo, mut hi) = min_max(&rp);
-        if hi - lo > m {
-            // Even roll and pitch alone do not fit: scale them to the range.
-            let scale = m / (hi - lo);
-            rp.iter_mut().for_each(|v| *v *= scale);
-            lo *= scale;
-            hi *= scale;
-        }
+    #[inline(always)]
+    fn prioritized(&self, wrench: &Wrench<T>) -> Vector4<T> {
+        let c = T::splat;
+        let (zero, m) = (c(0.0), self.max_square);
+        let quarter = c(0.25);
+        let thrust = quarter * wrench.thrust / self.k;
+        let b = quarter * wrench.torque_b.x / self.k_ly;
+        let cc = quarter * wrench.torque_b.y / self.k_lx;
+        let d = quarter * wrench.torque_b.z / self.b;
+        let rp: [T; 4] = core::array::from_fn(|i| b * c(ROLL[i]) + cc * c(PITCH[i]));
+        let (lo, hi) = min_max(&rp);
+        // Even roll and pitch alone do not fit: scale them to the range.
+        let over = (hi - lo).gt(m);
+        let scale = m / (hi - lo);
+        let rp: [T; 4] = core::array::from_fn(|i| T::select(over, rp[i] * scale, rp[i]));
+        let lo = T::select(over, lo * scale, lo);
+        let hi = T::select(over, hi * scale, hi);
         // Thrust as close to the demand as roll and pitch allow.
         // (max-then-min, not clamp: after scaling, rounding may leave −lo a hair above m − hi.)
         let t = thrust.max(-lo).min(m - hi);
         // The largest share of yaw that still fits.
-        let mut yaw_share: f64 = 1.0;
+        let mut yaw_share = c(1.0);
         for i in 0..4 {
-            let y = d * YAW[i];
+            let y = d * c(YAW[i]);
             let base = t + rp[i];
-            if y > 0.0 {
-                yaw_share = yaw_share.min((m - base) / y);
-            } else if y < 0.0 {
-                yaw_share = yaw_share.min(-base / y);
-            }
+            let up = (m - base) / y;
+            let down = -base / y;
+            let bound = T::select(y.gt(zero), up, T::select(y.lt(zero), down, yaw_share));
+            yaw_share = yaw_share.min(bound);
         }
-        let yaw_share = yaw_share.max(0.0);
-        Vector4::from_fn(|i, _| (t + rp[i] + yaw_share * d * YAW[i]).clamp(0.0, m))
+        let yaw_share = yaw_share.max(zero);
+        Vector4::from_fn(|i, _| (t + rp[i] + yaw_share * d * c(YAW[i])).clamp(zero, m))
     }
 }
 
-fn min_max(v: &[f64; 4]) -> (f64, f64) {
-    v.iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
-            (lo.min(x), hi.max(x))
-        })
+fn min_max<T: Real>(v: &[T; 4]) -> (T, T) {
+    let (mut lo, mut hi) = (v[0], v[0]);
+    for x in &v[1..] {
+        lo = lo.min(*x);
+        hi = hi.max(*x);
+    }
+    (lo, hi)
 }

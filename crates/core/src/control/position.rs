@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use super::Gains;
+use crate::math::real::{Real, select};
 use crate::trajectory::{PathPoint, VelocityPoint};
 
 /// Eq. (9): the commanded acceleration `a = −K_pt (r − r_d) − K_vt (ṙ − ṙ_d)`,
@@ -18,21 +19,17 @@ use crate::trajectory::{PathPoint, VelocityPoint};
 /// assert!((a - Vector3::new(0.2, 0.0, 0.0)).norm() < 1e-15);
 /// ```
 #[must_use]
-#[inline]
-pub fn acceleration_command(
-    gains: &Gains,
-    position_i: &Vector3<f64>,
-    velocity_i: &Vector3<f64>,
-    reference: &PathPoint,
-    feedforward: bool,
-) -> Vector3<f64> {
+#[inline(always)]
+pub fn acceleration_command<T: Real>(
+    gains: &Gains<T>,
+    position_i: &Vector3<T>,
+    velocity_i: &Vector3<T>,
+    reference: &PathPoint<T>,
+    feedforward: T::Mask,
+) -> Vector3<T> {
     let a = -gains.kp.component_mul(&(position_i - reference.position))
         - gains.kv.component_mul(&(velocity_i - reference.velocity));
-    if feedforward {
-        a + reference.acceleration
-    } else {
-        a
-    }
+    select(feedforward, a + reference.acceleration, a)
 }
 
 /// Eq. (9) with its velocity term only, for a [`VelocityPoint`]:
@@ -49,17 +46,13 @@ pub fn acceleration_command(
 /// assert!((a - Vector3::new(0.75, 0.0, 0.0)).norm() < 1e-15);
 /// ```
 #[must_use]
-#[inline]
-pub fn velocity_command(
-    gains: &Gains,
-    velocity_i: &Vector3<f64>,
-    reference: &VelocityPoint,
-    feedforward: bool,
-) -> Vector3<f64> {
+#[inline(always)]
+pub fn velocity_command<T: Real>(
+    gains: &Gains<T>,
+    velocity_i: &Vector3<T>,
+    reference: &VelocityPoint<T>,
+    feedforward: T::Mask,
+) -> Vector3<T> {
     let a = -gains.kv.component_mul(&(velocity_i - reference.velocity));
-    if feedforward {
-        a + reference.acceleration
-    } else {
-        a
-    }
+    select(feedforward, a + reference.acceleration, a)
 }

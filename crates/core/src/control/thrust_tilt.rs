@@ -4,17 +4,20 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::math::EulerZyx;
+use crate::math::euler::zyx_quaternion;
+use crate::math::real::Real;
+use crate::math::trig::{atan2, sin_cos};
 
 /// Collective thrust and the desired roll and pitch that realise an
 /// acceleration.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ThrustTilt {
+pub struct ThrustTilt<T: Real = f64> {
     /// `F`, N.
-    pub thrust: f64,
+    pub thrust: T,
     /// `φ_d`, rad, rotation about body x (eq. 11), in `[−π/2, π/2]`.
-    pub roll: f64,
+    pub roll: T,
     /// `θ_d`, rad, rotation about body y (eq. 12), in `(−π, π]`.
-    pub pitch: f64,
+    pub pitch: T,
 }
 
 /// Eqs. (10)–(12): with `n = √(ax² + ay² + (az+g)²)`,
@@ -25,7 +28,8 @@ pub struct ThrustTilt {
 ///   printed `atan`, which is wrong when `az + g < 0`).
 ///
 /// Then `R(q_d) e_z = (ax, ay, az + g)/n` for `q_d` from (7). When `n = 0`
-/// (free fall commanded) the thrust is 0 and the attitude level.
+/// (free fall commanded) the thrust is 0 and the attitude level. The same
+/// numbers as [`thrust_tilt_attitude`], which computes them.
 ///
 /// ```
 /// # use quatcopter_core::control::{desired_attitude, thrust_and_tilt};
@@ -45,25 +49,7 @@ pub fn thrust_and_tilt(
     mass: f64,
     gravity: f64,
 ) -> ThrustTilt {
-    let (ax, ay, az_g) = (
-        acceleration_i.x,
-        acceleration_i.y,
-        acceleration_i.z + gravity,
-    );
-    let n = (ax * ax + ay * ay + az_g * az_g).sqrt();
-    if n == 0.0 {
-        return ThrustTilt {
-            thrust: 0.0,
-            roll: 0.0,
-            pitch: 0.0,
-        };
-    }
-    let (s, c) = yaw.sin_cos();
-    ThrustTilt {
-        thrust: mass * n,
-        roll: ((ax * s - ay * c) / n).clamp(-1.0, 1.0).asin(),
-        pitch: (ax * c + ay * s).atan2(az_g),
-    }
+    thrust_tilt_attitude(acceleration_i, yaw, mass, gravity).0
 }
 
 /// Eq. (7): the desired quaternion from `(φ_d, θ_d, ψ_d)`, ZYX:
@@ -74,10 +60,10 @@ pub fn desired_attitude(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> 
     EulerZyx { roll, pitch, yaw }.to_quaternion()
 }
 
-/// Eqs. (10)–(12) and (7) at once, as the preset cascade runs them: the same
-/// thrust, tilt and `q_d` as [`thrust_and_tilt`] followed by
-/// [`desired_attitude`], to rounding (a few ulp), with one `sin_cos` where
-/// those take four.
+/// Eqs. (10)–(12) and (7) at once, over any scalar, as the preset cascade
+/// runs them: the thrust, the tilt angles and `q_d`, equal to
+/// [`desired_attitude`] of the angles to rounding (a few ulp), with one
+/// `sin_cos` where that takes three.
 ///
 /// The half angles come from the sines and cosines the equations already
 /// hold: `sin ψ = 2 s c`, `cos ψ = c² − s²` from `(s, c) = sin_cos(ψ/2)`;
@@ -85,63 +71,147 @@ pub fn desired_attitude(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> 
 /// `(sin θ, cos θ) = (b, a_z + g)/√(b² + (a_z + g)²)` with `b` eq. (12)'s
 /// numerator; then `cos(α/2) = √((1 + cos α)/2)` and
 /// `sin(α/2) = sin α / (2 cos(α/2))`, or for `cos θ < 0` (pitch past 90°)
-/// the same with sine and cosine swapped, so no division loses digits.
+/// the same with sine and cosine swapped, so no division loses digits. The
+/// angles are `φ = atan2(sin φ, cos φ)`, `θ = atan2(b, a_z + g)` (the
+/// project's [`atan2`]). Free fall commanded (`n = 0`) gives no thrust and
+/// a level `q_d`; a roll of exactly ±90° (`b = a_z + g = 0`) a pitch of 0.
 ///
 /// ```
-/// # use quatcopter_core::control::{desired_attitude, thrust_and_tilt, thrust_tilt_attitude};
+/// # use quatcopter_core::control::{desired_attitude, thrust_tilt_attitude};
 /// # use nalgebra::Vector3;
 /// let a = Vector3::new(1.0, -2.0, -12.0); // pitch beyond 90°
 /// let (tt, q) = thrust_tilt_attitude(&a, 2.5, 1.5, 9.81);
-/// let slow = thrust_and_tilt(&a, 2.5, 1.5, 9.81);
-/// assert!((tt.roll - slow.roll).abs() < 1e-14 && (tt.pitch - slow.pitch).abs() < 1e-14);
-/// assert!(q.angle_to(&desired_attitude(slow.roll, slow.pitch, 2.5)) < 1e-14);
+/// assert!(q.angle_to(&desired_attitude(tt.roll, tt.pitch, 2.5)) < 1e-14);
+/// let force: Vector3<f64> = q * Vector3::new(0.0, 0.0, tt.thrust);
+/// assert!((force - Vector3::new(1.0, -2.0, -12.0 + 9.81) * 1.5).norm() < 1e-12);
 /// ```
 #[must_use]
-#[inline]
-pub fn thrust_tilt_attitude(
-    acceleration_i: &Vector3<f64>,
-    yaw: f64,
-    mass: f64,
-    gravity: f64,
-) -> (ThrustTilt, UnitQuaternion<f64>) {
+#[inline(always)]
+pub fn thrust_tilt_attitude<T: Real>(
+    acceleration_i: &Vector3<T>,
+    yaw: T,
+    mass: T,
+    gravity: T,
+) -> (ThrustTilt<T>, UnitQuaternion<T>) {
+    let (tilt, q) = tilt_attitude(acceleration_i, yaw, mass, gravity);
+    let tt = ThrustTilt {
+        thrust: tilt.thrust,
+        roll: tilt.roll(),
+        pitch: tilt.pitch(),
+    };
+    (tt, q)
+}
+
+/// The thrust and the sines and cosines eqs. (11), (12) hold, from which
+/// [`thrust_tilt_attitude`] takes the angles (`atan2`s a loop needs only
+/// when it logs them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Tilt<T: Real> {
+    pub thrust: T,
+    sin_roll: T,
+    cos_roll: T,
+    /// Eq. (12)'s numerator and denominator.
+    b: T,
+    az_g: T,
+    /// Free fall commanded, and a roll of ±90° (or free fall).
+    free: T::Mask,
+    flat: T::Mask,
+}
+
+impl<T: Real> crate::math::real::Select<T> for Tilt<T> {
+    #[inline(always)]
+    fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        let pick = |x: T::Mask, y: T::Mask| (m & x) | (!m & y);
+        Self {
+            thrust: T::select(m, a.thrust, b.thrust),
+            sin_roll: T::select(m, a.sin_roll, b.sin_roll),
+            cos_roll: T::select(m, a.cos_roll, b.cos_roll),
+            b: T::select(m, a.b, b.b),
+            az_g: T::select(m, a.az_g, b.az_g),
+            free: pick(a.free, b.free),
+            flat: pick(a.flat, b.flat),
+        }
+    }
+}
+
+impl<T: Real> Tilt<T> {
+    /// No thrust, level.
+    #[inline(always)]
+    pub(crate) fn level(thrust: T) -> Self {
+        let (zero, one) = (T::splat(0.0), T::splat(1.0));
+        Self {
+            thrust,
+            sin_roll: zero,
+            cos_roll: one,
+            b: zero,
+            az_g: one,
+            free: crate::math::Mask::splat(false),
+            flat: crate::math::Mask::splat(false),
+        }
+    }
+
+    /// `φ_d = atan2(sin φ, cos φ)`, rad (0 in free fall).
+    #[inline(always)]
+    pub(crate) fn roll(&self) -> T {
+        T::select(
+            self.free,
+            T::splat(0.0),
+            atan2(self.sin_roll, self.cos_roll),
+        )
+    }
+
+    /// `θ_d = atan2(b, a_z + g)`, rad (0 at a roll of ±90°).
+    #[inline(always)]
+    pub(crate) fn pitch(&self) -> T {
+        T::select(self.flat, T::splat(0.0), atan2(self.b, self.az_g))
+    }
+}
+
+/// [`thrust_tilt_attitude`] without the angles.
+#[must_use]
+#[inline(always)]
+pub(crate) fn tilt_attitude<T: Real>(
+    acceleration_i: &Vector3<T>,
+    yaw: T,
+    mass: T,
+    gravity: T,
+) -> (Tilt<T>, UnitQuaternion<T>) {
+    let c = T::splat;
+    let (zero, one, two, half) = (c(0.0), c(1.0), c(2.0), c(0.5));
     let (ax, ay, az_g) = (
         acceleration_i.x,
         acceleration_i.y,
         acceleration_i.z + gravity,
     );
     let n = (ax * ax + ay * ay + az_g * az_g).sqrt();
-    let (sy, cy) = (yaw * 0.5).sin_cos();
-    let (s, c) = (2.0 * sy * cy, cy * cy - sy * sy);
-    let b = ax * c + ay * s;
+    let (sy, cy) = sin_cos(yaw * half);
+    let (s, co) = (two * sy * cy, cy * cy - sy * sy);
+    let b = ax * co + ay * s;
     let pitch_norm = (b * b + az_g * az_g).sqrt();
-    if n == 0.0 || pitch_norm == 0.0 {
-        // Free fall commanded, or a tilt of exactly 90° in roll: the
-        // angles' own path handles the degenerate atan2.
-        let tt = thrust_and_tilt(acceleration_i, yaw, mass, gravity);
-        return (tt, desired_attitude(tt.roll, tt.pitch, yaw));
-    }
-    let sin_roll = ((ax * s - ay * c) / n).clamp(-1.0, 1.0);
-    let tt = ThrustTilt {
+    // Free fall commanded: nothing to tilt towards (the numerators are 0).
+    let free = n.equals(zero);
+    let sin_roll = ((ax * s - ay * co) / T::select(free, one, n)).clamp(c(-1.0), one);
+    let cos_roll = (one - sin_roll * sin_roll).max(zero).sqrt();
+    let cr = ((one + cos_roll) * half).sqrt();
+    let sr = sin_roll / (two * cr);
+    // A roll of ±90° (or free fall): no pitch.
+    let flat = pitch_norm.equals(zero);
+    let sin_pitch = b / T::select(flat, one, pitch_norm);
+    let cos_pitch = T::select(flat, one, az_g / T::select(flat, one, pitch_norm));
+    let ahead = cos_pitch.ge(zero);
+    let cp_up = ((one + cos_pitch) * half).sqrt();
+    let sp_down = ((one - cos_pitch) * half).sqrt().copysign(b);
+    let sp = T::select(ahead, sin_pitch / (two * cp_up), sp_down);
+    let cp = T::select(ahead, cp_up, sin_pitch / (two * sp_down));
+    let tilt = Tilt {
         thrust: mass * n,
-        roll: sin_roll.asin(),
-        pitch: b.atan2(az_g),
+        sin_roll,
+        cos_roll,
+        b,
+        az_g,
+        free,
+        flat,
     };
-    let cos_roll = (1.0 - sin_roll * sin_roll).max(0.0).sqrt();
-    let cr = ((1.0 + cos_roll) * 0.5).sqrt();
-    let sr = sin_roll / (2.0 * cr);
-    let (sin_pitch, cos_pitch) = (b / pitch_norm, az_g / pitch_norm);
-    let (sp, cp) = if cos_pitch >= 0.0 {
-        let cp = ((1.0 + cos_pitch) * 0.5).sqrt();
-        (sin_pitch / (2.0 * cp), cp)
-    } else {
-        let sp = ((1.0 - cos_pitch) * 0.5).sqrt().copysign(b);
-        (sp, sin_pitch / (2.0 * sp))
-    };
-    let q = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
-        cr * cp * cy + sr * sp * sy,
-        sr * cp * cy - cr * sp * sy,
-        cr * sp * cy + sr * cp * sy,
-        cr * cp * sy - sr * sp * cy,
-    ));
-    (tt, q)
+    let q = zyx_quaternion((cr, sr), (cp, sp), (cy, sy));
+    (tilt, UnitQuaternion::new_unchecked(q))
 }

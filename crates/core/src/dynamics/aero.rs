@@ -18,60 +18,69 @@
 //!   above, [`RotorGeometry::SPIN`](crate::vehicle::RotorGeometry::SPIN)),
 //!   `J_r` the rotor inertia (the motor's passport `inertia`).
 //!
+//! The coefficients are [`Aero`](crate::vehicle::Aero)'s, read through
+//! [`Plant`]; each optional term is on where its mask says.
+//!
 //! Coefficients for the Hummingbird in RotorPy's
 //! `rotorpy/vehicles/hummingbird_params.py`: `c_Dx = c_Dy = 5e-3`,
 //! `c_Dz = 1e-2` N/(m/s)², `k_d = 1.19e-4`, `k_z = 2.32e-4` N/((rad/s)(m/s)).
 
 use nalgebra::{Vector3, Vector4};
 
-use crate::dynamics::State;
-use crate::vehicle::{Aero, RotorGeometry};
+use super::plant::Plant;
+use super::state::State;
+use crate::math::real::{Real, select};
+use crate::math::vector::norm;
 
-/// The aerodynamic loads of [`Aero`]'s coefficients (see the module docs).
-pub trait AeroLoads {
+impl<T: Real> Plant<T> {
     /// Force and torque in the body frame (N, N·m) at `state`, for the air
     /// velocity `air_b = R(q)ᵀ(v − w)` (m/s, body) and the rotor
     /// accelerations `rotor_accelerations` (rad/s²).
-    fn wrench_b(
+    #[must_use]
+    #[inline(always)]
+    pub(crate) fn aero_wrench_b(
         &self,
-        state: &State,
-        air_b: &Vector3<f64>,
-        rotor_accelerations: &Vector4<f64>,
-        rotors: &RotorGeometry,
-    ) -> (Vector3<f64>, Vector3<f64>);
-}
-
-impl AeroLoads for Aero {
-    #[inline]
-    fn wrench_b(
-        &self,
-        state: &State,
-        air_b: &Vector3<f64>,
-        rotor_accelerations: &Vector4<f64>,
-        rotors: &RotorGeometry,
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        let speed = air_b.norm();
+        state: &State<T>,
+        air_b: &Vector3<T>,
+        rotor_accelerations: &Vector4<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let speed = norm(air_b);
         let mut force =
             -(self.body_drag_linear + self.body_drag_quadratic * speed).component_mul(air_b);
-        let mut torque = Vector3::zeros();
+        let zero = T::splat(0.0);
+        let mut torque = Vector3::new(zero, zero, zero);
         let w = &state.rates_b;
-        if self.rotor_drag > 0.0 || self.rotor_drag_axial > 0.0 {
+        let o = &state.rotor_speeds;
+        if crate::math::Mask::any(self.rotor_drag_on) {
             let k = Vector3::new(self.rotor_drag, self.rotor_drag, self.rotor_drag_axial);
-            for (i, r) in rotors.positions_b().iter().enumerate() {
+            let (x, y) = (self.lx, self.ly);
+            let hubs = [
+                Vector3::new(x, y, zero),
+                Vector3::new(-x, y, zero),
+                Vector3::new(-x, -y, zero),
+                Vector3::new(x, -y, zero),
+            ];
+            let (mut f, mut t) = (force, torque);
+            for (i, r) in hubs.iter().enumerate() {
                 let local = air_b + w.cross(r);
-                let h = -k.component_mul(&local) * state.rotor_speeds[i];
-                force += h;
-                torque += r.cross(&h);
+                let h = -k.component_mul(&local) * o[i];
+                f += h;
+                t += r.cross(&h);
             }
+            force = select(self.rotor_drag_on, f, force);
+            torque = select(self.rotor_drag_on, t, torque);
         }
-        let spin = Vector4::from(RotorGeometry::SPIN);
-        if let Some(j) = self.gyroscopic_inertia {
-            let h = j * spin.dot(&state.rotor_speeds);
+        // Spins +1, −1, +1, −1 (rotors 1 and 3 counter-clockwise).
+        if crate::math::Mask::any(self.gyroscopic_on) {
+            let h = self.gyroscopic_inertia * (o[0] - o[1] + o[2] - o[3]);
             // −ω × (0, 0, h)
-            torque += Vector3::new(-w.y * h, w.x * h, 0.0);
+            let t = torque + Vector3::new(-w.y * h, w.x * h, zero);
+            torque = select(self.gyroscopic_on, t, torque);
         }
-        if let Some(j) = self.reaction_inertia {
-            torque.z -= j * spin.dot(rotor_accelerations);
+        if crate::math::Mask::any(self.reaction_on) {
+            let a = rotor_accelerations;
+            let z = torque.z - self.reaction_inertia * (a[0] - a[1] + a[2] - a[3]);
+            torque.z = T::select(self.reaction_on, z, torque.z);
         }
         (force, torque)
     }

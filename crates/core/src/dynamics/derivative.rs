@@ -1,10 +1,16 @@
-//! The plant derivative: Newton–Euler with quaternion kinematics and DC motors.
+//! The plant derivative: Newton–Euler with quaternion kinematics and DC
+//! motors, with the world's loads (wind through the aerodynamics, external
+//! disturbances) added.
 
-use nalgebra::{Quaternion, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 
+use super::integrator::VectorField;
+use super::plant::Plant;
 use super::state::{State, StateDot};
-use crate::environment::Environment;
-use crate::vehicle::Vehicle;
+use crate::environment::{Environment, Loads};
+use crate::math::real::{Real, select};
+use crate::math::vector::{qmul_pure, quaternion, rotate};
+use crate::vehicle::{Vehicle, rotor_wrench};
 
 /// What drives the plant over one step: the four normalised motor voltages
 /// `U1..U4 ∈ [0, 1]`, held constant over the step.
@@ -15,14 +21,132 @@ pub struct Input {
     pub voltages: Vector4<f64>,
 }
 
-/// `ẋ = f(x, u)`: the paper's eqs. (3)–(6) as `DESIGN.md` corrects them.
-///
-/// - eq. (3): `F, τ` from the rotor speeds;
-/// - eq. (4): `m r̈ = R(q)(0, 0, F) + m(0, 0, −g)`;
-/// - eq. (5): `I ω̇ = −ω × Iω + τ` (the paper prints `α̈` for `ω̇`);
-/// - kinematics `q̇ = ½ q ⊗ (0, ω)` (the paper's `ȧ = ω` holds only about a
-///   fixed axis);
-/// - eq. (6): `t_c Ω̇ = Ω_idle U − Ω`.
+/// What the world applies over one step, held over it (as the voltages are).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Exogenous<T: Real = f64> {
+    /// Wind velocity at the vehicle, m/s, inertial.
+    pub wind_i: Vector3<T>,
+    /// External disturbances, by frame (a body-frame force turns with the
+    /// vehicle within the step).
+    pub loads: Loads<T>,
+}
+
+impl<T: Real> Plant<T> {
+    /// `ẋ = f(x, u, e)`: the paper's eqs. (3)–(6) as `DESIGN.md` corrects them,
+    /// with the voltages `U` held:
+    ///
+    /// - eq. (3): `F, τ` from the rotor speeds ([`rotor_wrench`]);
+    /// - eq. (4): `m r̈ = R(q)(0, 0, F) + m(0, 0, −g)`;
+    /// - eq. (5): `I ω̇ = −ω × Iω + τ` (the paper prints `α̈` for `ω̇`);
+    /// - kinematics `q̇ = ½ q ⊗ (0, ω)` (the paper's `ȧ = ω` holds only about
+    ///   a fixed axis);
+    /// - eq. (6): `t_c Ω̇ = Ω_idle U − Ω`;
+    ///
+    /// (divisions by `m` and `t_c` as products with the reciprocals the
+    /// [`Plant`] holds);
+    ///
+    /// and, where `exogenous` is given (in the lanes its mask sets), the
+    /// vehicle's aerodynamic wrench (on the air velocity `v − w`, see
+    /// `aero.rs`) and the external loads, added to eq. (4) as `m r̈ += F_i` and
+    /// to eq. (5) as `I ω̇ += τ_b`. Without aerodynamics the wind moves
+    /// nothing (the paper's plant has no air-relative term).
+    #[must_use]
+    #[inline(always)]
+    pub fn derivative(
+        &self,
+        state: &State<T>,
+        voltages: &Vector4<T>,
+        exogenous: Option<(&Exogenous<T>, T::Mask)>,
+    ) -> StateDot<T> {
+        let speeds = &state.rotor_speeds;
+        let wrench = rotor_wrench(
+            self.k,
+            self.k_ly,
+            self.k_lx,
+            self.b,
+            &speeds.component_mul(speeds),
+        );
+        let q = &state.attitude_ib;
+        // R(q) (0, 0, F): F times the body z axis, the third column of R(q).
+        let (qw, qx, qy, qz) = crate::math::vector::parts(q.as_ref());
+        let two = T::splat(2.0);
+        let thrust_i = Vector3::new(
+            two * (qx * qz + qw * qy) * wrench.thrust,
+            two * (qy * qz - qw * qx) * wrench.thrust,
+            (T::splat(1.0) - two * (qx * qx + qy * qy)) * wrench.thrust,
+        );
+        let zero = T::splat(0.0);
+        let mut acceleration_i =
+            thrust_i * self.inverse_mass - Vector3::new(zero, zero, self.gravity);
+
+        let w = &state.rates_b;
+        let momentum_b = self.inertia.component_mul(w);
+        let mut angular_acceleration_b =
+            (wrench.torque_b - w.cross(&momentum_b)).component_mul(&self.inverse_inertia);
+
+        let half = T::splat(0.5);
+        let qd = qmul_pure(q.as_ref(), w);
+        let attitude_dot = quaternion(
+            qd.coords.w * half,
+            qd.coords.x * half,
+            qd.coords.y * half,
+            qd.coords.z * half,
+        );
+
+        let rotor_accelerations = Vector4::from_fn(|i, _| {
+            (self.idle * voltages[i] - speeds[i]) * self.inverse_time_constant
+        });
+
+        if let Some((x, on)) = exogenous
+            && crate::math::Mask::any(on)
+        {
+            let (mut force_i, mut torque_b) = x.loads.resolved(q);
+            if self.any_aero() {
+                let air_b = crate::math::vector::rotate_back(q, &(state.velocity_i - x.wind_i));
+                let (f_b, t_b) = self.aero_wrench_b(state, &air_b, &rotor_accelerations);
+                force_i = select(self.aero, force_i + rotate(q, &f_b), force_i);
+                torque_b = select(self.aero, torque_b + t_b, torque_b);
+            }
+            acceleration_i = select(
+                on,
+                acceleration_i + force_i * self.inverse_mass,
+                acceleration_i,
+            );
+            angular_acceleration_b = select(
+                on,
+                angular_acceleration_b + torque_b.component_mul(&self.inverse_inertia),
+                angular_acceleration_b,
+            );
+        }
+
+        StateDot {
+            velocity_i: state.velocity_i,
+            acceleration_i,
+            attitude_dot,
+            angular_acceleration_b,
+            rotor_accelerations,
+        }
+    }
+}
+
+/// The plant with its inputs held over a step, as the integrator reads it
+/// ([`Plant::derivative`], inlined into each RK4 stage).
+pub(crate) struct Held<'a, T: Real> {
+    pub plant: &'a Plant<T>,
+    pub voltages: &'a Vector4<T>,
+    pub exogenous: Option<(&'a Exogenous<T>, T::Mask)>,
+}
+
+impl<T: Real> VectorField<State<T>> for Held<'_, T> {
+    #[inline(always)]
+    fn at(&mut self, x: &State<T>) -> StateDot<T> {
+        self.plant.derivative(x, self.voltages, self.exogenous)
+    }
+}
+
+/// The paper's plant alone ([`Plant::derivative`] without the world's
+/// loads), deriving the [`Plant`] of `vehicle` and `environment` at each call
+/// (a loop builds its `Plant` once).
 #[must_use]
 #[inline]
 pub fn derivative(
@@ -31,28 +155,19 @@ pub fn derivative(
     vehicle: &Vehicle,
     environment: &Environment,
 ) -> StateDot {
-    let wrench = vehicle.rotors().wrench(&state.rotor_speeds);
-    let q = &state.attitude_ib;
-    let thrust_i = q * Vector3::new(0.0, 0.0, wrench.thrust);
-    let acceleration_i = thrust_i / vehicle.mass() - Vector3::new(0.0, 0.0, environment.gravity());
+    Plant::new(vehicle, environment).derivative(state, &input.voltages, None)
+}
 
-    let w = &state.rates_b;
-    let inertia = vehicle.inertia();
-    let momentum_b = inertia.component_mul(w);
-    let angular_acceleration_b =
-        (wrench.torque_b - w.cross(&momentum_b)).component_mul(vehicle.inverse_inertia());
-
-    let attitude_dot = q.quaternion() * Quaternion::from_parts(0.0, *w) * 0.5;
-
-    let motor = vehicle.motor();
-    let rotor_accelerations =
-        Vector4::from_fn(|i, _| motor.acceleration(input.voltages[i], state.rotor_speeds[i]));
-
-    StateDot {
-        velocity_i: state.velocity_i,
-        acceleration_i,
-        attitude_dot,
-        angular_acceleration_b,
-        rotor_accelerations,
-    }
+/// [`Plant::derivative`] with the world's loads `exogenous`, deriving the
+/// [`Plant`] of `vehicle` and `environment` at each call.
+#[must_use]
+#[inline]
+pub fn derivative_with(
+    state: &State,
+    input: &Input,
+    vehicle: &Vehicle,
+    environment: &Environment,
+    exogenous: &Exogenous,
+) -> StateDot {
+    Plant::new(vehicle, environment).derivative(state, &input.voltages, Some((exogenous, true)))
 }

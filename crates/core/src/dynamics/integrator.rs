@@ -32,12 +32,36 @@ pub trait OdeState: Sized {
 /// assert!((x.0 - (-1.0f64).exp()).abs() < 1e-6);
 /// ```
 #[must_use]
-#[inline]
-pub fn rk4_step<S: OdeState>(x: &S, h: f64, mut f: impl FnMut(&S) -> S::Derivative) -> S {
-    let k1 = f(x);
-    let k2 = f(&x.advanced(&k1, 0.5 * h));
-    let k3 = f(&x.advanced(&k2, 0.5 * h));
-    let k4 = f(&x.advanced(&k3, h));
+#[inline(always)]
+pub fn rk4_step<S: OdeState>(x: &S, h: f64, f: impl FnMut(&S) -> S::Derivative) -> S {
+    rk4(x, h, Closure(f))
+}
+
+/// [`rk4_step`] for any [`VectorField`] (the simulation loop's plant, whose
+/// derivative is inlined into each stage).
+#[must_use]
+#[inline(always)]
+pub fn rk4<S: OdeState>(x: &S, h: f64, mut f: impl VectorField<S>) -> S {
+    let k1 = f.at(x);
+    let k2 = f.at(&x.advanced(&k1, 0.5 * h));
+    let k3 = f.at(&x.advanced(&k2, 0.5 * h));
+    let k4 = f.at(&x.advanced(&k3, h));
     let k = (k1 + k4 + (k2 + k3) * 2.0) * (1.0 / 6.0);
     x.advanced(&k, h)
+}
+
+/// `f` of `ẋ = f(x)`, for [`rk4`].
+pub trait VectorField<S: OdeState> {
+    /// `f(x)`.
+    fn at(&mut self, x: &S) -> S::Derivative;
+}
+
+/// A closure as a [`VectorField`].
+struct Closure<F>(F);
+
+impl<S: OdeState, F: FnMut(&S) -> S::Derivative> VectorField<S> for Closure<F> {
+    #[inline(always)]
+    fn at(&mut self, x: &S) -> S::Derivative {
+        (self.0)(x)
+    }
 }

@@ -1,20 +1,21 @@
-//! The plant: typed state, the derivative of eqs. (4)–(6), and RK4; the
-//! world's loads on it (aerodynamics, disturbances) and the ground contact.
+//! The plant: typed state, the derivative of eqs. (3)–(6) with the world's
+//! loads on it (aerodynamics, disturbances), RK4, and the ground contact:
+//! each written once over a [`Real`](crate::math::Real).
 
 mod aero;
+mod contact;
 mod derivative;
-mod external;
-mod ground;
 mod integrator;
+mod plant;
 mod state;
 
 /// Also reachable here: the plane is world data ([`crate::environment::Ground`]).
 pub use crate::environment::Ground;
 /// Also reachable here: the coefficients are vehicle data ([`crate::vehicle::Aero`]).
 pub use crate::vehicle::Aero;
-pub use aero::AeroLoads;
-pub use derivative::{Input, derivative};
-pub use external::{Exogenous, derivative_with};
-pub use ground::{Contact, Contacts};
-pub use integrator::{OdeState, rk4_step};
+pub use contact::Contact;
+pub(crate) use derivative::Held;
+pub use derivative::{Exogenous, Input, derivative, derivative_with};
+pub use integrator::{OdeState, VectorField, rk4, rk4_step};
+pub use plant::Plant;
 pub use state::{State, StateDot};

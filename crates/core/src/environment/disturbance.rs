@@ -2,6 +2,9 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use crate::math::lanes::lanes_fields;
+use crate::math::vector::{rotate, rotate_back};
+use crate::math::{Real, real::select_fields};
 use crate::params::ParamError;
 
 /// What a disturbance pushes with.
@@ -86,16 +89,29 @@ impl Disturbance {
 
 /// The sum of the active disturbances, by frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Loads {
+pub struct Loads<T: Real = f64> {
     /// N, inertial.
-    pub force_i: Vector3<f64>,
+    pub force_i: Vector3<T>,
     /// N, body.
-    pub force_b: Vector3<f64>,
+    pub force_b: Vector3<T>,
     /// N·m, inertial.
-    pub torque_i: Vector3<f64>,
+    pub torque_i: Vector3<T>,
     /// N·m, body.
-    pub torque_b: Vector3<f64>,
+    pub torque_b: Vector3<T>,
 }
+
+select_fields!(Loads {
+    force_i,
+    force_b,
+    torque_i,
+    torque_b
+});
+lanes_fields!(Loads {
+    force_i,
+    force_b,
+    torque_i,
+    torque_b
+});
 
 impl Loads {
     /// The sum of `disturbances` active over the step `[t, t + dt)`.
@@ -113,15 +129,17 @@ impl Loads {
         }
         l
     }
+}
 
+impl<T: Real> Loads<T> {
     /// The total force in the inertial frame and torque in the body frame at
     /// attitude `q`, N and N·m.
     #[must_use]
-    #[inline]
-    pub fn resolved(&self, q: &UnitQuaternion<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    #[inline(always)]
+    pub fn resolved(&self, q: &UnitQuaternion<T>) -> (Vector3<T>, Vector3<T>) {
         (
-            self.force_i + q * self.force_b,
-            self.torque_b + q.inverse_transform_vector(&self.torque_i),
+            self.force_i + rotate(q, &self.force_b),
+            self.torque_b + rotate_back(q, &self.torque_i),
         )
     }
 }

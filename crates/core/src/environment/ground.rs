@@ -1,15 +1,23 @@
 //! The ground plane `z = 0` and its limits (the data; the contact law is
 //! [`crate::dynamics`]'s).
 
+use crate::math::Real;
+use crate::math::lanes::lanes_fields;
 use crate::params::{ParamError, non_negative, positive};
 
 /// The ground plane and its limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ground {
-    friction: f64,
-    crash_speed: f64,
-    crash_tilt: f64,
+pub struct Ground<T: Real = f64> {
+    pub(crate) friction: T,
+    pub(crate) crash_speed: T,
+    pub(crate) crash_tilt: T,
 }
+
+lanes_fields!(Ground {
+    friction,
+    crash_speed,
+    crash_tilt
+});
 
 impl Default for Ground {
     fn default() -> Self {

@@ -79,6 +79,16 @@ impl Environment {
         self.disturbances.push(disturbance);
     }
 
+    /// The same world, its turbulence drawn from `seed` (the only random
+    /// stream of the world).
+    #[must_use]
+    pub fn with_seed(&self, seed: u64) -> Self {
+        Self {
+            wind: self.wind.as_ref().map(|w| w.with_seed(seed)),
+            ..self.clone()
+        }
+    }
+
     /// `g`, m/s².
     #[must_use]
     pub fn gravity(&self) -> f64 {

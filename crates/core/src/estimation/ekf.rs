@@ -1,61 +1,77 @@
 //! The error-state EKF: its state, covariance and output.
 
-use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{SMatrix, UnitQuaternion, Vector3, Vector4};
 
 use super::EstimatorConfig;
+use super::covariance::Covariance;
 use crate::dynamics::State;
+use crate::math::lanes::lanes_fields;
+use crate::math::real::{Real, select};
+use crate::math::vector::{from_rotation_vector, normalize, qmul};
 
 /// Number of error states: `δr, δv, δθ, δb_a, δb_g`, three each.
 pub const ERROR_STATES: usize = 15;
 
 /// Index of each error-state block.
 pub(crate) const P: usize = 0;
-pub(crate) const V: usize = 3;
 pub(crate) const TH: usize = 6;
-pub(crate) const BA: usize = 9;
-pub(crate) const BG: usize = 12;
-
-/// A 15 × 15 covariance.
-pub(crate) type Cov = SMatrix<f64, ERROR_STATES, ERROR_STATES>;
-/// A 15-vector (error state, measurement row).
-pub(crate) type Vec15 = SVector<f64, ERROR_STATES>;
 
 /// The IMU's noise as the filter models it: the same datasheet figures as
 /// the sensors ([`crate::sensors::GyroParams`], [`crate::sensors::AccelerometerParams`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImuNoiseModel {
+pub struct ImuNoiseModel<T: Real = f64> {
     /// `N_g`, (rad/s)/√Hz.
-    pub gyro_noise_density: f64,
+    pub gyro_noise_density: T,
     /// `K_g`, rad/s²/√Hz.
-    pub gyro_bias_random_walk: f64,
+    pub gyro_bias_random_walk: T,
     /// `N_a`, (m/s²)/√Hz.
-    pub accelerometer_noise_density: f64,
+    pub accelerometer_noise_density: T,
     /// `K_a`, m/s³/√Hz.
-    pub accelerometer_bias_random_walk: f64,
+    pub accelerometer_bias_random_walk: T,
 }
 
-/// The error-state EKF (see the [module docs](super)).
+lanes_fields!(ImuNoiseModel {
+    gyro_noise_density,
+    gyro_bias_random_walk,
+    accelerometer_noise_density,
+    accelerometer_bias_random_walk
+});
+
+/// The error-state EKF (see the [module docs](super)), for one vehicle or
+/// the lanes of a batch block.
 ///
 /// Nominal state: `r̂, v̂` (inertial), `q̂` (body → inertial), `b̂_a, b̂_g`
 /// (body). Error state `δx = (δr, δv, δθ, δb_a, δb_g)` with the attitude
 /// error local: `q = q̂ ⊗ exp(δθ/2)`, i.e. `R = R̂ (I + [δθ]×)`.
-#[derive(Debug, Clone)]
-pub struct Ekf {
-    pub(crate) position_i: Vector3<f64>,
-    pub(crate) velocity_i: Vector3<f64>,
-    pub(crate) attitude_ib: UnitQuaternion<f64>,
-    pub(crate) accelerometer_bias_b: Vector3<f64>,
-    pub(crate) gyro_bias_b: Vector3<f64>,
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ekf<T: Real = f64> {
+    pub(crate) position_i: Vector3<T>,
+    pub(crate) velocity_i: Vector3<T>,
+    pub(crate) attitude_ib: UnitQuaternion<T>,
+    pub(crate) accelerometer_bias_b: Vector3<T>,
+    pub(crate) gyro_bias_b: Vector3<T>,
     /// `ω_m − b̂_g` of the last IMU sample, rad/s.
-    pub(crate) rates_b: Vector3<f64>,
-    pub(crate) covariance: Cov,
-    pub(crate) noise: ImuNoiseModel,
-    pub(crate) gravity: f64,
+    pub(crate) rates_b: Vector3<T>,
+    pub(crate) covariance: Covariance<T>,
+    pub(crate) noise: ImuNoiseModel<T>,
+    pub(crate) gravity: T,
 }
+
+lanes_fields!(Ekf {
+    position_i,
+    velocity_i,
+    attitude_ib,
+    accelerometer_bias_b,
+    gyro_bias_b,
+    rates_b,
+    covariance,
+    noise,
+    gravity
+});
 
 impl Ekf {
     /// A filter at `initial` (position, velocity, attitude, rates), zero bias
-    /// estimates, covariance diagonal from `config`, gravity `g` [m/s²].
+    /// estimates, covariance diagonal from `config`, gravity `g` (m/s²).
     #[must_use]
     pub fn new(
         initial: &State,
@@ -63,19 +79,7 @@ impl Ekf {
         noise: ImuNoiseModel,
         gravity: f64,
     ) -> Self {
-        let mut diag = Vec15::zeros();
-        let groups = [
-            (P, config.initial_position_std),
-            (V, config.initial_velocity_std),
-            (TH, config.initial_attitude_std),
-            (BA, config.initial_accelerometer_bias_std),
-            (BG, config.initial_gyro_bias_std),
-        ];
-        for (at, std) in groups {
-            for i in 0..3 {
-                diag[at + i] = std * std;
-            }
-        }
+        let sq = |x: f64| x * x;
         Self {
             position_i: initial.position_i,
             velocity_i: initial.velocity_i,
@@ -83,22 +87,15 @@ impl Ekf {
             accelerometer_bias_b: Vector3::zeros(),
             gyro_bias_b: Vector3::zeros(),
             rates_b: initial.rates_b,
-            covariance: Cov::from_diagonal(&diag),
+            covariance: Covariance::diagonal([
+                sq(config.initial_position_std),
+                sq(config.initial_velocity_std),
+                sq(config.initial_attitude_std),
+                sq(config.initial_accelerometer_bias_std),
+                sq(config.initial_gyro_bias_std),
+            ]),
             noise,
             gravity,
-        }
-    }
-
-    /// The estimate as a [`State`]; the rotor speeds are passed through
-    /// (the ESCs report them).
-    #[must_use]
-    pub fn state(&self, rotor_speeds: Vector4<f64>) -> State {
-        State {
-            position_i: self.position_i,
-            velocity_i: self.velocity_i,
-            attitude_ib: self.attitude_ib,
-            rates_b: self.rates_b,
-            rotor_speeds,
         }
     }
 
@@ -122,20 +119,41 @@ impl Ekf {
 
     /// The error-state covariance, in the order `δr, δv, δθ, δb_a, δb_g`.
     #[must_use]
-    pub fn covariance(&self) -> &SMatrix<f64, ERROR_STATES, ERROR_STATES> {
-        &self.covariance
+    pub fn covariance(&self) -> SMatrix<f64, ERROR_STATES, ERROR_STATES> {
+        self.covariance.to_matrix()
+    }
+}
+
+impl<T: Real> Ekf<T> {
+    /// The estimate as a [`State`]; the rotor speeds are passed through
+    /// (the ESCs report them).
+    #[must_use]
+    #[inline(always)]
+    pub fn state(&self, rotor_speeds: Vector4<T>) -> State<T> {
+        State {
+            position_i: self.position_i,
+            velocity_i: self.velocity_i,
+            attitude_ib: self.attitude_ib,
+            rates_b: self.rates_b,
+            rotor_speeds,
+        }
     }
 
-    /// Adds an error-state correction to the nominal state: `r̂ += δr`,
-    /// `v̂ += δv`, `q̂ ← q̂ ⊗ exp(δθ/2)`, `b̂ += δb`.
-    pub(crate) fn inject(&mut self, dx: &Vec15) {
-        self.position_i += dx.fixed_rows::<3>(P);
-        self.velocity_i += dx.fixed_rows::<3>(V);
-        let dtheta: Vector3<f64> = dx.fixed_rows::<3>(TH).into();
-        self.attitude_ib = UnitQuaternion::new_normalize(
-            (self.attitude_ib * UnitQuaternion::from_scaled_axis(dtheta)).into_inner(),
+    /// Adds an error-state correction to the nominal state in the lanes `m`:
+    /// `r̂ += δr`, `v̂ += δv`, `q̂ ← q̂ ⊗ exp(δθ/2)`, `b̂ += δb`.
+    #[inline(always)]
+    pub(crate) fn inject(&mut self, m: T::Mask, dx: &[T; ERROR_STATES]) {
+        let v = |at: usize| Vector3::new(dx[at], dx[at + 1], dx[at + 2]);
+        self.position_i = select(m, self.position_i + v(0), self.position_i);
+        self.velocity_i = select(m, self.velocity_i + v(3), self.velocity_i);
+        let turn = from_rotation_vector(&v(TH));
+        let q = normalize(&qmul(self.attitude_ib.as_ref(), turn.as_ref()));
+        self.attitude_ib = select(m, q, self.attitude_ib);
+        self.accelerometer_bias_b = select(
+            m,
+            self.accelerometer_bias_b + v(9),
+            self.accelerometer_bias_b,
         );
-        self.accelerometer_bias_b += dx.fixed_rows::<3>(BA);
-        self.gyro_bias_b += dx.fixed_rows::<3>(BG);
+        self.gyro_bias_b = select(m, self.gyro_bias_b + v(12), self.gyro_bias_b);
     }
 }

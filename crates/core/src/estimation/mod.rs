@@ -25,6 +25,7 @@
 //! the initial uncertainty ([`EstimatorConfig`]).
 
 mod config;
+mod covariance;
 mod ekf;
 mod predict;
 mod update;

@@ -2,6 +2,9 @@
 
 use nalgebra::{Quaternion, UnitQuaternion};
 
+use super::real::Real;
+use super::trig::sin_cos;
+
 /// ZYX Euler angles, radians: `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 ///
 /// The paper names the x angle φ and the y angle θ; this type calls them
@@ -48,14 +51,23 @@ impl EulerZyx {
     /// ```
     #[must_use]
     pub fn to_quaternion(&self) -> UnitQuaternion<f64> {
-        let (sr, cr) = (self.roll * 0.5).sin_cos();
-        let (sp, cp) = (self.pitch * 0.5).sin_cos();
-        let (sy, cy) = (self.yaw * 0.5).sin_cos();
-        UnitQuaternion::new_unchecked(Quaternion::new(
-            cr * cp * cy + sr * sp * sy,
-            sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy,
-        ))
+        let (sr, cr) = sin_cos(self.roll * 0.5);
+        let (sp, cp) = sin_cos(self.pitch * 0.5);
+        let (sy, cy) = sin_cos(self.yaw * 0.5);
+        UnitQuaternion::new_unchecked(zyx_quaternion((cr, sr), (cp, sp), (cy, sy)))
     }
+}
+
+/// Eq. (7) from the half angles: `q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ)` with
+/// `(cos, sin)` of `φ/2`, `θ/2` and `ψ/2`.
+#[inline(always)]
+#[must_use]
+pub fn zyx_quaternion<T: Real>(roll: (T, T), pitch: (T, T), yaw: (T, T)) -> Quaternion<T> {
+    let ((cr, sr), (cp, sp), (cy, sy)) = (roll, pitch, yaw);
+    Quaternion::new(
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    )
 }

@@ -21,6 +21,9 @@
 //!   plots, readouts): ZYX order, `R = Rz(ψ) Ry(θ) Rx(φ)`, yaw ψ about z,
 //!   then θ about the new y, then φ about the new x — the paper's eq. (7).
 //!   Nothing integrates or controls in Euler angles.
+//! - **Scalars**: every law is written once over a [`Real`]: `f64` for one
+//!   vehicle, [`V`] for [`LANES`] vehicles side by side (the batch engine);
+//!   the transcendentals are [`trig`]'s, for both.
 //! - **Rotor numbering** (eq. 3): rotor 1 at `(+lx, +ly)`, 2 at `(−lx, +ly)`,
 //!   3 at `(−lx, −ly)`, 4 at `(+lx, −ly)`. Rotors 1 and 3 spin
 //!   counter-clockwise seen from above (about `+z_B`) and so push the body
@@ -28,7 +31,13 @@
 //!   give `+b Ω²`.
 
 pub mod euler;
+pub mod lanes;
 pub mod quaternion;
+pub mod real;
+pub mod trig;
+pub mod vector;
 
 pub use euler::EulerZyx;
+pub use lanes::{LANES, Lanes, M, V};
 pub use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+pub use real::{Mask, PerLane, Real, Select};

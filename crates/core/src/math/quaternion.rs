@@ -4,6 +4,10 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
+use super::real::{Real, select};
+use super::trig::{acos, atan2};
+use super::vector::{conjugate, from_rotation_vector, norm, parts, qmul, up_component};
+
 /// The paper's eq. (1), literally: `ln q = q_v/‖q_v‖ · acos(q_w)`, and `0`
 /// when `q_v = 0`.
 ///
@@ -13,7 +17,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 /// rotation) give different logs. Input must have unit norm; the result is in
 /// radians (half the rotation angle, along the rotation axis). Computed as
 /// `atan2(‖q_v‖, q_w)`, equal to `acos(q_w)` on unit quaternions and exact to
-/// rounding near `q_w = ±1`, where `acos` loses half its digits.
+/// rounding near `q_w = ±1`, where `acos` loses half its digits (the
+/// project's [`atan2`](super::trig::atan2), for `f64` and lanes alike).
 ///
 /// ```
 /// # use quatcopter_core::math::quaternion::paper_ln;
@@ -23,22 +28,24 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 /// assert!((l.x - (-0.8f64).acos()).abs() < 1e-15);
 /// ```
 #[must_use]
-pub fn paper_ln(q: &Quaternion<f64>) -> Vector3<f64> {
-    let v = q.imag();
-    let n = v.norm();
-    if n == 0.0 {
-        return Vector3::zeros();
-    }
+#[inline(always)]
+pub fn paper_ln<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
+    let (w, x, y, z) = parts(q);
+    let v = Vector3::new(x, y, z);
+    let n = norm(&v);
+    let zero = n.equals(T::splat(0.0));
     // atan2(‖q_v‖, q_w) is acos(q_w) for a unit q, without acos's loss of
     // precision near q_w = ±1 (small rotations and rotations near 2π).
-    v * (n.atan2(q.w) / n)
+    let k = atan2(n, w) / T::select(zero, T::splat(1.0), n);
+    select(zero, Vector3::zeros(), v * k)
 }
 
 /// `a = 2 ln q` with the paper's eq. (1): the rotation vector of the paper's
 /// attitude representation, norm in `[0, 2π]`, radians.
 #[must_use]
-pub fn paper_rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    paper_ln(q.quaternion()) * 2.0
+#[inline(always)]
+pub fn paper_rotation_vector<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
+    paper_ln(q.as_ref()) * T::splat(2.0)
 }
 
 /// The inverse of [`paper_rotation_vector`]: the unit quaternion
@@ -48,12 +55,7 @@ pub fn paper_rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// of the double cover included (up to rounding).
 #[must_use]
 pub fn paper_exp(a: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let angle = a.norm();
-    if angle == 0.0 {
-        return UnitQuaternion::identity();
-    }
-    let (s, c) = (angle * 0.5).sin_cos();
-    UnitQuaternion::new_unchecked(Quaternion::from_parts(c, a * (s / angle)))
+    from_rotation_vector(a)
 }
 
 /// The shortest rotation vector from `q_d` to `q` in the body frame: the
@@ -69,10 +71,12 @@ pub fn paper_exp(a: &Vector3<f64>) -> UnitQuaternion<f64> {
 /// assert!((e - Vector3::new(0.3, 0.0, 0.0)).norm() < 1e-12);
 /// ```
 #[must_use]
-pub fn geodesic_error(q: &UnitQuaternion<f64>, q_d: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let qe = (q_d.inverse() * q).into_inner();
-    let qe = if qe.w < 0.0 { -qe } else { qe };
-    paper_ln(&qe) * 2.0
+#[inline(always)]
+pub fn geodesic_error<T: Real>(q: &UnitQuaternion<T>, q_d: &UnitQuaternion<T>) -> Vector3<T> {
+    let qe = qmul(&conjugate(q_d.as_ref()), q.as_ref());
+    let flip = qe.coords.w.lt(T::splat(0.0));
+    let qe = select(flip, Quaternion::from(-qe.coords), qe);
+    paper_ln(&qe) * T::splat(2.0)
 }
 
 /// Tilt: the angle between the body z axis and the inertial z axis, in
@@ -80,12 +84,14 @@ pub fn geodesic_error(q: &UnitQuaternion<f64>, q_d: &UnitQuaternion<f64>) -> Vec
 ///
 /// `cos(tilt) = R₃₃ = 1 − 2 (qx² + qy²)`.
 #[must_use]
-pub fn tilt(q: &UnitQuaternion<f64>) -> f64 {
-    body_z_up_component(q).clamp(-1.0, 1.0).acos()
+#[inline(always)]
+pub fn tilt<T: Real>(q: &UnitQuaternion<T>) -> T {
+    acos(body_z_up_component(q).clamp(T::splat(-1.0), T::splat(1.0)))
 }
 
 /// `R₃₃`: the inertial z component of the body z axis, `1 − 2 (qx² + qy²)`.
 #[must_use]
-pub fn body_z_up_component(q: &UnitQuaternion<f64>) -> f64 {
-    1.0 - 2.0 * (q.i * q.i + q.j * q.j)
+#[inline(always)]
+pub fn body_z_up_component<T: Real>(q: &UnitQuaternion<T>) -> T {
+    up_component(q)
 }

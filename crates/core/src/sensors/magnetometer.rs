@@ -4,6 +4,9 @@ use nalgebra::UnitQuaternion;
 
 use super::noise::NoiseSource;
 use super::streams;
+use crate::math::real::Real;
+use crate::math::trig::atan2;
+use crate::math::vector::parts;
 
 /// A compass heading (the scenario's `[sensors.magnetometer]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,12 +31,13 @@ impl Default for MagnetometerParams {
 /// Heading: the ZYX yaw of `q`, `ψ = atan2(R₂₁, R₁₁)`, rad in `(−π, π]`
 /// (the direction of the body x axis projected on the horizontal plane).
 #[must_use]
-#[inline]
-pub fn heading(attitude_ib: &UnitQuaternion<f64>) -> f64 {
-    let q = attitude_ib.quaternion();
-    let r11 = 1.0 - 2.0 * (q.j * q.j + q.k * q.k);
-    let r21 = 2.0 * (q.i * q.j + q.w * q.k);
-    r21.atan2(r11)
+#[inline(always)]
+pub fn heading<T: Real>(attitude_ib: &UnitQuaternion<T>) -> T {
+    let (w, x, y, z) = parts(attitude_ib.as_ref());
+    let two = T::splat(2.0);
+    let r11 = T::splat(1.0) - two * (y * y + z * z);
+    let r21 = two * (x * y + w * z);
+    atan2(r21, r11)
 }
 
 /// A compass: `ψ_m = ψ + σ n`, wrapped to `(−π, π]`.
@@ -60,16 +64,22 @@ impl Magnetometer {
     }
 }
 
-/// `a` wrapped to `(−π, π]`, rad.
+/// `a` wrapped to `(−π, π]`, rad: `a − 2π ⌊(a + π)/2π⌋`, moved up by
+/// `2π` when rounding leaves it at or below `−π`.
 ///
 /// ```
 /// # use quatcopter_core::sensors::wrap_angle;
-/// assert!((wrap_angle(3.0 * core::f64::consts::PI) - core::f64::consts::PI).abs() < 1e-12);
+/// use core::f64::consts::PI;
+/// assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+/// assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+/// assert_eq!(wrap_angle(0.5), 0.5);
 /// ```
 #[must_use]
-#[inline]
-pub fn wrap_angle(a: f64) -> f64 {
+#[inline(always)]
+pub fn wrap_angle<T: Real>(a: T) -> T {
     use core::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI { w + TAU } else { w }
+    let (pi, tau) = (T::splat(PI), T::splat(TAU));
+    let turns = ((a + pi) / tau).floor();
+    let w = a - turns * tau;
+    T::select(w.le(-pi), w + tau, T::select(w.gt(pi), w - tau, w))
 }

@@ -8,8 +8,9 @@
 //! there is one, projects the result.
 
 mod controller;
+pub(crate) mod flight;
 mod run;
-mod sensing;
+pub(crate) mod sensing;
 mod stepper;
 mod summary;
 

@@ -6,7 +6,7 @@ use super::summary::Summary;
 use super::{Controller, ControllerChoice};
 use super::{Run, Sensing};
 use crate::control::{Cascade, ControlOutput};
-use crate::dynamics::State;
+use crate::dynamics::{Plant, State};
 use crate::environment::Environment;
 use crate::params::{ParamError, positive};
 use crate::time::Clock;
@@ -132,6 +132,8 @@ pub struct Simulation {
     pub(super) clock: Clock,
     pub(super) divergence_distance: f64,
     pub(super) sensing: Option<Sensing>,
+    /// The plant of `vehicle` in `environment`, derived.
+    pub(super) plant: Plant,
 }
 
 impl Simulation {
@@ -161,6 +163,7 @@ impl Simulation {
         let sensing = sensing.map(|s| s.for_clock(&clock)).transpose()?;
         let controller = controller.into().derive(&vehicle, &environment);
         Ok(Self {
+            plant: Plant::new(&vehicle, &environment),
             vehicle,
             environment,
             controller,
@@ -232,6 +235,7 @@ impl Simulation {
 
     /// A preset cascade derived again for the current vehicle and world.
     fn rederive(&mut self) {
+        self.plant = Plant::new(&self.vehicle, &self.environment);
         if let Controller::Preset(c) = &self.controller {
             self.controller =
                 Controller::Preset(Cascade::new(*c.config(), &self.vehicle, &self.environment));

@@ -10,12 +10,15 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::Vector3;
+use nalgebra::{Vector3, Vector4};
 
-use crate::dynamics::{Exogenous, Input, State, derivative, derivative_with};
+use crate::dynamics::{Exogenous, Input, Plant, State};
 use crate::environment::Environment;
 use crate::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
+use crate::math::lanes::{LANES, Lanes, V, lanes_fields};
 use crate::math::quaternion::geodesic_error;
+use crate::math::real::{Mask, PerLane, Real, select};
+use crate::math::vector::{norm, norm_squared};
 use crate::params::ParamError;
 use crate::sensors::{
     Accelerometer, Barometer, Gyro, Magnetometer, PositionSensor, SensorTicks, SensorsConfig,
@@ -88,10 +91,37 @@ impl Sensing {
         &self.ticks
     }
 
+    /// The step its schedule is in ticks of, s.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The same sensing with every noise drawn from `seed`.
+    #[must_use]
+    pub fn with_seed(&self, seed: u64) -> Self {
+        Self {
+            seed,
+            ..self.clone()
+        }
+    }
+
     /// The running sensors and filter of one run from `initial` (allocates
     /// the latency queue once; nothing per step).
     #[must_use]
     pub fn start(&self, initial: &State, gravity: f64) -> SensingRun {
+        let (lane, ekf) = self.lane(initial, gravity);
+        SensingRun {
+            on: true,
+            estimate: ekf.state(initial.rotor_speeds),
+            ekf,
+            stats: EstimationAccumulator::new(),
+            lanes: [Some(lane)],
+        }
+    }
+
+    /// One vehicle's sensors and filter, from `initial`.
+    pub(crate) fn lane(&self, initial: &State, gravity: f64) -> (SensorLane, Ekf) {
         let s = &self.sensors;
         let imu_rate = 1.0 / (self.ticks.imu_every as f64 * self.dt);
         let noise = ImuNoiseModel {
@@ -104,20 +134,17 @@ impl Sensing {
             0 => 0,
             every => (self.ticks.position_latency / every + 1) as usize,
         };
-        let ekf = Ekf::new(initial, &self.estimator, noise, gravity);
-        SensingRun {
+        let lane = SensorLane {
             gyro: Gyro::new(&s.gyro, imu_rate, self.seed),
             accelerometer: Accelerometer::new(&s.accelerometer, imu_rate, self.seed),
             position: s.position.map(|p| PositionSensor::new(&p, self.seed)),
             barometer: s.barometer.map(|b| Barometer::new(&b, self.seed)),
             magnetometer: s.magnetometer.map(|m| Magnetometer::new(&m, self.seed)),
             in_flight: VecDeque::with_capacity(in_flight),
-            estimate: ekf.state(initial.rotor_speeds),
-            ekf,
             config: self.clone(),
             gravity,
-            stats: EstimationAccumulator::default(),
-        }
+        };
+        (lane, Ekf::new(initial, &self.estimator, noise, gravity))
     }
 }
 
@@ -129,9 +156,10 @@ struct Fix {
     estimate_then: Vector3<f64>,
 }
 
-/// The sensors and the filter while a run flies.
+/// One vehicle's sensors (each drawing from its own streams) and the fixes
+/// on their way: the per-vehicle part of sensing, stepped lane by lane.
 #[derive(Debug, Clone)]
-pub struct SensingRun {
+pub(crate) struct SensorLane {
     config: Sensing,
     gravity: f64,
     gyro: Gyro,
@@ -140,9 +168,29 @@ pub struct SensingRun {
     barometer: Option<Barometer>,
     magnetometer: Option<Magnetometer>,
     in_flight: VecDeque<Fix>,
-    ekf: Ekf,
-    estimate: State,
-    stats: EstimationAccumulator,
+}
+
+impl SensorLane {
+    /// A correction of the position estimate moves the past estimates the
+    /// fixes in flight will be compared with by as much.
+    fn shift_in_flight(&mut self, dp: &Vector3<f64>) {
+        for f in &mut self.in_flight {
+            f.estimate_then += dp;
+        }
+    }
+}
+
+/// The sensors and the filter while a run flies: one vehicle (`f64`), or
+/// the lanes of a batch block (each lane's sensors its own, the filter over
+/// the lanes).
+#[derive(Debug, Clone)]
+pub struct SensingRun<T: Real = f64> {
+    /// The lanes that fly on sensors.
+    on: T::Mask,
+    ekf: Ekf<T>,
+    estimate: State<T>,
+    stats: EstimationAccumulator<T>,
+    lanes: T::Each<Option<SensorLane>>,
 }
 
 impl SensingRun {
@@ -159,65 +207,15 @@ impl SensingRun {
         environment: &Environment,
         exogenous: Option<&Exogenous>,
     ) {
-        let t = self.config.ticks;
-        let dt = self.config.dt;
-        if tick.is_multiple_of(t.imu_every) && tick > 0 {
-            let a_i = match exogenous {
-                None => derivative(state, input, vehicle, environment),
-                Some(x) => derivative_with(state, input, vehicle, environment, x),
-            }
-            .acceleration_i;
-            let w = self.gyro.measure(&state.rates_b);
-            let f = self
-                .accelerometer
-                .measure(&state.attitude_ib, &a_i, self.gravity);
-            self.ekf.predict(&w, &f, t.imu_every as f64 * dt);
-        }
-        if let (Some(sensor), Some(p)) = (self.position.as_mut(), self.config.sensors.position) {
-            if tick.is_multiple_of(t.position_every)
-                && self.in_flight.len() < self.in_flight.capacity()
-            {
-                self.in_flight.push_back(Fix {
-                    due: tick + t.position_latency,
-                    measured: sensor.measure(&state.position_i),
-                    estimate_then: *self.ekf.position_i(),
-                });
-            }
-            while let Some(fix) = self.in_flight.front().copied()
-                && fix.due <= tick
-            {
-                self.in_flight.pop_front();
-                let dp = self
-                    .ekf
-                    .fuse_position(&fix.measured, &fix.estimate_then, &p.noise_std);
-                self.shift_in_flight(&dp);
-            }
-        }
-        if let (Some(sensor), Some(b)) = (self.barometer.as_mut(), self.config.sensors.barometer)
-            && tick.is_multiple_of(t.barometer_every)
-        {
-            let z = sensor.measure(state.position_i.z);
-            let dp = self.ekf.fuse_altitude(z, b.noise_std);
-            self.shift_in_flight(&dp);
-        }
-        if let (Some(sensor), Some(m)) =
-            (self.magnetometer.as_mut(), self.config.sensors.magnetometer)
-            && tick.is_multiple_of(t.magnetometer_every)
-        {
-            let psi = sensor.measure(&state.attitude_ib);
-            let dp = self.ekf.fuse_heading(psi, m.heading_std);
-            self.shift_in_flight(&dp);
-        }
-        self.estimate = self.ekf.state(state.rotor_speeds);
-        self.stats.add(state, &self.estimate);
-    }
-
-    /// A correction of the position estimate moves the past estimates the
-    /// fixes in flight will be compared with by as much.
-    fn shift_in_flight(&mut self, dp: &Vector3<f64>) {
-        for f in &mut self.in_flight {
-            f.estimate_then += dp;
-        }
+        let plant = Plant::new(vehicle, environment);
+        self.update_in(
+            true,
+            &[tick],
+            state,
+            &input.voltages,
+            &plant,
+            exogenous.map(|x| (x, true)),
+        );
     }
 
     /// The estimated state the controller reads.
@@ -232,22 +230,261 @@ impl SensingRun {
         &self.ekf
     }
 
+    fn lane(&self) -> &SensorLane {
+        self.lanes[0]
+            .as_ref()
+            .expect("a run's sensing has its sensors")
+    }
+
     /// The true gyroscope bias (for tests and logs), rad/s.
     #[must_use]
     pub fn gyro(&self) -> &Gyro {
-        &self.gyro
+        &self.lane().gyro
     }
 
     /// The true accelerometer bias (for tests and logs), m/s².
     #[must_use]
     pub fn accelerometer(&self) -> &Accelerometer {
-        &self.accelerometer
+        &self.lane().accelerometer
     }
 
     /// The estimation error statistics so far.
     #[must_use]
     pub fn summary(&self) -> EstimationSummary {
         self.stats.finish()
+    }
+}
+
+impl SensingRun<V> {
+    /// The lanes' sensing side by side: a lane with `None` flies on the true
+    /// state (its filter is `filler`'s, never read).
+    pub(crate) fn pack(lanes: [Option<(SensorLane, Ekf, State)>; LANES], filler: &Ekf) -> Self {
+        let ekfs: [&Ekf; LANES] =
+            core::array::from_fn(|i| lanes[i].as_ref().map_or(filler, |(_, e, _)| e));
+        let ekf = Lanes::pack(ekfs);
+        let on = crate::math::lanes::M(core::array::from_fn(|i| lanes[i].is_some()));
+        let states: [State; LANES] = core::array::from_fn(|i| {
+            lanes[i].as_ref().map_or_else(
+                || filler.state(Vector4::zeros()),
+                |(_, e, s)| e.state(s.rotor_speeds),
+            )
+        });
+        let estimate = Lanes::pack(states.each_ref());
+        let lanes = lanes.map(|l| l.map(|(s, _, _)| s));
+        Self {
+            on,
+            ekf,
+            estimate,
+            stats: EstimationAccumulator::new(),
+            lanes,
+        }
+    }
+
+    /// Puts lane `i` back at its start (`lane`, its filter `ekf` at `state`),
+    /// its statistics cleared.
+    pub(crate) fn reset_lane(&mut self, i: usize, lane: Option<(SensorLane, Ekf, State)>) {
+        if let Some((mut sensors, ekf, state)) = lane {
+            if let Some(old) = self.lanes[i].take() {
+                // Keep the queue's allocation.
+                let mut queue = old.in_flight;
+                queue.clear();
+                sensors.in_flight = queue;
+            }
+            Lanes::repack(&mut self.ekf, i, &ekf);
+            Lanes::repack(&mut self.estimate, i, &ekf.state(state.rotor_speeds));
+            self.lanes[i] = Some(sensors);
+        }
+        let fresh = EstimationAccumulator::<f64>::new();
+        Lanes::repack(&mut self.stats, i, &fresh);
+    }
+
+    /// Lane `i` as one vehicle's sensing (clones its sensors).
+    pub(crate) fn unpack(&self, i: usize) -> Option<SensingRun> {
+        let lane = self.lanes[i].clone()?;
+        Some(SensingRun {
+            on: true,
+            ekf: Lanes::unpack(&self.ekf, i),
+            estimate: Lanes::unpack(&self.estimate, i),
+            stats: Lanes::unpack(&self.stats, i),
+            lanes: [Some(lane)],
+        })
+    }
+}
+
+impl<T: Real> SensingRun<T> {
+    /// The lanes that fly on sensors.
+    #[inline(always)]
+    pub(crate) fn on(&self) -> T::Mask {
+        self.on
+    }
+
+    /// The estimate of each lane.
+    #[inline(always)]
+    pub(crate) fn estimates(&self) -> &State<T> {
+        &self.estimate
+    }
+
+    /// [`SensingRun::update`] in the lanes `m`, lane `i` at tick `ticks[i]`,
+    /// `voltages` the input last applied, the plant and the world's loads as
+    /// the step's.
+    #[inline(always)]
+    pub(crate) fn update_in(
+        &mut self,
+        m: T::Mask,
+        ticks: &[u64],
+        state: &State<T>,
+        voltages: &Vector4<T>,
+        plant: &Plant<T>,
+        exogenous: Option<(&Exogenous<T>, T::Mask)>,
+    ) {
+        let on = m & self.on;
+        if !on.any() {
+            return;
+        }
+        let lanes = self.lanes.as_mut();
+        // The IMU, and the prediction.
+        let imu = due::<T>(on, lanes, ticks, |t| t.imu_every) & T::Mask::from_fn(|i| ticks[i] > 0);
+        if imu.any() {
+            let a_i = plant.derivative(state, voltages, exogenous).acceleration_i;
+            let zero = T::splat(0.0);
+            let mut gyro = Vector3::new(zero, zero, zero);
+            let mut accelerometer = gyro;
+            let mut dt = zero;
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if let Some(l) = lane
+                    && imu.lane(i)
+                {
+                    let truth: State = state.pick(i);
+                    gyro.place(i, &l.gyro.measure(&truth.rates_b));
+                    let f = l
+                        .accelerometer
+                        .measure(&truth.attitude_ib, &a_i.pick(i), l.gravity);
+                    accelerometer.place(i, &f);
+                    dt.place(i, &(l.config.ticks.imu_every as f64 * l.config.dt));
+                }
+            }
+            self.ekf.predict_in(imu, &gyro, &accelerometer, dt);
+        }
+        // Position fixes: measured on their ticks, fused `latency` later.
+        let fixes = due::<T>(on, lanes, ticks, |t| t.position_every);
+        if fixes.any() {
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if let Some(l) = lane
+                    && fixes.lane(i)
+                    && let Some(sensor) = l.position.as_mut()
+                    && l.in_flight.len() < l.in_flight.capacity()
+                {
+                    let truth: State = state.pick(i);
+                    l.in_flight.push_back(Fix {
+                        due: ticks[i] + l.config.ticks.position_latency,
+                        measured: sensor.measure(&truth.position_i),
+                        estimate_then: self.ekf.position_i.pick(i),
+                    });
+                }
+            }
+        }
+        loop {
+            let arrived = T::Mask::from_fn(|i| {
+                on.lane(i)
+                    && lanes_ref(&*lanes, i)
+                        .and_then(|l| l.in_flight.front())
+                        .is_some_and(|f| f.due <= ticks[i])
+            });
+            if !arrived.any() {
+                break;
+            }
+            let zero = T::splat(0.0);
+            let (mut z, mut then, mut std) = (
+                Vector3::new(zero, zero, zero),
+                Vector3::new(zero, zero, zero),
+                Vector3::new(zero, zero, zero),
+            );
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if let Some(l) = lane
+                    && arrived.lane(i)
+                    && let Some(fix) = l.in_flight.pop_front()
+                {
+                    z.place(i, &fix.measured);
+                    then.place(i, &fix.estimate_then);
+                    let p = l
+                        .config
+                        .sensors
+                        .position
+                        .expect("fixes come from a position sensor");
+                    std.place(i, &p.noise_std);
+                }
+            }
+            let dp = self.ekf.fuse_position_in(arrived, &z, &then, &std);
+            shift(lanes, arrived, &dp);
+        }
+        // Barometer and magnetometer, on their ticks.
+        let baro = due::<T>(on, lanes, ticks, |t| t.barometer_every);
+        if baro.any() {
+            let (mut z, mut std) = (T::splat(0.0), T::splat(0.0));
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if let Some(l) = lane
+                    && baro.lane(i)
+                    && let (Some(sensor), Some(b)) =
+                        (l.barometer.as_mut(), l.config.sensors.barometer)
+                {
+                    z.place(i, &sensor.measure(state.position_i.z.pick(i)));
+                    std.place(i, &b.noise_std);
+                }
+            }
+            let dp = self.ekf.fuse_altitude_in(baro, z, std);
+            shift(lanes, baro, &dp);
+        }
+        let compass = due::<T>(on, lanes, ticks, |t| t.magnetometer_every);
+        if compass.any() {
+            let (mut psi, mut std) = (T::splat(0.0), T::splat(0.0));
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                if let Some(l) = lane
+                    && compass.lane(i)
+                    && let (Some(sensor), Some(mag)) =
+                        (l.magnetometer.as_mut(), l.config.sensors.magnetometer)
+                {
+                    psi.place(i, &sensor.measure(&state.attitude_ib.pick(i)));
+                    std.place(i, &mag.heading_std);
+                }
+            }
+            let dp = self.ekf.fuse_heading_in(compass, psi, std);
+            shift(lanes, compass, &dp);
+        }
+        self.estimate = select(on, self.ekf.state(state.rotor_speeds), self.estimate);
+        self.stats.add(on, state, &self.estimate);
+    }
+}
+
+fn lanes_ref(lanes: &[Option<SensorLane>], i: usize) -> Option<&SensorLane> {
+    lanes[i].as_ref()
+}
+
+/// The lanes of `on` whose sensor `every` (ticks; 0: none) samples at their tick.
+#[inline(always)]
+fn due<T: Real>(
+    on: T::Mask,
+    lanes: &[Option<SensorLane>],
+    ticks: &[u64],
+    every: fn(&SensorTicks) -> u64,
+) -> T::Mask {
+    T::Mask::from_fn(|i| {
+        on.lane(i)
+            && lanes[i].as_ref().is_some_and(|l| {
+                let e = every(&l.config.ticks);
+                e > 0 && ticks[i].is_multiple_of(e)
+            })
+    })
+}
+
+/// Moves the fixes in flight of the lanes `m` by their correction `dp`.
+#[inline(always)]
+fn shift<T: Real>(lanes: &mut [Option<SensorLane>], m: T::Mask, dp: &Vector3<T>) {
+    for (i, lane) in lanes.iter_mut().enumerate() {
+        if let Some(l) = lane
+            && m.lane(i)
+        {
+            l.shift_in_flight(&dp.pick(i));
+        }
     }
 }
 
@@ -268,31 +505,56 @@ pub struct EstimationSummary {
     pub max_attitude_estimate_error: f64,
 }
 
-#[derive(Debug, Clone, Copy, Default)]
-struct EstimationAccumulator {
-    n: u64,
-    position_sq: f64,
-    position_max: f64,
-    velocity_sq: f64,
-    attitude_sq: f64,
-    attitude_max: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EstimationAccumulator<T: Real> {
+    n: T,
+    position_sq: T,
+    position_max: T,
+    velocity_sq: T,
+    attitude_sq: T,
+    attitude_max: T,
 }
 
-impl EstimationAccumulator {
-    fn add(&mut self, truth: &State, estimate: &State) {
-        let dp = (estimate.position_i - truth.position_i).norm();
-        let dv = (estimate.velocity_i - truth.velocity_i).norm_squared();
-        let da = geodesic_error(&estimate.attitude_ib, &truth.attitude_ib).norm();
-        self.n += 1;
-        self.position_sq += dp * dp;
-        self.position_max = self.position_max.max(dp);
-        self.velocity_sq += dv;
-        self.attitude_sq += da * da;
-        self.attitude_max = self.attitude_max.max(da);
+lanes_fields!(EstimationAccumulator {
+    n,
+    position_sq,
+    position_max,
+    velocity_sq,
+    attitude_sq,
+    attitude_max
+});
+
+impl<T: Real> EstimationAccumulator<T> {
+    fn new() -> Self {
+        let zero = T::splat(0.0);
+        Self {
+            n: zero,
+            position_sq: zero,
+            position_max: zero,
+            velocity_sq: zero,
+            attitude_sq: zero,
+            attitude_max: zero,
+        }
     }
 
+    #[inline(always)]
+    fn add(&mut self, m: T::Mask, truth: &State<T>, estimate: &State<T>) {
+        let dp = norm(&(estimate.position_i - truth.position_i));
+        let dv = norm_squared(&(estimate.velocity_i - truth.velocity_i));
+        let da = norm(&geodesic_error(&estimate.attitude_ib, &truth.attitude_ib));
+        let s = |old: T, new: T| T::select(m, new, old);
+        self.n = s(self.n, self.n + T::splat(1.0));
+        self.position_sq = s(self.position_sq, self.position_sq + dp * dp);
+        self.position_max = s(self.position_max, self.position_max.max(dp));
+        self.velocity_sq = s(self.velocity_sq, self.velocity_sq + dv);
+        self.attitude_sq = s(self.attitude_sq, self.attitude_sq + da * da);
+        self.attitude_max = s(self.attitude_max, self.attitude_max.max(da));
+    }
+}
+
+impl EstimationAccumulator<f64> {
     fn finish(&self) -> EstimationSummary {
-        let n = self.n.max(1) as f64;
+        let n = self.n.max(1.0);
         EstimationSummary {
             rms_position_estimate_error: (self.position_sq / n).sqrt(),
             max_position_estimate_error: self.position_max,

@@ -2,19 +2,22 @@
 //! a time, for front ends that fly a vehicle live (a server, a MAVLink
 //! vehicle, a Gymnasium environment) and change what it flies while it flies.
 
+use std::cell::OnceCell;
+
 use nalgebra::{Vector3, Vector4};
 
 use super::Controller;
-use super::SensingRun;
+use super::flight::{Book, Flight, Pilot, Setup, Steering, every, outputs_finite};
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
-use super::summary::Accumulator;
-use crate::control::{Cascade, CascadeConfig, ControlOutput};
-use crate::dynamics::{Contacts, Exogenous, Input, State, derivative, derivative_with, rk4_step};
+use super::sensing::SensingRun;
+use crate::control::{CascadeConfig, CascadeOutput, ControlOutput};
+use crate::dynamics::State;
 use crate::environment::wind::{Wind, WindConfig};
-use crate::environment::{Disturbance, Loads};
-use crate::math::quaternion::body_z_up_component;
+use crate::environment::{Disturbance, Ground};
+use crate::math::real::Mask;
+use crate::math::vector::up_component;
 use crate::params::ParamError;
-use crate::trajectory::{Reference, Trajectory};
+use crate::trajectory::{Reference, Target, Trajectory};
 
 /// One run in progress: [`Simulation::start`] makes it, [`Run::step`]
 /// advances it one tick, and the setters change what it flies from the next
@@ -23,26 +26,105 @@ use crate::trajectory::{Reference, Trajectory};
 ///
 /// Per tick, as [`Simulation::run`] documents: the wind and loads at the
 /// tick's start; the sensors and estimator; on control ticks the reference,
-/// the controller (its voltages scaled by the rotors' health,
-/// [`Run::set_rotor_health`]) and the divergence check; the sample to the
+/// the controller (its voltages clamped to `[0, 1]` and scaled by the
+/// rotors' health, [`Run::set_rotor_health`]) and the stop checks (a
+/// non-finite controller output, the divergence); the sample to the
 /// observer on log ticks and at the end; then RK4 with the inputs held, the
-/// ground contact, and the finiteness check.
+/// ground contact, and the finiteness check. The tick is the batch
+/// engine's, for one vehicle (`sim/flight.rs`).
 #[derive(Debug, Clone)]
 pub struct Run {
     sim: Simulation,
-    acc: Accumulator,
-    state: State,
+    setup: Setup<f64>,
+    flight: Flight<f64>,
     reference: Reference,
-    control: ControlOutput,
-    status: Status,
-    tick: u64,
-    end: Option<u64>,
-    ended: bool,
-    sensing: Option<SensingRun>,
-    wind: Option<Wind>,
-    wind_i: Option<Vector3<f64>>,
-    plain: bool,
-    health: Vector4<f64>,
+    signals: Signals,
+    control: OnceCell<ControlOutput>,
+}
+
+/// The controller's signals of the last control step, as it gave them.
+#[derive(Debug, Clone)]
+enum Signals {
+    /// The preset's law (the tilt angles for the logs computed on demand).
+    Cascade(CascadeOutput<f64>),
+    /// A scheme's (or nothing yet).
+    Output(ControlOutput),
+}
+
+impl Signals {
+    /// The [`ControlOutput`] for `reference`, with the voltages as applied.
+    fn output(&self, reference: &Reference, applied: &Vector4<f64>) -> ControlOutput {
+        let mut c = match self {
+            Self::Cascade(o) => o.output(reference),
+            Self::Output(c) => *c,
+        };
+        c.voltages = *applied;
+        c
+    }
+}
+
+/// What `Run` flies with: the controller, and the observer of the samples.
+struct Flyer<'a, O: Observer> {
+    sim: &'a mut Simulation,
+    reference: &'a mut Reference,
+    signals: &'a mut Signals,
+    control: &'a mut OnceCell<ControlOutput>,
+    observer: &'a mut O,
+}
+
+impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
+    #[inline(always)]
+    fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
+        *self.reference = self.sim.trajectory.reference(t);
+        *self.control = OnceCell::new();
+        let (voltages, saturated, finite) = match &mut self.sim.controller {
+            Controller::Preset(c) => {
+                let o = c.law().compute(&Target::from(&*self.reference), sensed);
+                let finite =
+                    outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages);
+                *self.signals = Signals::Cascade(o);
+                (o.voltages, o.saturated, finite)
+            }
+            Controller::Scheme(s) => {
+                let c = s.compute(t, self.reference, sensed);
+                let finite =
+                    outputs_finite(c.thrust_d, &c.torque_d, &c.rotor_speeds_d, &c.voltages);
+                *self.signals = Signals::Output(c);
+                (c.voltages, c.saturated, finite)
+            }
+        };
+        let position_d = self.reference.position().copied();
+        Steering {
+            voltages,
+            saturated,
+            finite,
+            position_d: position_d.unwrap_or_else(Vector3::zeros),
+            tracked: position_d.is_some(),
+        }
+    }
+
+    #[inline(always)]
+    fn show(&mut self, flight: &Flight<f64>, last: bool) {
+        let book = &flight.books[0];
+        let clock = self.sim.clock;
+        if !(last || every(book.tick, clock.log_every())) {
+            return;
+        }
+        // The voltages as applied (clamped, and scaled by the rotors' health).
+        let control = self
+            .control
+            .get_or_init(|| self.signals.output(self.reference, &flight.voltages));
+        self.observer.sample(&Sample {
+            tick: book.tick,
+            time: clock.time(book.tick),
+            state: &flight.state,
+            estimate: flight.sensing.as_ref().map(SensingRun::estimate),
+            reference: self.reference,
+            control,
+            probes: self.sim.controller.probe_values(),
+            wind_i: flight.windy.then_some(flight.wind_i),
+        });
+    }
 }
 
 impl Run {
@@ -51,37 +133,34 @@ impl Run {
     #[must_use]
     pub fn new(sim: Simulation, initial: State) -> Self {
         let reference = sim.trajectory.reference(0.0);
+        let environment = &sim.environment;
         let sensing = sim
             .sensing
             .as_ref()
-            .map(|s| s.start(&initial, sim.environment.gravity()));
-        let wind = sim.environment.wind().map(Wind::new);
-        let end = Some(sim.clock.steps());
-        let mut run = Self {
+            .map(|s| s.start(&initial, environment.gravity()));
+        let book = Book::new(
+            Some(sim.clock.steps()),
+            sim.clock.control_every(),
+            environment.wind().map(Wind::new),
+            environment.disturbances().to_vec(),
+        );
+        let flight = Flight::new(initial, [book], sensing);
+        Self {
+            setup: setup_of(&sim),
             sim,
-            acc: Accumulator::new(),
-            state: initial,
+            flight,
             reference,
-            control: ControlOutput::default(),
-            status: Status::Completed,
-            tick: 0,
-            end,
-            ended: false,
-            sensing,
-            wind,
-            wind_i: None,
-            plain: true,
-            health: Vector4::repeat(1.0),
-        };
-        run.plain = run.is_plain();
-        run
+            signals: Signals::Output(ControlOutput::default()),
+            control: OnceCell::new(),
+        }
     }
 
-    /// The paper's plant alone: no air-relative term, no external load.
-    fn is_plain(&self) -> bool {
-        self.wind.is_none()
-            && self.sim.vehicle.aero().is_none()
-            && self.sim.environment.disturbances().is_empty()
+    fn book(&self) -> &Book {
+        &self.flight.books[0]
+    }
+
+    fn book_mut(&mut self) -> &mut Book {
+        &mut self.flight.books[0]
     }
 
     /// One tick: shows `observer` the sample when the tick is a log tick or
@@ -90,164 +169,62 @@ impl Run {
     /// `step` does nothing).
     #[inline]
     pub fn step(&mut self, observer: &mut impl Observer) -> Option<Status> {
-        if self.ended {
-            return Some(self.status);
+        if self.book().ended {
+            return Some(self.book().status);
         }
-        let clock = self.sim.clock;
-        let dt = clock.dt();
-        let tick = self.tick;
-        let t = clock.time(tick);
-        let environment = &self.sim.environment;
-        self.wind_i = self
-            .wind
-            .as_ref()
-            .map(|w| w.velocity(t, self.state.position_i.z));
-        // Wind and loads, held over the step that starts here.
-        let exogenous = (!self.plain).then(|| Exogenous {
-            wind_i: self.wind_i.unwrap_or_else(Vector3::zeros),
-            loads: Loads::at(environment.disturbances(), t, dt),
-        });
-        if let Some(s) = self.sensing.as_mut() {
-            let applied = Input {
-                voltages: self.control.voltages,
-            };
-            s.update(
-                tick,
-                &self.state,
-                &applied,
-                &self.sim.vehicle,
-                environment,
-                exogenous.as_ref(),
-            );
-        }
-        if self.status.is_ok() && tick.is_multiple_of(clock.control_every()) {
-            self.reference = self.sim.trajectory.reference(t);
-            let sensed = self
-                .sensing
-                .as_ref()
-                .map_or(&self.state, SensingRun::estimate);
-            self.control = self.sim.controller.compute(t, &self.reference, sensed);
-            if self.health != Vector4::repeat(1.0) {
-                self.control.voltages.component_mul_assign(&self.health);
-            }
-            let error = self
-                .reference
-                .position()
-                .map(|p| (self.state.position_i - p).norm());
-            self.acc.control(error, self.control.saturated);
-            if let Some(e) = error
-                && e > self.sim.divergence_distance
-            {
-                self.status = Status::Diverged {
-                    time: t,
-                    position_error: e,
-                };
-            }
-        }
-        let state = &self.state;
-        self.acc.state(
-            body_z_up_component(&state.attitude_ib),
-            state.position_i.z,
-            state.velocity_i.norm_squared(),
-            state.rotor_speeds.max(),
-        );
-        let last = Some(tick) == self.end || !self.status.is_ok();
-        if tick.is_multiple_of(clock.log_every()) || last {
-            observer.sample(&Sample {
-                tick,
-                time: t,
-                state,
-                estimate: self.sensing.as_ref().map(SensingRun::estimate),
-                reference: &self.reference,
-                control: &self.control,
-                probes: self.sim.controller.probe_values(),
-                wind_i: self.wind_i,
-            });
-        }
-        if last {
-            self.ended = true;
-            return Some(self.status);
-        }
-        let input = Input {
-            voltages: self.control.voltages,
+        let mut flyer = Flyer {
+            sim: &mut self.sim,
+            reference: &mut self.reference,
+            signals: &mut self.signals,
+            control: &mut self.control,
+            observer,
         };
-        let vehicle = &self.sim.vehicle;
-        let mut next = match &exogenous {
-            None => rk4_step(state, dt, |s| derivative(s, &input, vehicle, environment)),
-            Some(x) => rk4_step(state, dt, |s| {
-                derivative_with(s, &input, vehicle, environment, x)
-            }),
-        };
-        if let Some(w) = &mut self.wind {
-            w.advance(dt, state.position_i.z);
-        }
-        if let Some(g) = environment.ground()
-            && let Some(contact) = g.constrain(state, &mut next)
-        {
-            if let Some(speed) = contact.touchdown_speed {
-                self.acc.touchdown(speed, clock.time(tick + 1));
-            }
-            if g.crashed(&contact) {
-                self.status = Status::Crashed {
-                    time: clock.time(tick + 1),
-                    speed: contact.touchdown_speed,
-                    tilt: contact.tilt,
-                };
-            }
-        }
-        if !next.is_finite() {
-            self.status = Status::NonFinite {
-                time: clock.time(tick + 1),
-            };
-            self.ended = true;
-            return Some(self.status);
-        }
-        self.acc.rotate(&state.rates_b, &next.rates_b, dt);
-        self.state = next;
-        self.tick = tick + 1;
-        None
+        let dt = flyer.sim.clock.dt();
+        let ended = self.flight.tick(&self.setup, dt, &mut flyer);
+        ended.any().then(|| self.book().status)
     }
 
     /// The outcome so far: the status (`Completed` while it flies well),
     /// the statistics up to the current tick, the current state.
     #[must_use]
     pub fn outcome(&self) -> Outcome {
-        let mut summary = self.acc.finish(
-            self.tick,
+        let state = &self.flight.state;
+        let mut summary = self.flight.acc.finish(
+            self.tick(),
             self.time(),
-            body_z_up_component(&self.state.attitude_ib),
-            self.state.velocity_i.norm(),
+            up_component(&state.attitude_ib),
+            crate::math::vector::norm(&state.velocity_i),
         );
-        summary.estimation = self.sensing.as_ref().map(SensingRun::summary);
+        summary.estimation = self.flight.sensing.as_ref().map(SensingRun::summary);
         Outcome {
-            status: self.status,
+            status: self.status(),
             summary,
-            final_state: self.state,
+            final_state: *state,
         }
     }
 
     /// The tick the state is at.
     #[must_use]
     pub fn tick(&self) -> u64 {
-        self.tick
+        self.book().tick
     }
 
     /// The simulated time of the state, s.
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.sim.clock.time(self.tick)
+        self.sim.clock.time(self.tick())
     }
 
     /// The true state.
     #[must_use]
     pub fn state(&self) -> &State {
-        &self.state
+        &self.flight.state
     }
 
     /// The estimate the controller reads, when sensors fly.
     #[must_use]
     pub fn estimate(&self) -> Option<&State> {
-        self.sensing.as_ref().map(SensingRun::estimate)
+        self.flight.sensing.as_ref().map(SensingRun::estimate)
     }
 
     /// The reference of the last control tick.
@@ -257,29 +234,30 @@ impl Run {
     }
 
     /// The controller's signals of the last control tick (voltages as
-    /// applied, after the rotors' health).
+    /// applied: clamped to `[0, 1]`, after the rotors' health).
     #[must_use]
     pub fn control(&self) -> &ControlOutput {
-        &self.control
+        self.control
+            .get_or_init(|| self.signals.output(&self.reference, &self.flight.voltages))
     }
 
     /// The wind at the vehicle at the last tick, m/s, inertial; `None`
     /// without wind.
     #[must_use]
     pub fn wind_i(&self) -> Option<Vector3<f64>> {
-        self.wind_i
+        self.flight.windy.then_some(self.flight.wind_i)
     }
 
     /// How the run stands: `Completed` while it flies well.
     #[must_use]
     pub fn status(&self) -> Status {
-        self.status
+        self.book().status
     }
 
     /// Whether it has ended (completed, diverged, crashed, non-finite).
     #[must_use]
     pub fn has_ended(&self) -> bool {
-        self.ended
+        self.book().ended
     }
 
     /// The simulation it flies, as changed by the setters.
@@ -297,7 +275,7 @@ impl Run {
     /// (1: healthy, 0: cut).
     #[must_use]
     pub fn rotor_health(&self) -> &Vector4<f64> {
-        &self.health
+        &self.flight.health
     }
 
     /// The last tick: `Some(tick)` ends the run there (the clock's last
@@ -305,9 +283,10 @@ impl Run {
     /// ended at its last tick as `Completed` goes on when the end moves
     /// past it.
     pub fn set_end(&mut self, end: Option<u64>) {
-        self.end = end;
-        if self.status.is_ok() && end.is_none_or(|e| e > self.tick) {
-            self.ended = false;
+        let book = self.book_mut();
+        book.end = end;
+        if book.status.is_ok() && end.is_none_or(|e| e > book.tick) {
+            book.ended = false;
         }
     }
 
@@ -330,17 +309,15 @@ impl Run {
                 "the run flies a scheme: its parameters are the scheme's blocks'",
             ));
         };
-        let cascade = Cascade::new(config, &self.sim.vehicle, &self.sim.environment);
-        self.sim.controller = Controller::Preset(cascade);
+        self.sim.set_controller(config);
         Ok(())
     }
 
     /// Replaces the wind from the next tick (`None`: calm). The turbulence
     /// starts again from its stationary state, seeded as the scenario's.
     pub fn set_wind(&mut self, wind: Option<WindConfig>) {
-        self.wind = wind.as_ref().map(Wind::new);
+        self.book_mut().wind = wind.as_ref().map(Wind::new);
         self.sim.environment.set_wind(wind);
-        self.plain = self.is_plain();
     }
 
     /// Adds a disturbance (a force or torque pulse, say: its times are the
@@ -348,7 +325,7 @@ impl Run {
     pub fn add_disturbance(&mut self, disturbance: Disturbance) {
         let now = self.time();
         self.sim.environment.add_disturbance(disturbance, now);
-        self.plain = self.is_plain();
+        self.book_mut().disturbances = self.sim.environment.disturbances().to_vec();
     }
 
     /// Sets the rotors' health (each in `[0, 1]`): a motor failure is a 0.
@@ -362,7 +339,18 @@ impl Run {
                 "each rotor's health must be in [0, 1]",
             ));
         }
-        self.health = health;
+        self.flight.health = health;
         Ok(())
+    }
+}
+
+/// What the flight of `sim` reads that does not change as it flies.
+pub(crate) fn setup_of(sim: &Simulation) -> Setup<f64> {
+    let ground = sim.environment.ground();
+    Setup {
+        plant: sim.plant,
+        ground: ground.copied().unwrap_or_else(Ground::default),
+        ground_on: ground.is_some(),
+        divergence: sim.divergence_distance,
     }
 }

@@ -2,6 +2,9 @@
 
 use nalgebra::Vector3;
 
+use crate::math::lanes::lanes_fields;
+use crate::math::real::{Mask, Real, select};
+
 /// Statistics of a run, accumulated over its control steps. With the `serde`
 /// feature it serializes with these field names (the keys of `summary.json`).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -47,98 +50,111 @@ pub struct Summary {
     pub estimation: Option<super::EstimationSummary>,
 }
 
-/// Running sums behind [`Summary`], updated without allocation.
-#[derive(Debug, Clone)]
-pub(crate) struct Accumulator {
-    error_sq_sum: f64,
-    error_count: u64,
-    max_error: f64,
-    last_error: Option<f64>,
-    min_up: f64,
-    rotation: Vector3<f64>,
-    min_altitude: f64,
-    max_speed_sq: f64,
-    max_rotor: f64,
-    control_steps: u64,
-    saturated_steps: u64,
-    touchdown: Option<(f64, f64)>,
+/// Running sums behind [`Summary`], over any scalar (one vehicle, or the
+/// lanes of a batch block, each its own sums), updated without allocation.
+/// Counts are whole numbers held exactly in the scalar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Accumulator<T: Real> {
+    error_sq_sum: T,
+    error_count: T,
+    max_error: T,
+    last_error: T,
+    min_up: T,
+    rotation: Vector3<T>,
+    min_altitude: T,
+    max_speed_sq: T,
+    max_rotor: T,
+    control_steps: T,
+    saturated_steps: T,
+    touched: T::Mask,
+    touchdown_speed: T,
+    touchdown_time: T,
 }
 
-impl Accumulator {
+lanes_fields!(Accumulator {
+    error_sq_sum,
+    error_count,
+    max_error,
+    last_error,
+    min_up,
+    rotation,
+    min_altitude,
+    max_speed_sq,
+    max_rotor,
+    control_steps,
+    saturated_steps,
+    touched,
+    touchdown_speed,
+    touchdown_time
+});
+
+impl<T: Real> Accumulator<T> {
     pub(crate) fn new() -> Self {
+        let zero = T::splat(0.0);
         Self {
-            error_sq_sum: 0.0,
-            error_count: 0,
-            max_error: 0.0,
-            last_error: None,
-            min_up: 1.0,
-            rotation: Vector3::zeros(),
-            min_altitude: f64::INFINITY,
-            max_speed_sq: 0.0,
-            max_rotor: 0.0,
-            control_steps: 0,
-            saturated_steps: 0,
-            touchdown: None,
+            error_sq_sum: zero,
+            error_count: zero,
+            max_error: zero,
+            last_error: zero,
+            min_up: T::splat(1.0),
+            rotation: Vector3::new(zero, zero, zero),
+            min_altitude: T::splat(f64::INFINITY),
+            max_speed_sq: zero,
+            max_rotor: zero,
+            control_steps: zero,
+            saturated_steps: zero,
+            touched: T::Mask::splat(false),
+            touchdown_speed: zero,
+            touchdown_time: zero,
         }
     }
 
-    /// The sums the batch engine keeps per lane (`crate::batch`): the
-    /// tracking errors' square sum, count, largest and last (`None` without
-    /// one), and the smallest up-component and altitude; the rest as new.
-    pub(crate) fn from_tracking(
-        error_sq_sum: f64,
-        error_count: u64,
-        max_error: f64,
-        last_error: Option<f64>,
-        min_up: f64,
-        min_altitude: f64,
-    ) -> Self {
-        Self {
-            error_sq_sum,
-            error_count,
-            max_error,
-            last_error,
-            min_up,
-            min_altitude,
-            ..Self::new()
+    /// At each control step of the lanes `m`: the tracking error `error`
+    /// where `tracked` (the reference had a desired position), and whether
+    /// the control saturated.
+    #[inline(always)]
+    pub(crate) fn control(&mut self, m: T::Mask, error: T, tracked: T::Mask, saturated: T::Mask) {
+        let one = T::splat(1.0);
+        self.control_steps = T::select(m, self.control_steps + one, self.control_steps);
+        let s = m & saturated;
+        self.saturated_steps = T::select(s, self.saturated_steps + one, self.saturated_steps);
+        let e = m & tracked;
+        if e.any() {
+            self.error_sq_sum = T::select(e, self.error_sq_sum + error * error, self.error_sq_sum);
+            self.error_count = T::select(e, self.error_count + one, self.error_count);
+            self.max_error = T::select(e, self.max_error.max(error), self.max_error);
+            self.last_error = T::select(e, error, self.last_error);
         }
     }
 
-    /// At each control step: the tracking error (if any) and saturation.
-    #[inline]
-    pub(crate) fn control(&mut self, error: Option<f64>, saturated: bool) {
-        self.control_steps += 1;
-        self.saturated_steps += u64::from(saturated);
-        if let Some(e) = error {
-            self.error_sq_sum += e * e;
-            self.error_count += 1;
-            self.max_error = self.max_error.max(e);
-            self.last_error = Some(e);
-        }
+    /// At each tick of the lanes `m`: the state's envelope.
+    #[inline(always)]
+    pub(crate) fn state(&mut self, m: T::Mask, up: T, altitude: T, speed_sq: T, max_rotor: T) {
+        self.min_up = T::select(m, self.min_up.min(up), self.min_up);
+        self.min_altitude = T::select(m, self.min_altitude.min(altitude), self.min_altitude);
+        self.max_speed_sq = T::select(m, self.max_speed_sq.max(speed_sq), self.max_speed_sq);
+        self.max_rotor = T::select(m, self.max_rotor.max(max_rotor), self.max_rotor);
     }
 
-    /// At each tick: the state's envelope.
-    #[inline]
-    pub(crate) fn state(&mut self, up: f64, altitude: f64, speed_sq: f64, max_rotor: f64) {
-        self.min_up = self.min_up.min(up);
-        self.min_altitude = self.min_altitude.min(altitude);
-        self.max_speed_sq = self.max_speed_sq.max(speed_sq);
-        self.max_rotor = self.max_rotor.max(max_rotor);
+    /// After each step of the lanes `m`: `∫ω dt` by the trapezoid rule.
+    #[inline(always)]
+    pub(crate) fn rotate(&mut self, m: T::Mask, before: &Vector3<T>, after: &Vector3<T>, dt: f64) {
+        let r = self.rotation + (before + after) * T::splat(0.5 * dt);
+        self.rotation = select(m, r, self.rotation);
     }
 
-    /// After each step: `∫ω dt` by the trapezoid rule.
-    #[inline]
-    pub(crate) fn rotate(&mut self, before: &Vector3<f64>, after: &Vector3<f64>, dt: f64) {
-        self.rotation += (before + after) * (0.5 * dt);
+    /// A touchdown in the lanes `m` at `speed` (m/s) at `time` (s): the
+    /// hardest is kept.
+    #[inline(always)]
+    pub(crate) fn touchdown(&mut self, m: T::Mask, speed: T, time: T) {
+        let harder = m & (!self.touched | speed.gt(self.touchdown_speed));
+        self.touchdown_speed = T::select(harder, speed, self.touchdown_speed);
+        self.touchdown_time = T::select(harder, time, self.touchdown_time);
+        self.touched = self.touched | harder;
     }
+}
 
-    /// A touchdown at `speed` [m/s] at `time` [s]: the hardest is kept.
-    pub(crate) fn touchdown(&mut self, speed: f64, time: f64) {
-        if self.touchdown.is_none_or(|(s, _)| speed > s) {
-            self.touchdown = Some((speed, time));
-        }
-    }
-
+impl Accumulator<f64> {
     pub(crate) fn finish(
         &self,
         steps: u64,
@@ -146,11 +162,11 @@ impl Accumulator {
         final_up: f64,
         final_speed: f64,
     ) -> Summary {
-        let has = self.error_count > 0;
+        let has = self.error_count > 0.0;
         Summary {
-            rms_position_error: has.then(|| (self.error_sq_sum / self.error_count as f64).sqrt()),
+            rms_position_error: has.then(|| (self.error_sq_sum / self.error_count).sqrt()),
             max_position_error: has.then_some(self.max_error),
-            final_position_error: self.last_error,
+            final_position_error: has.then_some(self.last_error),
             max_tilt: self.min_up.clamp(-1.0, 1.0).acos(),
             final_tilt: final_up.clamp(-1.0, 1.0).acos(),
             total_rotation: self.rotation,
@@ -158,13 +174,13 @@ impl Accumulator {
             max_speed: self.max_speed_sq.sqrt(),
             final_speed,
             max_rotor_speed: self.max_rotor,
-            saturated_fraction: if self.control_steps == 0 {
+            saturated_fraction: if self.control_steps == 0.0 {
                 0.0
             } else {
-                self.saturated_steps as f64 / self.control_steps as f64
+                self.saturated_steps / self.control_steps
             },
-            touchdown_speed: self.touchdown.map(|(s, _)| s),
-            touchdown_time: self.touchdown.map(|(_, t)| t),
+            touchdown_speed: self.touched.then_some(self.touchdown_speed),
+            touchdown_time: self.touched.then_some(self.touchdown_time),
             steps,
             simulated_time,
             estimation: None,

@@ -5,6 +5,9 @@ use core::f64::consts::TAU;
 use nalgebra::{Vector2, Vector3};
 
 use super::PathPoint;
+use crate::math::lanes::lanes_fields;
+use crate::math::real::Real;
+use crate::math::trig::sin_cos;
 use crate::params::{ParamError, positive};
 
 /// How the yaw reference moves along the circle.
@@ -20,13 +23,27 @@ pub enum Yaw {
 
 /// `x_d = Cx + R cos(2πt/T)`, `y_d = Cy + R sin(2πt/T)`, `z_d = H`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Circle {
-    center: Vector2<f64>,
-    radius: f64,
-    altitude: f64,
-    period: f64,
-    yaw: Yaw,
+pub struct Circle<T: Real = f64> {
+    center: Vector2<T>,
+    radius: T,
+    altitude: T,
+    period: T,
+    /// `ω = 2π/T`, rad/s.
+    rate: T,
+    /// Whether the yaw follows the bearing; the fixed yaw otherwise, rad.
+    follow: T::Mask,
+    fixed_yaw: T,
 }
+
+lanes_fields!(Circle {
+    center,
+    radius,
+    altitude,
+    period,
+    rate,
+    follow,
+    fixed_yaw
+});
 
 impl Circle {
     /// A circle of `radius` [m] about `center` [m] at `altitude` [m], once
@@ -56,12 +73,18 @@ impl Circle {
         {
             return Err(ParamError::new("trajectory.yaw", "must be finite"));
         }
+        let (follow, fixed_yaw) = match yaw {
+            Yaw::Follow => (true, 0.0),
+            Yaw::Fixed(y) => (false, y),
+        };
         Ok(Self {
             center,
             radius,
             altitude,
             period,
-            yaw,
+            rate: TAU / period,
+            follow,
+            fixed_yaw,
         })
     }
 
@@ -98,25 +121,29 @@ impl Circle {
     /// How the yaw reference moves.
     #[must_use]
     pub fn yaw(&self) -> Yaw {
-        self.yaw
+        if self.follow {
+            Yaw::Follow
+        } else {
+            Yaw::Fixed(self.fixed_yaw)
+        }
     }
+}
 
+impl<T: Real> Circle<T> {
     /// The reference at `t`, with its exact derivatives.
     #[must_use]
-    #[inline]
-    pub fn sample(&self, t: f64) -> PathPoint {
-        let w = TAU / self.period;
+    #[inline(always)]
+    pub fn sample(&self, t: T) -> PathPoint<T> {
+        let w = self.rate;
         let angle = w * t;
-        let (s, c) = angle.sin_cos();
+        let (s, c) = sin_cos(angle);
         let r = self.radius;
+        let zero = T::splat(0.0);
         PathPoint {
             position: Vector3::new(self.center.x + r * c, self.center.y + r * s, self.altitude),
-            velocity: Vector3::new(-r * w * s, r * w * c, 0.0),
-            acceleration: Vector3::new(-r * w * w * c, -r * w * w * s, 0.0),
-            yaw: match self.yaw {
-                Yaw::Follow => angle,
-                Yaw::Fixed(y) => y,
-            },
+            velocity: Vector3::new(-r * w * s, r * w * c, zero),
+            acceleration: Vector3::new(-r * w * w * c, -r * w * w * s, zero),
+            yaw: T::select(self.follow, angle, self.fixed_yaw),
         }
     }
 }

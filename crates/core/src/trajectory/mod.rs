@@ -13,30 +13,47 @@ mod circle;
 mod hover;
 mod loop_maneuver;
 mod mission;
+mod target;
 mod waypoints;
 
 pub use circle::{Circle, Yaw};
 pub use hover::Hover;
 pub use loop_maneuver::LoopManeuver;
 pub use mission::{Landing, Mission};
+pub(crate) use target::Target;
 pub use waypoints::{Waypoint, Waypoints};
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::math::EulerZyx;
+use crate::math::lanes::lanes_fields;
+use crate::math::real::select_fields;
+use crate::math::{EulerZyx, Real};
 
 /// A point of a desired path: `r_d, ṙ_d, r̈_d` (inertial) and `ψ_d`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PathPoint {
+pub struct PathPoint<T: Real = f64> {
     /// `r_d`, m.
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// `ṙ_d`, m/s.
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// `r̈_d`, m/s².
-    pub acceleration: Vector3<f64>,
+    pub acceleration: Vector3<T>,
     /// `ψ_d`, rad (not wrapped: a yaw of 2π is a full turn).
-    pub yaw: f64,
+    pub yaw: T,
 }
+
+select_fields!(PathPoint {
+    position,
+    velocity,
+    acceleration,
+    yaw
+});
+lanes_fields!(PathPoint {
+    position,
+    velocity,
+    acceleration,
+    yaw
+});
 
 impl PathPoint {
     /// Standing still at `position` with yaw `yaw`.
@@ -68,13 +85,13 @@ pub struct AttitudePoint {
 /// A velocity to fly: `ṙ_d, r̈_d` (inertial) and `ψ_d`, with no position
 /// to hold (a stick or an offboard velocity setpoint).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VelocityPoint {
+pub struct VelocityPoint<T: Real = f64> {
     /// `ṙ_d`, m/s.
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// `r̈_d`, m/s² (added to eq. 9 when the cascade feeds forward).
-    pub acceleration: Vector3<f64>,
+    pub acceleration: Vector3<T>,
     /// `ψ_d`, rad.
-    pub yaw: f64,
+    pub yaw: T,
 }
 
 /// Body rates and a collective thrust, with no attitude to hold (an acro

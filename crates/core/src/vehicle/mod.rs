@@ -10,7 +10,7 @@ mod rotors;
 
 pub use aero::Aero;
 pub use motor::Motor;
-pub use rotors::{RotorGeometry, Wrench};
+pub use rotors::{RotorGeometry, Wrench, rotor_squares, rotor_wrench};
 
 /// Also reachable here, where it was first defined: see [`crate::params`].
 pub use crate::params::ParamError;

@@ -2,15 +2,34 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use crate::math::Real;
 use crate::params::{ParamError, positive};
 
 /// Collective thrust along `z_B` and torque about the body axes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Wrench {
+pub struct Wrench<T: Real = f64> {
     /// `F`, N, along body z.
-    pub thrust: f64,
+    pub thrust: T,
     /// `τ = (τx, τy, τz)`, N·m, body frame.
-    pub torque_b: Vector3<f64>,
+    pub torque_b: Vector3<T>,
+}
+
+/// Eq. (3) from squared rotor speeds `Ωi²` ((rad/s)²), over any scalar:
+///
+/// `F = k ΣΩi²`, `τx = (k ly) (Ω1²+Ω2²−Ω3²−Ω4²)`,
+/// `τy = (k lx) (−Ω1²+Ω2²+Ω3²−Ω4²)`, `τz = b (−Ω1²+Ω2²−Ω3²+Ω4²)`.
+#[must_use]
+#[inline(always)]
+pub fn rotor_wrench<T: Real>(k: T, k_ly: T, k_lx: T, b: T, s: &Vector4<T>) -> Wrench<T> {
+    let (s1, s2, s3, s4) = (s[0], s[1], s[2], s[3]);
+    Wrench {
+        thrust: k * (s1 + s2 + s3 + s4),
+        torque_b: Vector3::new(
+            k_ly * (s1 + s2 - s3 - s4),
+            k_lx * (-s1 + s2 + s3 - s4),
+            b * (-s1 + s2 - s3 + s4),
+        ),
+    }
 }
 
 /// Where the rotors are and how hard they push: quad-X with rotor 1 at
@@ -83,15 +102,7 @@ impl RotorGeometry {
     #[must_use]
     #[inline]
     pub fn wrench_from_squares(&self, s: &Vector4<f64>) -> Wrench {
-        let (s1, s2, s3, s4) = (s[0], s[1], s[2], s[3]);
-        Wrench {
-            thrust: self.k * (s1 + s2 + s3 + s4),
-            torque_b: Vector3::new(
-                self.k * self.ly * (s1 + s2 - s3 - s4),
-                self.k * self.lx * (-s1 + s2 + s3 - s4),
-                self.b * (-s1 + s2 - s3 + s4),
-            ),
-        }
+        rotor_wrench(self.k, self.k * self.ly, self.k * self.lx, self.b, s)
     }
 
     /// Eq. (3) from rotor speeds `Ωi` [rad/s]. A rotor pushes along `+z_B`
@@ -110,10 +121,22 @@ impl RotorGeometry {
     #[must_use]
     #[inline]
     pub fn squares_for(&self, wrench: &Wrench) -> Vector4<f64> {
-        let a = wrench.thrust / self.k;
-        let b = wrench.torque_b.x / (self.k * self.ly);
-        let c = wrench.torque_b.y / (self.k * self.lx);
-        let d = wrench.torque_b.z / self.b;
-        Vector4::new(a + b - c - d, a + b + c + d, a - b + c - d, a - b - c + d) * 0.25
+        rotor_squares(self.k, self.k * self.ly, self.k * self.lx, self.b, wrench)
     }
+}
+
+/// The inverse of eq. (3) over any scalar (see [`RotorGeometry::squares_for`]).
+#[must_use]
+#[inline(always)]
+pub fn rotor_squares<T: Real>(k: T, k_ly: T, k_lx: T, b: T, wrench: &Wrench<T>) -> Vector4<T> {
+    let a = wrench.thrust / k;
+    let bb = wrench.torque_b.x / k_ly;
+    let c = wrench.torque_b.y / k_lx;
+    let d = wrench.torque_b.z / b;
+    Vector4::new(
+        a + bb - c - d,
+        a + bb + c + d,
+        a - bb + c - d,
+        a - bb - c + d,
+    ) * T::splat(0.25)
 }

@@ -2,14 +2,11 @@
 //!
 //! The batch engine ([`quatcopter_core::batch`]) flies all the runs together,
 //! vehicle `i` being run `i` (its vehicle, world, controller, trajectory,
-//! initial state, divergence distance and seed), for the clock's steps. It
-//! takes a sweep when every run's simulation is accepted by
-//! [`VehicleSpec::from_simulation`] and [`Batch::new`] (the preset cascade
-//! with the geodesic error and the clamping mixer, run at every step; no
-//! scheme, no `[sensors]`, no wind, aerodynamics, ground or disturbances)
+//! initial state, divergence distance, sensors and seed), for the clock's
+//! steps. It takes a sweep when every run's simulation is accepted by
+//! [`quatcopter_core::batch::flies`] (everything but a block-diagram scheme)
 //! and all runs share one `sim.dt` and one number of steps. Its outcomes are
-//! [`Batch::outcome`]'s, which give the statistics `sweep.csv` writes as
-//! `Simulation::run` does, to rounding.
+//! [`Batch::outcome`]'s: `Simulation::run`'s, bit for bit.
 
 use quatcopter_core::batch::{Batch, BatchError, VehicleSpec};
 use quatcopter_core::dynamics::State;

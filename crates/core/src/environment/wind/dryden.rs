@@ -139,6 +139,18 @@ impl DrydenConfig {
     pub fn altitude(&self) -> DrydenAltitude {
         self.altitude
     }
+
+    /// The seed of its noise stream.
+    #[must_use]
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The same turbulence drawn from `seed`.
+    #[must_use]
+    pub fn with_seed(self, seed: u64) -> Self {
+        Self { seed, ..self }
+    }
 }
 
 /// Intensities [m/s] and scale lengths [m] at one altitude.
@@ -155,7 +167,11 @@ impl DrydenScales {
     /// for `W20` = `wind_speed_6m` [m/s].
     #[must_use]
     pub fn low_altitude(altitude: f64, wind_speed_6m: f64) -> Self {
-        let h = (altitude / FOOT).clamp(10.0, 1000.0);
+        Self::at_feet(feet(altitude), wind_speed_6m)
+    }
+
+    /// At `h` ft (already clamped to 10–1000 ft).
+    fn at_feet(h: f64, wind_speed_6m: f64) -> Self {
         let base = 0.177 + 0.000823 * h;
         let l_u = h / base.powf(1.2) * FOOT;
         let sigma_w = 0.1 * wind_speed_6m;
@@ -180,6 +196,12 @@ impl DrydenScales {
             s2 * t / PI * (1.0 + 3.0 * x) / ((1.0 + x) * (1.0 + x))
         }
     }
+}
+
+/// `altitude` (m) in feet, clamped to the 10–1000 ft of the low-altitude
+/// forms: the scales depend on the altitude through this alone.
+fn feet(altitude: f64) -> f64 {
+    (altitude / FOOT).clamp(10.0, 1000.0)
 }
 
 /// One step of the two-lag filter: transition and noise factor.
@@ -267,7 +289,8 @@ pub struct Dryden {
     /// `[z₁, z₂]` of `v` and of `w`.
     v: [f64; 2],
     w: [f64; 2],
-    /// Coefficients and the altitude and step they were computed for.
+    /// Coefficients and the altitude (ft, clamped: what they depend on)
+    /// and step they were computed for.
     coefficients: Option<(f64, f64, Coefficients)>,
     heading: (f64, f64),
 }
@@ -301,30 +324,37 @@ impl Dryden {
         }
     }
 
-    fn coefficients(&mut self, altitude: f64, h: f64) -> Coefficients {
-        let altitude = match self.config.altitude {
+    /// The altitude the scales are taken at, ft (clamped), for a vehicle
+    /// at `altitude` (m).
+    fn feet_for(&self, altitude: f64) -> f64 {
+        feet(match self.config.altitude {
             DrydenAltitude::Fixed(a) => a,
             DrydenAltitude::Vehicle => altitude,
-        };
+        })
+    }
+
+    fn coefficients(&mut self, altitude: f64, h: f64) -> Coefficients {
+        let ft = self.feet_for(altitude);
         match self.coefficients {
-            Some((a, step, c)) if a == altitude && step == h => c,
+            Some((a, step, c)) if a == ft && step == h => c,
             _ => {
-                let scales = DrydenScales::low_altitude(altitude, self.config.wind_speed_6m);
+                let scales = DrydenScales::at_feet(ft, self.config.wind_speed_6m);
                 let c = Coefficients::new(scales, self.config.advection_speed, h);
-                self.coefficients = Some((altitude, h, c));
+                self.coefficients = Some((ft, h, c));
                 c
             }
         }
     }
 
-    /// The scales at `altitude` [m] under this generator's altitude rule.
+    /// The scales at `altitude` (m) under this generator's altitude rule
+    /// (those of the last step when the clamped altitude is the same).
     #[must_use]
     pub fn scales(&self, altitude: f64) -> DrydenScales {
-        let altitude = match self.config.altitude {
-            DrydenAltitude::Fixed(a) => a,
-            DrydenAltitude::Vehicle => altitude,
-        };
-        DrydenScales::low_altitude(altitude, self.config.wind_speed_6m)
+        let ft = self.feet_for(altitude);
+        match &self.coefficients {
+            Some((a, _, c)) if *a == ft => c.scales,
+            _ => DrydenScales::at_feet(ft, self.config.wind_speed_6m),
+        }
     }
 
     /// The turbulence velocity now, at the vehicle's `altitude` [m]: m/s,

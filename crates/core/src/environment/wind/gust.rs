@@ -4,6 +4,7 @@ use core::f64::consts::PI;
 
 use nalgebra::Vector3;
 
+use crate::math::trig::sin_cos;
 use crate::params::ParamError;
 
 /// The gust's time profile.
@@ -72,8 +73,8 @@ impl Gust {
         let factor = match (self.shape, past) {
             (GustShape::Pulse, true) => 0.0,
             (GustShape::RiseAndHold, true) => 1.0,
-            (GustShape::Pulse, false) => 0.5 * (1.0 - (2.0 * PI * tau / self.duration).cos()),
-            (GustShape::RiseAndHold, false) => 0.5 * (1.0 - (PI * tau / self.duration).cos()),
+            (GustShape::Pulse, false) => 0.5 * (1.0 - sin_cos(2.0 * PI * tau / self.duration).1),
+            (GustShape::RiseAndHold, false) => 0.5 * (1.0 - sin_cos(PI * tau / self.duration).1),
         };
         self.amplitude_i * factor
     }

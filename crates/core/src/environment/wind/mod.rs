@@ -62,6 +62,15 @@ impl WindConfig {
     pub fn dryden(&self) -> Option<&DrydenConfig> {
         self.dryden.as_ref()
     }
+
+    /// The same wind, its turbulence drawn from `seed`.
+    #[must_use]
+    pub fn with_seed(&self, seed: u64) -> Self {
+        Self {
+            dryden: self.dryden.map(|d| d.with_seed(seed)),
+            ..self.clone()
+        }
+    }
 }
 
 /// The wind of one run: the configuration and the turbulence state.

@@ -1,0 +1,341 @@
+//! [`LANES`] vehicles side by side: a block's flight and what flies it.
+//!
+//! A [`Block`] is the one-vehicle flight of `sim/flight.rs` over the lane
+//! type [`V`]: each vehicle's state, parameters and statistics in one lane
+//! of every number, its wind, disturbances, sensors and trajectory kept per
+//! lane. Building a block derives each vehicle's parameters as
+//! `Simulation::new` does and packs them ([`Lanes`]); reading a vehicle back
+//! unpacks its lane. The controllers that fly a block ([`Pilot`]s) only
+//! gather each lane's reference into the lanes and call the cascade's law.
+
+use nalgebra::{Vector2, Vector3, Vector4};
+
+use super::spec::VehicleSpec;
+use crate::control::{Cascade, CascadeLaw};
+use crate::dynamics::{Plant, State};
+use crate::environment::wind::Wind;
+use crate::math::lanes::{LANES, Lanes, M, V};
+use crate::math::real::{Mask, PerLane, Real};
+use crate::math::vector::{norm, up_component};
+use crate::sim::flight::{Book, Flight, Pilot, Setup, Steering, outputs_finite, seconds};
+use crate::sim::{Outcome, SensingRun, Status};
+use crate::trajectory::{Circle, Reference, Target, Trajectory, Yaw};
+
+/// [`LANES`] vehicles (the lanes past the last vehicle repeat it and are
+/// never read back).
+#[derive(Debug, Clone)]
+pub(crate) struct Block {
+    pub flight: Flight<V>,
+    pub setup: Setup<V>,
+    pub law: CascadeLaw<V>,
+    /// The circles (the lanes `circling` fly one), sampled over the lanes.
+    pub circle: Circle<V>,
+    pub circling: M,
+    /// Each lane's own.
+    pub specs: [VehicleSpec; LANES],
+}
+
+impl Block {
+    /// A block of `specs` (1 to [`LANES`] of them).
+    pub(crate) fn new(specs: &[VehicleSpec]) -> Self {
+        debug_assert!(!specs.is_empty() && specs.len() <= LANES);
+        let specs: [VehicleSpec; LANES] =
+            core::array::from_fn(|i| specs[i.min(specs.len() - 1)].clone());
+        let environments = specs.each_ref().map(VehicleSpec::seeded_environment);
+        let setups: [Setup<f64>; LANES] = core::array::from_fn(|i| {
+            let (s, env) = (&specs[i], &environments[i]);
+            let ground = env.ground();
+            Setup {
+                plant: Plant::new(&s.vehicle, env),
+                ground: ground.copied().unwrap_or_default(),
+                ground_on: ground.is_some(),
+                divergence: s.divergence_distance,
+            }
+        });
+        let laws: [CascadeLaw<f64>; LANES] = core::array::from_fn(|i| {
+            *Cascade::new(specs[i].controller, &specs[i].vehicle, &environments[i]).law()
+        });
+        let filler =
+            Circle::new(Vector2::zeros(), 1.0, 0.0, 1.0, Yaw::Follow).expect("a valid circle");
+        let circles: [Circle<f64>; LANES] = core::array::from_fn(|i| match &specs[i].trajectory {
+            Trajectory::Circle(c) => *c,
+            _ => filler,
+        });
+        let circling = M(core::array::from_fn(|i| {
+            matches!(specs[i].trajectory, Trajectory::Circle(_))
+        }));
+        let initial: [State; LANES] = core::array::from_fn(|i| specs[i].initial);
+        let books = core::array::from_fn(|i| book(&specs[i], &environments[i], 0));
+        let sensing = specs.iter().any(|s| s.sensing.is_some()).then(|| {
+            let lanes = core::array::from_fn(|i| sensing_lane(&specs[i], &initial[i]));
+            let filler = lanes
+                .iter()
+                .flatten()
+                .map(|(_, e, _)| e.clone())
+                .next()
+                .expect("some lane senses");
+            SensingRun::pack(lanes, &filler)
+        });
+        Self {
+            flight: Flight::new(Lanes::pack(initial.each_ref()), books, sensing),
+            setup: Lanes::pack(setups.each_ref()),
+            law: Lanes::pack(laws.each_ref()),
+            circle: Lanes::pack(circles.each_ref()),
+            circling,
+            specs,
+        }
+    }
+
+    /// Puts lane `i` at `state` at tick `tick`, flying, its statistics
+    /// cleared, its wind and sensors started again from its seed.
+    pub(crate) fn reset_lane(&mut self, i: usize, state: &State, tick: u64) {
+        let spec = &self.specs[i];
+        let f = &mut self.flight;
+        f.state.place(i, state);
+        f.voltages.place(i, &Vector4::zeros());
+        f.wind_i.place(i, &Vector3::zeros());
+        Lanes::repack(&mut f.acc, i, &crate::sim::Accumulator::new());
+        f.books[i] = book(spec, &spec.seeded_environment(), tick);
+        if let Some(s) = &mut f.sensing {
+            s.reset_lane(i, sensing_lane(spec, state));
+        }
+    }
+
+    /// Lane `i`'s state.
+    pub(crate) fn state(&self, i: usize) -> State {
+        self.flight.state.pick(i)
+    }
+
+    /// Lane `i`'s status.
+    pub(crate) fn status(&self, i: usize) -> Status {
+        self.flight.books[i].status
+    }
+
+    /// What `Simulation::run` reports for lane `i`'s flight so far: lane `i`
+    /// as one vehicle's flight, its current tick flown as that run's last
+    /// (the sensors, the controller on the trajectory, the checks, the
+    /// statistics; the state is not advanced), then its summary.
+    pub(crate) fn outcome(&self, i: usize, dt: f64) -> Outcome {
+        let f = &self.flight;
+        let mut book = f.books[i].clone();
+        book.end = Some(book.tick);
+        let mut one = Flight::<f64>::new(f.state.pick(i), [book], None);
+        one.voltages = f.voltages.pick(i);
+        one.health = f.health.pick(i);
+        one.acc = Lanes::unpack(&f.acc, i);
+        one.sensing = f.sensing.as_ref().and_then(|s| s.unpack(i));
+        let setup: Setup<f64> = Lanes::unpack(&self.setup, i);
+        let mut pilot = Along {
+            law: &Lanes::unpack(&self.law, i),
+            trajectory: &self.specs[i].trajectory,
+        };
+        one.tick(&setup, dt, &mut pilot);
+        let state = one.state;
+        let tick = one.books[0].tick;
+        let mut summary = one.acc.finish(
+            tick,
+            seconds(tick, dt),
+            up_component(&state.attitude_ib),
+            norm(&state.velocity_i),
+        );
+        summary.estimation = one.sensing.as_ref().map(SensingRun::summary);
+        Outcome {
+            status: one.books[0].status,
+            summary,
+            final_state: state,
+        }
+    }
+}
+
+/// Lane bookkeeping of `spec` at tick `tick`.
+fn book(spec: &VehicleSpec, environment: &crate::environment::Environment, tick: u64) -> Book {
+    let mut b = Book::new(
+        None,
+        spec.control_every,
+        environment.wind().map(Wind::new),
+        environment.disturbances().to_vec(),
+    );
+    b.tick = tick;
+    b
+}
+
+/// Lane sensing of `spec` from `state`, when it has sensors.
+fn sensing_lane(
+    spec: &VehicleSpec,
+    state: &State,
+) -> Option<(
+    crate::sim::sensing::SensorLane,
+    crate::estimation::Ekf,
+    State,
+)> {
+    let gravity = spec.environment.gravity();
+    spec.seeded_sensing().map(|s| {
+        let (lane, ekf) = s.lane(state, gravity);
+        (lane, ekf, *state)
+    })
+}
+
+/// The cascade on one vehicle's trajectory (a block lane read back as one
+/// vehicle).
+struct Along<'a> {
+    law: &'a CascadeLaw<f64>,
+    trajectory: &'a Trajectory,
+}
+
+impl Pilot<f64> for Along<'_> {
+    fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
+        let target = Target::from(&self.trajectory.reference(t));
+        steer_cascade(self.law, &target, sensed)
+    }
+}
+
+/// The cascade's law on `target` from `sensed`, as a flight's steering.
+#[inline(always)]
+fn steer_cascade<T: Real>(
+    law: &CascadeLaw<T>,
+    target: &Target<T>,
+    sensed: &State<T>,
+) -> Steering<T> {
+    let o = law.compute(target, sensed);
+    Steering {
+        voltages: o.voltages,
+        saturated: o.saturated,
+        finite: outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages),
+        position_d: target.point.position,
+        tracked: target.path,
+    }
+}
+
+/// The cascade on each lane's trajectory: circles sampled over the lanes,
+/// every other trajectory lane by lane (the `f64` code, so the same bits).
+pub(crate) struct Trajectories<'a> {
+    pub law: &'a CascadeLaw<V>,
+    pub circle: &'a Circle<V>,
+    pub circling: M,
+    pub specs: &'a [VehicleSpec; LANES],
+}
+
+impl Pilot<V> for Trajectories<'_> {
+    #[inline(always)]
+    fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
+        let mut target = circle_target(Some((self.circle, self.circling)), t);
+        for i in 0..LANES {
+            if lanes.0[i] && !self.circling.0[i] {
+                let r = self.specs[i].trajectory.reference(t.0[i]);
+                Lanes::repack(&mut target, i, &Target::from(&r));
+            }
+        }
+        steer_cascade(self.law, &target, sensed)
+    }
+}
+
+/// The lanes' circles at `t` (the other lanes are filled in after).
+#[inline(always)]
+fn circle_target(circles: Option<(&Circle<V>, M)>, t: V) -> Target<V> {
+    let zero = V::splat(0.0);
+    let circling = circles.map_or(M::splat(false), |(_, m)| m);
+    let point = if let Some((circle, m)) = circles
+        && m.any()
+    {
+        circle.sample(t)
+    } else {
+        crate::trajectory::PathPoint {
+            position: Vector3::new(zero, zero, zero),
+            velocity: Vector3::new(zero, zero, zero),
+            acceleration: Vector3::new(zero, zero, zero),
+            yaw: zero,
+        }
+    };
+    Target {
+        path: circling,
+        velocity_only: M::splat(false),
+        attitude: M::splat(false),
+        rates: M::splat(false),
+        point,
+        attitude_d: nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+            V::splat(1.0),
+            zero,
+            zero,
+            zero,
+        )),
+        rates_d: Vector3::new(zero, zero, zero),
+        thrust_to_weight: zero,
+    }
+}
+
+/// The cascade on references given per vehicle for this step.
+pub(crate) struct Given<'a> {
+    pub law: &'a CascadeLaw<V>,
+    pub references: &'a [Reference],
+}
+
+impl Pilot<V> for Given<'_> {
+    #[inline(always)]
+    fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
+        let mut target = circle_target(None, t);
+        for i in 0..LANES {
+            if lanes.0[i] {
+                let r = &self.references[i.min(self.references.len() - 1)];
+                Lanes::repack(&mut target, i, &Target::from(r));
+            }
+        }
+        steer_cascade(self.law, &target, sensed)
+    }
+}
+
+/// The motor voltages given per vehicle, at every step.
+pub(crate) struct Voltages<'a> {
+    pub voltages: &'a [Vector4<f64>],
+}
+
+impl Pilot<V> for Voltages<'_> {
+    #[inline(always)]
+    fn every_tick(&self) -> bool {
+        true
+    }
+
+    #[inline(always)]
+    fn steer(&mut self, _: M, _: V, _: &State<V>, _: &Flight<V>) -> Steering<V> {
+        let n = self.voltages.len();
+        let u: Vector4<V> =
+            Vector4::from_fn(|r, _| V(core::array::from_fn(|i| self.voltages[i.min(n - 1)][r])));
+        let zero = V::splat(0.0);
+        let mut probe = zero;
+        for r in 0..4 {
+            probe += u[r] - u[r];
+        }
+        Steering {
+            voltages: u,
+            saturated: M::splat(false),
+            finite: probe.equals(zero),
+            position_d: Vector3::new(zero, zero, zero),
+            tracked: M::splat(false),
+        }
+    }
+}
+
+/// One step of every vehicle of `block` flown by `pilot`.
+#[inline(always)]
+pub(crate) fn step(block: &mut Block, dt: f64, pilot: &mut impl Pilot<V>) {
+    block.flight.tick(&block.setup, dt, pilot);
+}
+
+/// One closed-loop step of `block` (each vehicle on its trajectory).
+#[inline(always)]
+pub(crate) fn step_closed(block: &mut Block, dt: f64) {
+    let Block {
+        flight,
+        setup,
+        law,
+        circle,
+        circling,
+        specs,
+    } = block;
+    let mut pilot = Trajectories {
+        law,
+        circle,
+        circling: *circling,
+        specs,
+    };
+    flight.tick(setup, dt, &mut pilot);
+}

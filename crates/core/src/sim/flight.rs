@@ -1,0 +1,437 @@
+//! One tick of a flight, written once for one vehicle ([`Real`] = `f64`,
+//! `Simulation::run` and `Run`) and for the lanes of a batch block (`V`).
+//!
+//! Per tick, in each lane that has not ended:
+//!
+//! 1. the wind at the tick's start and the loads over the step (held over
+//!    it, as the voltages are);
+//! 2. the sensors and the estimator (`sensing.rs`);
+//! 3. on control ticks: the controller ([`Pilot::steer`]) on the estimate
+//!    (or the true state), its voltages clamped to `[0, 1]` (a voltage the
+//!    clamp changes counts as saturation) and scaled by the rotors' health;
+//!    the stop checks: a non-finite controller output (thrust, torque,
+//!    rotor-speed demand or voltages) ends the lane as non-finite at this
+//!    step, a position error beyond the divergence distance as diverged;
+//! 4. the state's envelope into the statistics;
+//! 5. the sample ([`Pilot::show`]) on log ticks and at the lane's last tick
+//!    (its end tick, or the tick a stop check failed);
+//! 6. RK4 of the plant with the voltages and the world's loads held, the
+//!    turbulence advanced, the ground contact (touchdowns, crashes), and the
+//!    finiteness check: a lane whose step goes non-finite ends at its last
+//!    finite state.
+//!
+//! Branches are masks: a lane takes its own path, and the `f64` flight
+//! skips what its vehicle does not have. The per-vehicle work that does not
+//! share (the wind's and the sensors' random streams, the disturbance
+//! lists) is done lane by lane on the lanes' [`Book`]s, through the `f64`
+//! code, so a lane computes the bits of its single run.
+
+use nalgebra::{Vector3, Vector4};
+
+use super::Status;
+use super::sensing::SensingRun;
+use super::summary::Accumulator;
+use crate::dynamics::{Exogenous, Held, Plant, State, rk4};
+use crate::environment::wind::Wind;
+use crate::environment::{Disturbance, Ground, Loads};
+use crate::math::lanes::lanes_fields;
+use crate::math::real::{Mask, PerLane, Real, choose, select};
+use crate::math::vector::{max_component, norm, norm_squared, up_component};
+
+/// What one vehicle of a flight keeps that is not a number of the lanes:
+/// its clock, its status, its wind (with the turbulence's random stream)
+/// and its disturbances.
+#[derive(Debug, Clone)]
+pub(crate) struct Book {
+    /// The tick the state is at.
+    pub tick: u64,
+    /// The last tick (`None`: no end).
+    pub end: Option<u64>,
+    /// Whether the vehicle has ended (it is no longer stepped).
+    pub ended: bool,
+    /// How it stands (`Completed` while it flies well).
+    pub status: Status,
+    /// The controller runs every this many ticks.
+    pub control_every: u64,
+    /// The wind, when there is one.
+    pub wind: Option<Wind>,
+    /// The external disturbances.
+    pub disturbances: Vec<Disturbance>,
+}
+
+impl Book {
+    /// At tick 0, flying, ending at `end`.
+    pub(crate) fn new(
+        end: Option<u64>,
+        control_every: u64,
+        wind: Option<Wind>,
+        disturbances: Vec<Disturbance>,
+    ) -> Self {
+        Self {
+            tick: 0,
+            end,
+            ended: false,
+            status: Status::Completed,
+            control_every,
+            wind,
+            disturbances,
+        }
+    }
+}
+
+/// What a flight's laws read that does not change as it flies, per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Setup<T: Real> {
+    /// The plant (vehicle, gravity, aerodynamics).
+    pub plant: Plant<T>,
+    /// The ground plane's limits, where `ground_on`.
+    pub ground: Ground<T>,
+    pub ground_on: T::Mask,
+    /// The divergence distance, m.
+    pub divergence: T,
+}
+
+lanes_fields!(Setup {
+    plant,
+    ground,
+    ground_on,
+    divergence
+});
+
+/// What a controller gives the flight at a control step, per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Steering<T: Real> {
+    /// `U1..U4` as computed (clamped by the flight).
+    pub voltages: Vector4<T>,
+    /// Whether the controller limited its demand (the mixer).
+    pub saturated: T::Mask,
+    /// Whether its outputs (thrust, torque, rotor-speed demand, voltages)
+    /// are all finite.
+    pub finite: T::Mask,
+    /// The desired position, where `tracked` (the reference has one), m.
+    pub position_d: Vector3<T>,
+    pub tracked: T::Mask,
+}
+
+/// What flies a flight: the controller, and who sees its samples.
+pub(crate) trait Pilot<T: Real> {
+    /// The control of the lanes `lanes` at their times `t` from the state
+    /// they read, `sensed` (the estimate, or the truth without sensors).
+    fn steer(&mut self, lanes: T::Mask, t: T, sensed: &State<T>, flight: &Flight<T>)
+    -> Steering<T>;
+
+    /// Whether it steers at every tick, whatever the vehicles' controller
+    /// rates (motor voltages given from outside).
+    fn every_tick(&self) -> bool {
+        false
+    }
+
+    /// The flight at a tick, before its step: `last` the lanes ending here.
+    fn show(&mut self, _flight: &Flight<T>, _last: T::Mask) {}
+}
+
+/// A flight in progress: one vehicle, or the lanes of a batch block.
+#[derive(Debug, Clone)]
+pub(crate) struct Flight<T: Real> {
+    /// The true state.
+    pub state: State<T>,
+    /// The voltages applied over the last step (after the clamp and the
+    /// rotors' health).
+    pub voltages: Vector4<T>,
+    /// Each rotor's health (1: healthy, 0: cut).
+    pub health: Vector4<T>,
+    /// The wind at the vehicle at the tick's start, m/s, inertial (zero
+    /// where not `windy`).
+    pub wind_i: Vector3<T>,
+    pub windy: T::Mask,
+    /// The statistics.
+    pub acc: Accumulator<T>,
+    /// Sensors and estimator, when some lane has them.
+    pub sensing: Option<SensingRun<T>>,
+    /// Each lane's own.
+    pub books: T::Each<Book>,
+}
+
+impl<T: Real> Flight<T> {
+    /// A flight from `state` with `books` and `sensing`.
+    pub(crate) fn new(
+        state: State<T>,
+        books: T::Each<Book>,
+        sensing: Option<SensingRun<T>>,
+    ) -> Self {
+        let zero = T::splat(0.0);
+        Self {
+            state,
+            voltages: Vector4::new(zero, zero, zero, zero),
+            health: Vector4::new(T::splat(1.0), T::splat(1.0), T::splat(1.0), T::splat(1.0)),
+            wind_i: Vector3::new(zero, zero, zero),
+            windy: T::Mask::splat(false),
+            acc: Accumulator::new(),
+            sensing,
+            books,
+        }
+    }
+
+    /// The lanes `f` holds for.
+    #[inline(always)]
+    pub(crate) fn lanes(&self, f: impl Fn(&Book) -> bool) -> T::Mask {
+        let books = self.books.as_ref();
+        T::Mask::from_fn(|i| f(&books[i]))
+    }
+
+    /// The state the controller reads: the estimate where the lanes fly on
+    /// sensors, the truth elsewhere.
+    #[inline(always)]
+    pub(crate) fn sensed(&self) -> State<T> {
+        match &self.sensing {
+            Some(s) => select(s.on(), *s.estimates(), self.state),
+            None => self.state,
+        }
+    }
+
+    /// One tick of every lane that has not ended (see the module docs);
+    /// the lanes that ended at it.
+    #[inline(always)]
+    pub(crate) fn tick(&mut self, setup: &Setup<T>, dt: f64, pilot: &mut impl Pilot<T>) -> T::Mask {
+        let active = self.lanes(|b| !b.ended);
+        if !active.any() {
+            return active;
+        }
+        let zero = T::splat(0.0);
+        let ticks: T::Each<u64> = {
+            let books = self.books.as_ref();
+            T::each(|i| books[i].tick)
+        };
+        let t = T::from_fn(|i| seconds(ticks.as_ref()[i], dt));
+
+        // 1. Wind and loads, held over the step that starts here.
+        self.windy = self.lanes(|b| b.wind.is_some());
+        let loaded = self.lanes(|b| !b.disturbances.is_empty());
+        if self.windy.any() {
+            let z = self.state.position_i.z;
+            let mut w = Vector3::new(zero, zero, zero);
+            for (i, b) in self.books.as_ref().iter().enumerate() {
+                if let Some(wind) = &b.wind {
+                    w.place(i, &wind.velocity(t.lane(i), z.lane(i)));
+                }
+            }
+            self.wind_i = w;
+        }
+        let outside = self.windy | loaded | setup.plant.aero;
+        let exogenous = outside.any().then(|| {
+            let mut loads = Loads::<T>::default_lanes();
+            if loaded.any() {
+                for (i, b) in self.books.as_ref().iter().enumerate() {
+                    if !b.disturbances.is_empty() {
+                        loads.place(i, &Loads::at(&b.disturbances, t.lane(i), dt));
+                    }
+                }
+            }
+            Exogenous {
+                wind_i: self.wind_i,
+                loads,
+            }
+        });
+        let world = exogenous.as_ref().map(|x| (x, outside));
+
+        // 2. Sensors and estimator.
+        if let Some(s) = &mut self.sensing {
+            s.update_in(
+                active,
+                ticks.as_ref(),
+                &self.state,
+                &self.voltages,
+                &setup.plant,
+                world,
+            );
+        }
+
+        // 3. The controller, on its ticks, and the stop checks.
+        let always = pilot.every_tick();
+        let control =
+            active & self.lanes(|b| b.status.is_ok() && (always || every(b.tick, b.control_every)));
+        if control.any() {
+            let sensed = self.sensed();
+            let out = pilot.steer(control, t, &sensed, self);
+            let (one, mut clipped) = (T::splat(1.0), T::Mask::splat(false));
+            let mut applied = out.voltages;
+            for r in 0..4 {
+                let u = applied[r];
+                clipped = clipped | !(u.ge(zero) & u.le(one));
+                applied[r] = u.clamp(zero, one);
+            }
+            let h = &self.health;
+            let healthy =
+                (h[0].equals(one) & h[1].equals(one) & h[2].equals(one) & h[3].equals(one)).all();
+            if !healthy {
+                applied = applied.component_mul(&self.health);
+            }
+            self.voltages = choose(control, applied, self.voltages);
+            let error = norm(&(self.state.position_i - out.position_d));
+            self.acc
+                .control(control, error, out.tracked, out.saturated | clipped);
+            let nonfinite = control & !out.finite;
+            let diverged = control & out.tracked & error.gt(setup.divergence);
+            if (nonfinite | diverged).any() {
+                for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+                    if nonfinite.lane(i) {
+                        b.status = Status::NonFinite { time: t.lane(i) };
+                    } else if diverged.lane(i) {
+                        b.status = Status::Diverged {
+                            time: t.lane(i),
+                            position_error: error.lane(i),
+                        };
+                    }
+                }
+            }
+        }
+
+        // 4. The envelope.
+        let s = &self.state;
+        self.acc.state(
+            active,
+            up_component(&s.attitude_ib),
+            s.position_i.z,
+            norm_squared(&s.velocity_i),
+            max_component(&s.rotor_speeds),
+        );
+
+        // 5. The sample, and the lanes that end here.
+        let last = active & self.lanes(|b| Some(b.tick) == b.end || !b.status.is_ok());
+        pilot.show(self, last);
+        if last.any() {
+            for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+                b.ended |= last.lane(i);
+            }
+        }
+        let go = active & !last;
+        if !go.any() {
+            return last;
+        }
+
+        // 6. The step.
+        let voltages = self.voltages;
+        let held = Held {
+            plant: &setup.plant,
+            voltages: &voltages,
+            exogenous: world,
+        };
+        let mut next = rk4(&self.state, dt, held);
+        if self.windy.any() {
+            let z = self.state.position_i.z;
+            for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+                if go.lane(i)
+                    && let Some(w) = &mut b.wind
+                {
+                    w.advance(dt, z.lane(i));
+                }
+            }
+        }
+        let after = T::from_fn(|i| seconds(ticks.as_ref()[i] + 1, dt));
+        let grounded = go & setup.ground_on;
+        if grounded.any() {
+            let touch = setup.ground.touch(grounded, &self.state, &mut next);
+            self.acc
+                .touchdown(grounded & touch.touchdown, touch.touchdown_speed, after);
+            let crashed = grounded & touch.crashed;
+            if crashed.any() {
+                for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+                    if crashed.lane(i) {
+                        b.status = Status::Crashed {
+                            time: after.lane(i),
+                            speed: touch
+                                .touchdown
+                                .lane(i)
+                                .then(|| touch.touchdown_speed.lane(i)),
+                            tilt: touch.tilt.lane(i),
+                        };
+                    }
+                }
+            }
+        }
+        let finite = next.finite();
+        let bad = go & !finite;
+        let commit = go & finite;
+        self.acc
+            .rotate(commit, &self.state.rates_b, &next.rates_b, dt);
+        self.state = choose(commit, next, self.state);
+        for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+            if bad.lane(i) {
+                b.status = Status::NonFinite {
+                    time: after.lane(i),
+                };
+                b.ended = true;
+            } else if commit.lane(i) {
+                b.tick += 1;
+            }
+        }
+        last | bad
+    }
+}
+
+impl<T: Real> Loads<T> {
+    /// No load in any lane.
+    #[inline(always)]
+    pub(crate) fn default_lanes() -> Self {
+        let zero = T::splat(0.0);
+        let z = Vector3::new(zero, zero, zero);
+        Self {
+            force_i: z,
+            force_b: z,
+            torque_i: z,
+            torque_b: z,
+        }
+    }
+}
+
+impl<T: Real> PerLane<T> for Loads<T> {
+    type One = Loads;
+    #[inline(always)]
+    fn pick(&self, i: usize) -> Loads {
+        Loads {
+            force_i: self.force_i.pick(i),
+            force_b: self.force_b.pick(i),
+            torque_i: self.torque_i.pick(i),
+            torque_b: self.torque_b.pick(i),
+        }
+    }
+    #[inline(always)]
+    fn place(&mut self, i: usize, v: &Loads) {
+        self.force_i.place(i, &v.force_i);
+        self.force_b.place(i, &v.force_b);
+        self.torque_i.place(i, &v.torque_i);
+        self.torque_b.place(i, &v.torque_b);
+    }
+}
+
+/// Whether a controller's outputs are all finite, per lane: the thrust,
+/// the torque, the rotor-speed demand and the voltages.
+#[inline(always)]
+pub(crate) fn outputs_finite<T: Real>(
+    thrust: T,
+    torque: &Vector3<T>,
+    speeds: &Vector4<T>,
+    voltages: &Vector4<T>,
+) -> T::Mask {
+    // `x − x` is 0 for a finite `x` and NaN otherwise; so is their sum.
+    let mut probe = thrust - thrust;
+    for i in 0..3 {
+        probe += torque[i] - torque[i];
+    }
+    for i in 0..4 {
+        probe += (speeds[i] - speeds[i]) + (voltages[i] - voltages[i]);
+    }
+    probe.equals(T::splat(0.0))
+}
+
+/// The time of `tick`, s: `tick · dt` (as the clock computes it).
+#[inline(always)]
+pub(crate) fn seconds(tick: u64, dt: f64) -> f64 {
+    crate::time::seconds(tick, dt)
+}
+
+/// Whether `tick` is a multiple of `n` (`n = 1` without a division).
+#[inline(always)]
+pub(crate) fn every(tick: u64, n: u64) -> bool {
+    n == 1 || tick.is_multiple_of(n)
+}
