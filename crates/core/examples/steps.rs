@@ -50,6 +50,32 @@ fn main() {
         None,
     )
     .unwrap();
+    // N steps of a batch of M of these vehicles: `steps N batch M`.
+    if std::env::args().nth(2).as_deref() == Some("batch") {
+        let n: usize = std::env::args()
+            .nth(3)
+            .map_or(1000, |a| a.parse().expect("a number of vehicles"));
+        let spec = quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, initial, 1)
+            .expect("spec");
+        let specs: Vec<_> = (0..n)
+            .map(|i| {
+                let mut s = spec.clone();
+                s.initial.position_i.x += 1e-3 * i as f64;
+                s
+            })
+            .collect();
+        let mut batch = quatcopter_core::batch::Batch::new(0.001, &specs).expect("batch");
+        let start = std::time::Instant::now();
+        batch.run(steps);
+        let seconds = start.elapsed().as_secs_f64();
+        println!(
+            "{n} vehicles x {steps} steps in {seconds:.3} s = {:.2} M vehicle-steps/s ({} kernel); {:?}",
+            (n as u64 * steps) as f64 / seconds / 1e6,
+            quatcopter_core::batch::Batch::kernel(),
+            batch.state(0).position_i
+        );
+        return;
+    }
     // Parts alone, for instruction counts: `steps N rk4|cascade|reference`.
     if let Some(part) = std::env::args().nth(2) {
         use std::hint::black_box;

@@ -61,7 +61,7 @@ impl Block {
             Trajectory::Circle(c) => *c,
             _ => filler,
         });
-        let circling = M(core::array::from_fn(|i| {
+        let circling = M::of(core::array::from_fn(|i| {
             matches!(specs[i].trajectory, Trajectory::Circle(_))
         }));
         let initial: [State; LANES] = core::array::from_fn(|i| specs[i].initial);
@@ -203,6 +203,7 @@ fn steer_cascade<T: Real>(
         finite: outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages),
         position_d: target.point.position,
         tracked: target.path,
+        bounded: true,
     }
 }
 
@@ -220,7 +221,7 @@ impl Pilot<V> for Trajectories<'_> {
     fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
         let mut target = circle_target(Some((self.circle, self.circling)), t);
         for i in 0..LANES {
-            if lanes.0[i] && !self.circling.0[i] {
+            if lanes.lane(i) && !self.circling.lane(i) {
                 let r = self.specs[i].trajectory.reference(t.0[i]);
                 Lanes::repack(&mut target, i, &Target::from(&r));
             }
@@ -274,7 +275,7 @@ impl Pilot<V> for Given<'_> {
     fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
         let mut target = circle_target(None, t);
         for i in 0..LANES {
-            if lanes.0[i] {
+            if lanes.lane(i) {
                 let r = &self.references[i.min(self.references.len() - 1)];
                 Lanes::repack(&mut target, i, &Target::from(r));
             }
@@ -310,6 +311,7 @@ impl Pilot<V> for Voltages<'_> {
             finite: probe.equals(zero),
             position_d: Vector3::new(zero, zero, zero),
             tracked: M::splat(false),
+            bounded: false,
         }
     }
 }

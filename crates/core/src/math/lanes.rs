@@ -32,10 +32,23 @@ pub const LANES: usize = 8;
 #[repr(transparent)]
 pub struct V(pub [f64; LANES]);
 
-/// One `bool` per lane.
+/// One `bool` per lane, held as a lane's bits: all ones for `true`, zero for
+/// `false` (what a vector comparison gives, so that masks stay in vector
+/// registers and selects are bitwise).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(transparent)]
-pub struct M(pub [bool; LANES]);
+pub struct M(pub [u64; LANES]);
+
+/// `true` as a lane mask.
+const ON: u64 = u64::MAX;
+
+impl M {
+    /// The mask of `lanes` (`true` on).
+    #[must_use]
+    pub fn of(lanes: [bool; LANES]) -> Self {
+        M(lanes.map(|b| if b { ON } else { 0 }))
+    }
+}
 
 impl Default for V {
     #[inline(always)]
@@ -121,9 +134,9 @@ impl V {
     /// `f` on two lanes' values, a mask.
     #[inline(always)]
     fn test(self, o: V, f: impl Fn(f64, f64) -> bool) -> M {
-        let mut r = [false; LANES];
+        let mut r = [0; LANES];
         for i in 0..LANES {
-            r[i] = f(self.0[i], o.0[i]);
+            r[i] = if f(self.0[i], o.0[i]) { ON } else { 0 };
         }
         M(r)
     }
@@ -135,7 +148,7 @@ macro_rules! mask_binary {
             type Output = M;
             #[inline(always)]
             fn $method(self, o: M) -> M {
-                let mut r = [false; LANES];
+                let mut r = [0; LANES];
                 for i in 0..LANES {
                     r[i] = self.0[i] $op o.0[i];
                 }
@@ -152,7 +165,7 @@ impl Not for M {
     type Output = M;
     #[inline(always)]
     fn not(self) -> M {
-        let mut r = [false; LANES];
+        let mut r = [0; LANES];
         for i in 0..LANES {
             r[i] = !self.0[i];
         }
@@ -163,31 +176,31 @@ impl Not for M {
 impl Mask for M {
     #[inline(always)]
     fn splat(b: bool) -> Self {
-        M([b; LANES])
+        M([if b { ON } else { 0 }; LANES])
     }
     #[inline(always)]
-    fn from_fn(f: impl FnMut(usize) -> bool) -> Self {
-        M(core::array::from_fn(f))
+    fn from_fn(mut f: impl FnMut(usize) -> bool) -> Self {
+        M(core::array::from_fn(|i| if f(i) { ON } else { 0 }))
     }
     #[inline(always)]
     fn lane(self, i: usize) -> bool {
-        self.0[i]
+        self.0[i] != 0
     }
     #[inline(always)]
     fn any(self) -> bool {
-        let mut a = false;
+        let mut a = 0;
         for i in 0..LANES {
             a |= self.0[i];
         }
-        a
+        a != 0
     }
     #[inline(always)]
     fn all(self) -> bool {
-        let mut a = true;
+        let mut a = ON;
         for i in 0..LANES {
             a &= self.0[i];
         }
-        a
+        a == ON
     }
 }
 
@@ -274,9 +287,9 @@ impl Real for V {
     #[inline(always)]
     fn finite(self) -> M {
         // `x − x` is 0 exactly for finite `x`, NaN for ±∞ and NaN.
-        let mut r = [false; LANES];
+        let mut r = [0; LANES];
         for i in 0..LANES {
-            r[i] = self.0[i] - self.0[i] == 0.0;
+            r[i] = if self.0[i] - self.0[i] == 0.0 { ON } else { 0 };
         }
         M(r)
     }
@@ -284,7 +297,7 @@ impl Real for V {
     fn select(m: M, a: Self, b: Self) -> Self {
         let mut r = [0.0; LANES];
         for i in 0..LANES {
-            r[i] = if m.0[i] { a.0[i] } else { b.0[i] };
+            r[i] = f64::from_bits((a.0[i].to_bits() & m.0[i]) | (b.0[i].to_bits() & !m.0[i]));
         }
         V(r)
     }
@@ -324,15 +337,15 @@ impl Lanes for bool {
     type Packed = M;
     #[inline]
     fn pack(lanes: [&bool; LANES]) -> M {
-        M(lanes.map(|x| *x))
+        M::of(lanes.map(|x| *x))
     }
     #[inline]
     fn unpack(p: &M, i: usize) -> bool {
-        p.0[i]
+        p.0[i] != 0
     }
     #[inline]
     fn repack(p: &mut M, i: usize, v: &bool) {
-        p.0[i] = *v;
+        p.0[i] = if *v { ON } else { 0 };
     }
 }
 
@@ -422,7 +435,7 @@ mod tests {
             let (x, y) = (a.0[i], b.0[i]);
             assert_eq!(a.min(b).0[i].to_bits(), Real::min(x, y).to_bits());
             assert_eq!(a.max(b).0[i].to_bits(), Real::max(x, y).to_bits());
-            assert_eq!(a.finite().0[i], x.is_finite());
+            assert_eq!(a.finite().lane(i), x.is_finite());
         }
     }
 

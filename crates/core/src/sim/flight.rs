@@ -111,6 +111,10 @@ pub(crate) struct Steering<T: Real> {
     /// The desired position, where `tracked` (the reference has one), m.
     pub position_d: Vector3<T>,
     pub tracked: T::Mask,
+    /// Whether the voltages are known to lie in `[0, 1]` (the preset's
+    /// actuator law clamps them): the flight's clamp is then skipped, as it
+    /// would change nothing.
+    pub bounded: bool,
 }
 
 /// What flies a flight: the controller, and who sees its samples.
@@ -255,10 +259,12 @@ impl<T: Real> Flight<T> {
             let out = pilot.steer(control, t, &sensed, self);
             let (one, mut clipped) = (T::splat(1.0), T::Mask::splat(false));
             let mut applied = out.voltages;
-            for r in 0..4 {
-                let u = applied[r];
-                clipped = clipped | !(u.ge(zero) & u.le(one));
-                applied[r] = u.clamp(zero, one);
+            if !out.bounded {
+                for r in 0..4 {
+                    let u = applied[r];
+                    clipped = clipped | !(u.ge(zero) & u.le(one));
+                    applied[r] = u.clamp(zero, one);
+                }
             }
             let h = &self.health;
             let healthy =

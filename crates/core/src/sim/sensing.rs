@@ -141,6 +141,7 @@ impl Sensing {
             barometer: s.barometer.map(|b| Barometer::new(&b, self.seed)),
             magnetometer: s.magnetometer.map(|m| Magnetometer::new(&m, self.seed)),
             in_flight: VecDeque::with_capacity(in_flight),
+            room: in_flight,
             config: self.clone(),
             gravity,
         };
@@ -168,6 +169,9 @@ pub(crate) struct SensorLane {
     barometer: Option<Barometer>,
     magnetometer: Option<Magnetometer>,
     in_flight: VecDeque<Fix>,
+    /// The most fixes in flight at once (a clone of the queue may hold less
+    /// capacity).
+    room: usize,
 }
 
 impl SensorLane {
@@ -262,7 +266,7 @@ impl SensingRun<V> {
         let ekfs: [&Ekf; LANES] =
             core::array::from_fn(|i| lanes[i].as_ref().map_or(filler, |(_, e, _)| e));
         let ekf = Lanes::pack(ekfs);
-        let on = crate::math::lanes::M(core::array::from_fn(|i| lanes[i].is_some()));
+        let on = crate::math::lanes::M::of(core::array::from_fn(|i| lanes[i].is_some()));
         let states: [State; LANES] = core::array::from_fn(|i| {
             lanes[i].as_ref().map_or_else(
                 || filler.state(Vector4::zeros()),
@@ -372,7 +376,7 @@ impl<T: Real> SensingRun<T> {
                 if let Some(l) = lane
                     && fixes.lane(i)
                     && let Some(sensor) = l.position.as_mut()
-                    && l.in_flight.len() < l.in_flight.capacity()
+                    && l.in_flight.len() < l.room
                 {
                     let truth: State = state.pick(i);
                     l.in_flight.push_back(Fix {

@@ -77,6 +77,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
         *self.reference = self.sim.trajectory.reference(t);
         *self.control = OnceCell::new();
+        let bounded = matches!(self.sim.controller, Controller::Preset(_));
         let (voltages, saturated, finite) = match &mut self.sim.controller {
             Controller::Preset(c) => {
                 let o = c.law().compute(&Target::from(&*self.reference), sensed);
@@ -100,6 +101,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
             finite,
             position_d: position_d.unwrap_or_else(Vector3::zeros),
             tracked: position_d.is_some(),
+            bounded,
         }
     }
 

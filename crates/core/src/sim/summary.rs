@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use crate::math::lanes::lanes_fields;
-use crate::math::real::{Mask, Real, select};
+use crate::math::real::{Mask, Real, choose};
 
 /// Statistics of a run, accumulated over its control steps. With the `serde`
 /// feature it serializes with these field names (the keys of `summary.json`).
@@ -115,32 +115,32 @@ impl<T: Real> Accumulator<T> {
     #[inline(always)]
     pub(crate) fn control(&mut self, m: T::Mask, error: T, tracked: T::Mask, saturated: T::Mask) {
         let one = T::splat(1.0);
-        self.control_steps = T::select(m, self.control_steps + one, self.control_steps);
+        self.control_steps = choose(m, self.control_steps + one, self.control_steps);
         let s = m & saturated;
-        self.saturated_steps = T::select(s, self.saturated_steps + one, self.saturated_steps);
+        self.saturated_steps = choose(s, self.saturated_steps + one, self.saturated_steps);
         let e = m & tracked;
         if e.any() {
-            self.error_sq_sum = T::select(e, self.error_sq_sum + error * error, self.error_sq_sum);
-            self.error_count = T::select(e, self.error_count + one, self.error_count);
-            self.max_error = T::select(e, self.max_error.max(error), self.max_error);
-            self.last_error = T::select(e, error, self.last_error);
+            self.error_sq_sum = choose(e, self.error_sq_sum + error * error, self.error_sq_sum);
+            self.error_count = choose(e, self.error_count + one, self.error_count);
+            self.max_error = choose(e, self.max_error.max(error), self.max_error);
+            self.last_error = choose(e, error, self.last_error);
         }
     }
 
     /// At each tick of the lanes `m`: the state's envelope.
     #[inline(always)]
     pub(crate) fn state(&mut self, m: T::Mask, up: T, altitude: T, speed_sq: T, max_rotor: T) {
-        self.min_up = T::select(m, self.min_up.min(up), self.min_up);
-        self.min_altitude = T::select(m, self.min_altitude.min(altitude), self.min_altitude);
-        self.max_speed_sq = T::select(m, self.max_speed_sq.max(speed_sq), self.max_speed_sq);
-        self.max_rotor = T::select(m, self.max_rotor.max(max_rotor), self.max_rotor);
+        self.min_up = choose(m, self.min_up.min(up), self.min_up);
+        self.min_altitude = choose(m, self.min_altitude.min(altitude), self.min_altitude);
+        self.max_speed_sq = choose(m, self.max_speed_sq.max(speed_sq), self.max_speed_sq);
+        self.max_rotor = choose(m, self.max_rotor.max(max_rotor), self.max_rotor);
     }
 
     /// After each step of the lanes `m`: `∫ω dt` by the trapezoid rule.
     #[inline(always)]
     pub(crate) fn rotate(&mut self, m: T::Mask, before: &Vector3<T>, after: &Vector3<T>, dt: f64) {
         let r = self.rotation + (before + after) * T::splat(0.5 * dt);
-        self.rotation = select(m, r, self.rotation);
+        self.rotation = choose(m, r, self.rotation);
     }
 
     /// A touchdown in the lanes `m` at `speed` (m/s) at `time` (s): the
@@ -148,8 +148,8 @@ impl<T: Real> Accumulator<T> {
     #[inline(always)]
     pub(crate) fn touchdown(&mut self, m: T::Mask, speed: T, time: T) {
         let harder = m & (!self.touched | speed.gt(self.touchdown_speed));
-        self.touchdown_speed = T::select(harder, speed, self.touchdown_speed);
-        self.touchdown_time = T::select(harder, time, self.touchdown_time);
+        self.touchdown_speed = choose(harder, speed, self.touchdown_speed);
+        self.touchdown_time = choose(harder, time, self.touchdown_time);
         self.touched = self.touched | harder;
     }
 }
