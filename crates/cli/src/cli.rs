@@ -60,26 +60,7 @@ pub enum Command {
     },
     /// Fly a scenario many times (seeds, and parameters drawn from ranges) on
     /// every core; write a table and its statistics.
-    Sweep {
-        /// A scenario file, or the name of a built-in scenario.
-        scenario: String,
-        /// How many runs (run i uses sim.seed + i).
-        #[arg(long, default_value_t = 100)]
-        runs: u64,
-        /// Draw a parameter per run: KEY=LO..HI sets it, KEY*=LO..HI scales it
-        /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
-        #[arg(long, value_name = "SPEC")]
-        vary: Vec<String>,
-        /// Output folder [default: runs/<scenario name>-sweep].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Print nothing but errors.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Which engine flies the runs.
-        #[arg(long, value_enum, default_value_t = Engine::Auto)]
-        engine: Engine,
-    },
+    Sweep(crate::commands::SweepArgs),
     /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
     /// Graphviz, scheme.md with a Mermaid diagram).
     Scheme {
@@ -102,16 +83,4 @@ pub enum Command {
         #[arg(long)]
         print: Option<String>,
     },
-}
-
-/// Which engine flies a sweep's runs (`quatcopter sweep --engine`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Engine {
-    /// The batch engine when every run can fly in it, else `simulation`.
-    Auto,
-    /// All runs together in the batch engine (an error says why when a run
-    /// cannot fly in it: a scheme, [sensors], wind, aero, ground, ...).
-    Batch,
-    /// Each run by `Simulation::run`, the runs over the cores.
-    Simulation,
 }

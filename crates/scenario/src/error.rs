@@ -2,6 +2,10 @@
 
 use std::fmt;
 
+/// Messages longer than this are cut in the middle (a cycle through
+/// thousands of scheme blocks is not printed whole).
+const MAX_MESSAGE_CHARS: usize = 480;
+
 /// What is wrong with a scenario, and where.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ScenarioError {
@@ -13,37 +17,61 @@ pub struct ScenarioError {
     pub line: Option<usize>,
     /// 1-based column, when known.
     pub column: Option<usize>,
-    /// What is wrong.
+    /// What is wrong, and what would be valid.
     pub message: String,
 }
 
 impl ScenarioError {
+    /// An error about `key` (if any) at byte `span` of `text` (if known).
+    /// Numbers in `message` are made short ([`crate::number::tidy`]) and a
+    /// very long message is cut in the middle.
     pub(crate) fn at(
-        text: &str,
+        text: Option<&str>,
         file: &str,
         key: Option<String>,
         span: Option<core::ops::Range<usize>>,
         message: impl Into<String>,
     ) -> Self {
-        let (line, column) = match span {
-            Some(s) => {
+        let (line, column) = match (text, span) {
+            (Some(text), Some(s)) => {
                 let (l, c) = line_column(text, s.start);
                 (Some(l), Some(c))
             }
-            None => (None, None),
+            _ => (None, None),
         };
         Self {
             file: file.to_owned(),
             key: key.filter(|k| !k.is_empty() && k != "."),
             line,
             column,
-            message: message.into(),
+            message: shorten(&crate::number::tidy(&message.into())),
         }
+    }
+
+    /// The same error with `context` before its message (`--vary ...: `).
+    #[must_use]
+    pub fn context(mut self, context: &str) -> Self {
+        self.message = format!("{context}: {}", self.message);
+        self
     }
 }
 
+/// `message`, its middle replaced by `…` when it is very long.
+fn shorten(message: &str) -> String {
+    let n = message.chars().count();
+    if n <= MAX_MESSAGE_CHARS {
+        return message.to_owned();
+    }
+    let head: String = message.chars().take(MAX_MESSAGE_CHARS * 2 / 3).collect();
+    let tail: String = message.chars().skip(n - MAX_MESSAGE_CHARS / 4).collect();
+    format!(
+        "{head} … ({} characters cut) … {tail}",
+        n - head.chars().count() - tail.chars().count()
+    )
+}
+
 /// 1-based line and column (in characters) of byte `offset`.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
     let before = &text[..text.floor_char_boundary(offset)];
     let line = before.matches('\n').count() + 1;
@@ -69,3 +97,18 @@ impl fmt::Display for ScenarioError {
 }
 
 impl std::error::Error for ScenarioError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_very_long_message_is_cut_in_the_middle() {
+        let long = format!("loop through {}: a cycle", "`b` → ".repeat(64_000));
+        let e = ScenarioError::at(None, "f.toml", None, None, long);
+        assert!(e.message.chars().count() < 600, "{}", e.message.len());
+        assert!(e.message.starts_with("loop through `b` → "));
+        assert!(e.message.ends_with(": a cycle"));
+        assert!(e.message.contains("characters cut"));
+    }
+}

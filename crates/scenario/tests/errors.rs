@@ -54,42 +54,67 @@ fn unknown_keys() {
         &e,
         "vehicle.mas",
         line_of("mass = 1.0") + 1,
-        "unknown field `mas`",
+        "unknown key `mas` in [vehicle]; did you mean `mass`?",
     );
     let e = fails("radius = 3.0", "radius = 3.0\nradios = 2.0");
     check(
         &e,
         "trajectory.radios",
         line_of("radius") + 1,
-        "unknown field `radios`",
+        "unknown key `radios` in [trajectory] (kind = \"circle\"); did you mean `radius`?",
     );
     let e = fails("[initial]", "[inital]");
-    check(&e, "inital", line_of("[initial]"), "unknown field `inital`");
+    check(
+        &e,
+        "inital",
+        line_of("[initial]"),
+        "unknown table [inital]; did you mean [initial]?",
+    );
 }
 
 #[test]
 fn wrong_types() {
     let e = fails("mass = 1.0", r#"mass = "heavy""#);
-    check(&e, "vehicle.mass", line_of("mass = 1.0"), "invalid type");
+    check(
+        &e,
+        "vehicle.mass",
+        line_of("mass = 1.0"),
+        "expected a number, got the text \"heavy\"",
+    );
     let e = fails(
         "inertia = [0.025, 0.025, 0.030]",
         "inertia = [0.025, 0.025]",
     );
-    check(&e, "vehicle.inertia", line_of("inertia"), "3");
+    check(
+        &e,
+        "vehicle.inertia",
+        line_of("inertia"),
+        "expected an array of 3 numbers, got 2 values",
+    );
     let e = fails("period = 60.0", "period = [60.0]");
-    check(&e, "trajectory.period", line_of("period"), "invalid type");
+    check(
+        &e,
+        "trajectory.period",
+        line_of("period"),
+        "expected a number, got an array",
+    );
 }
 
 #[test]
 fn missing_required_keys() {
     let e = fails("mass = 1.0\n", "");
-    check(&e, "vehicle", line_of("[vehicle]"), "missing field `mass`");
+    check(
+        &e,
+        "vehicle",
+        line_of("[vehicle]"),
+        "missing key `mass` (a number)",
+    );
     let e = fails("radius = 3.0\n", "");
     check(
         &e,
         "trajectory",
         line_of("[trajectory]"),
-        "missing field `radius`",
+        "missing key `radius` (a number)",
     );
     let e = fails("kind = \"circle\"\n", "");
     check(
@@ -117,7 +142,7 @@ fn non_finite_and_non_physical_values() {
         (
             "[0.025, 0.025, 0.030]",
             "[0.025, -0.025, 0.030]",
-            "vehicle.inertia",
+            "vehicle.inertia[1]",
             "> 0",
         ),
         (
@@ -129,7 +154,7 @@ fn non_finite_and_non_physical_values() {
         (
             "arm = [0.17, 0.17]",
             "arm = [0.17, 0.0]",
-            "vehicle.arm",
+            "vehicle.arm[1]",
             "> 0",
         ),
         (
@@ -206,14 +231,14 @@ fn unknown_enum_values() {
         &e,
         "controller.attitude_error",
         line_of("attitude_error"),
-        "unknown variant `shortest`",
+        "unknown value \"shortest\": expected \"geodesic\" or \"paper\"",
     );
     let e = fails(r#"kind = "circle""#, r#"kind = "spiral""#);
     check(
         &e,
         "trajectory.kind",
         line_of("kind"),
-        "unknown trajectory kind `spiral`",
+        "unknown trajectory kind \"spiral\": expected \"hover\", \"circle\", \"loop\" or \"waypoints\"",
     );
 }
 

@@ -25,7 +25,7 @@ struct Row {
 
 fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
     let mut rows = Vec::new();
-    let outcome = s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
+    let outcome = s.simulation().run(s.initial(), &mut |x: &Sample<'_>| {
         rows.push(Row {
             t: x.time,
             position: x.state.position_i.into(),

@@ -67,11 +67,11 @@ fn fails(from: &str, to: &str, key: &str, at: &str, says: &[&str]) -> ScenarioEr
 fn the_good_scheme_flies_its_constant_voltages_and_probes() {
     let s = parse(GOOD, "good.toml").unwrap();
     let mut seen = Vec::new();
-    s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
+    s.simulation().run(s.initial(), &mut |x: &Sample<'_>| {
         seen.push((x.control.voltages, x.probes.to_vec()));
     });
     assert_eq!(
-        s.simulation.controller.probe_names(),
+        s.simulation().controller.probe_names(),
         ["hover.out.1", "hover.out.2", "hover.out.3", "hover.out.4"]
     );
     assert_eq!(seen.len(), 51);
@@ -260,6 +260,6 @@ fn bad_endpoints_and_probes() {
         "",
         "controller.scheme",
         "[controller.scheme]",
-        &["missing field `output`"],
+        &["missing table [controller.scheme.output]"],
     );
 }

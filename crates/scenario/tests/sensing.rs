@@ -20,7 +20,7 @@ struct Row {
 
 fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
     let mut rows = Vec::new();
-    let outcome = s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
+    let outcome = s.simulation().run(s.initial(), &mut |x: &Sample<'_>| {
         let e = x
             .estimate
             .expect("sensors fly: the sample carries the estimate");
@@ -47,10 +47,10 @@ fn fly(s: &Scenario) -> (Outcome, Vec<Row>) {
 #[test]
 fn the_noisy_circle_flies_on_the_estimate_and_the_estimate_tracks_the_truth() {
     let s = parse(NOISY, "paper-circle-noisy.toml").unwrap();
-    assert!(s.simulation.sensing.is_some());
+    assert!(s.simulation().sensing.is_some());
     let (outcome, rows) = fly(&s);
     assert!(outcome.status.is_ok(), "{:?}", outcome.status);
-    let tenth = s.simulation.clock.duration() / 10.0;
+    let tenth = s.simulation().clock.duration() / 10.0;
     let max_after = rows
         .iter()
         .filter(|r| r.t >= tenth)
@@ -130,23 +130,23 @@ fn other_seeds_fly_the_circle_too() {
 #[test]
 fn without_sensors_the_controller_reads_the_truth() {
     let s = parse(CIRCLE, "paper-circle.toml").unwrap();
-    assert!(s.simulation.sensing.is_none());
+    assert!(s.simulation().sensing.is_none());
     let mut saw_estimate = false;
     let short = CIRCLE.replace("duration = 60.0", "duration = 0.5");
     let s2 = parse(&short, "c.toml").unwrap();
-    let outcome = s2.simulation.run(s2.initial, &mut |x: &Sample<'_>| {
+    let outcome = s2.simulation().run(s2.initial(), &mut |x: &Sample<'_>| {
         saw_estimate |= x.estimate.is_some();
     });
     assert!(!saw_estimate);
     assert!(outcome.summary.estimation.is_none());
-    assert!(!s.raw.to_toml().contains("[sensors"));
+    assert!(!s.to_toml().contains("[sensors"));
 }
 
 #[test]
 fn every_sensor_key_defaults_and_check_prints_them() {
     let base = CIRCLE.to_owned() + "\n[sensors]\n[sensors.position]\n";
     let s = parse(&base, "c.toml").unwrap();
-    let printed = s.raw.to_toml();
+    let printed = s.to_toml();
     for key in [
         "imu_rate = 1000.0",
         "[sensors.gyro]",
@@ -160,10 +160,10 @@ fn every_sensor_key_defaults_and_check_prints_them() {
     }
     // The printed file parses back to the same scenario.
     let again = parse(&printed, "printed.toml").unwrap();
-    assert_eq!(again.raw, s.raw);
-    assert_eq!(again.simulation.sensing, s.simulation.sensing);
+    assert_eq!(again.resolved(), s.resolved());
+    assert_eq!(again.simulation().sensing, s.simulation().sensing);
     // The accelerometer's defaults are its own, not the gyro's.
-    let cfg = s.simulation.sensing.unwrap();
+    let cfg = s.simulation().sensing.clone().unwrap();
     assert!(cfg.sensors().accelerometer.noise_density > 5.0 * cfg.sensors().gyro.noise_density);
 }
 

@@ -85,7 +85,7 @@ fn fails(from: &str, to: &str) -> ScenarioError {
 #[test]
 fn the_world_parses_and_resolves_its_defaults() {
     let s = parse(GOOD, "good.toml").unwrap();
-    let env = &s.simulation.environment;
+    let env = &s.simulation().environment;
     let wind = env.wind().unwrap();
     assert_eq!(wind.gusts().len(), 2);
     let d = wind.dryden().unwrap();
@@ -96,17 +96,17 @@ fn the_world_parses_and_resolves_its_defaults() {
     assert_eq!(d.altitude(), DrydenAltitude::Vehicle);
     assert_eq!(env.ground().unwrap().friction(), 0.5);
     assert_eq!(env.disturbances().len(), 2);
-    let aero = s.simulation.vehicle.aero().unwrap();
+    let aero = s.simulation().vehicle.aero().unwrap();
     // The rotor inertia defaults to the motor's passport value.
     assert_eq!(aero.gyroscopic_inertia, Some(2.0e-5));
     assert_eq!(aero.reaction_inertia, None);
     // Starting on the ground below the circle's start.
-    assert_eq!(s.initial.position_i.z, 0.0);
+    assert_eq!(s.initial().position_i.z, 0.0);
     // `check` prints the resolved file, and it reads back the same.
-    let printed = s.raw.to_toml();
+    let printed = s.to_toml();
     assert!(printed.contains("airspeed = 4.0"), "{printed}");
     let again = parse(&printed, "printed.toml").unwrap();
-    assert_eq!(again.raw, s.raw);
+    assert_eq!(again.resolved(), s.resolved());
 }
 
 #[test]
@@ -134,14 +134,14 @@ fn bad_world_values_name_key_and_line() {
         &e,
         "disturbance[1].kind",
         line_of("kind = \"torque\""),
-        "unknown variant",
+        "unknown value \"push\"",
     );
     let e = fails("frame = \"body\"", "frame = \"wing\"");
     check(
         &e,
         "disturbance[1].frame",
         line_of("frame = \"body\""),
-        "unknown variant",
+        "unknown value \"wing\": expected \"inertial\" or \"body\"",
     );
     let e = fails("start = 0.3", "start = -0.3");
     check(&e, "disturbance[1].start", line_of("start = 0.3"), ">= 0");
@@ -155,13 +155,18 @@ fn bad_world_values_name_key_and_line() {
         "after the take-off",
     );
     let e = fails("gyroscopic = true", "gyroscpic = true");
-    check(&e, "aero.gyroscpic", line_of("gyroscopic"), "unknown field");
+    check(
+        &e,
+        "aero.gyroscpic",
+        line_of("gyroscopic"),
+        "unknown key `gyroscpic` in [aero]; did you mean `gyroscopic`?",
+    );
     let e = fails("[wind.dryden]", "[wind.turbulence]");
     check(
         &e,
         "wind.turbulence",
         line_of("[wind.dryden]"),
-        "unknown field",
+        "unknown key `turbulence` in [wind]",
     );
 }
 
@@ -180,7 +185,7 @@ fn rotor_inertia_is_needed_for_the_gyroscopic_torque() {
     );
     let s = parse(&ok, "ok.toml").unwrap();
     assert_eq!(
-        s.simulation.vehicle.aero().unwrap().gyroscopic_inertia,
+        s.simulation().vehicle.aero().unwrap().gyroscopic_inertia,
         Some(3.0e-5)
     );
 }

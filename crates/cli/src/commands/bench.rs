@@ -156,8 +156,8 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
     assert!(repeats >= 1, "at least one run");
     let label = format!("{SCENARIO} (built-in)");
     let s = quatcopter_scenario::parse(text, &label)?;
-    let steps = s.simulation.clock.steps();
-    let simulated = s.simulation.clock.duration();
+    let steps = s.simulation().clock.steps();
+    let simulated = s.simulation().clock.duration();
 
     let per_s = |seconds: &[f64]| {
         let rates: Vec<f64> = seconds.iter().map(|t| steps as f64 / t).collect();
@@ -213,14 +213,14 @@ fn timed(repeats: usize, mut run: impl FnMut() -> f64) -> Vec<f64> {
 
 /// Seconds for `steps` RK4 steps of the plant, voltages held at hover.
 fn dynamics_seconds(s: &Scenario, steps: u64) -> f64 {
-    let sim = &s.simulation;
+    let sim = s.simulation();
     let (vehicle, environment) = (&sim.vehicle, &sim.environment);
     let dt = sim.clock.dt();
     let hover = vehicle.hover_speed(environment.gravity()) / vehicle.motor().idle_speed();
     let input = Input {
         voltages: Vector4::repeat(hover),
     };
-    let mut state = s.initial;
+    let mut state = s.initial();
     let start = Instant::now();
     for _ in 0..steps {
         let input = black_box(&input);
@@ -237,11 +237,11 @@ fn dynamics_seconds(s: &Scenario, steps: u64) -> f64 {
 /// the vehicle hovering at the start (both through `black_box`, so nothing
 /// is hoisted out of the loop).
 fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
-    let sim = &s.simulation;
+    let sim = s.simulation();
     let reference = sim.trajectory.reference(1.0);
     let state = State {
         velocity_i: Vector3::zeros(),
-        ..s.initial
+        ..s.initial()
     };
     let Controller::Preset(cascade) = &sim.controller else {
         unreachable!("the bench scenario flies the preset cascade")
@@ -256,14 +256,14 @@ fn cascade_seconds(s: &Scenario, steps: u64) -> f64 {
 /// Seconds for `steps` computations of the scheme of `scheme` on the inputs
 /// of [`cascade_seconds`] (taken from `s`, the preset scenario).
 fn scheme_seconds(scheme: &Scenario, s: &Scenario, steps: u64) -> f64 {
-    let Some(built) = scheme.simulation.controller.scheme() else {
+    let Some(built) = scheme.simulation().controller.scheme() else {
         unreachable!("{SCHEME_SCENARIO} is a scheme")
     };
     let mut built = built.clone();
-    let reference = s.simulation.trajectory.reference(1.0);
+    let reference = s.simulation().trajectory.reference(1.0);
     let state = State {
         velocity_i: Vector3::zeros(),
-        ..s.initial
+        ..s.initial()
     };
     let start = Instant::now();
     for _ in 0..steps {
@@ -275,7 +275,7 @@ fn scheme_seconds(scheme: &Scenario, s: &Scenario, steps: u64) -> f64 {
 /// Seconds for the whole scenario through `Simulation::run`, no observer.
 fn full_step_seconds(s: &Scenario) -> f64 {
     let start = Instant::now();
-    let outcome = s.simulation.run(black_box(s.initial), &mut ());
+    let outcome = s.simulation().run(black_box(s.initial()), &mut ());
     let seconds = start.elapsed().as_secs_f64();
     black_box(outcome);
     seconds
@@ -292,14 +292,14 @@ struct EndToEnd {
 fn end_to_end(text: &str, label: &str, dir: &Path) -> Result<EndToEnd, CliError> {
     let start = Instant::now();
     let s = quatcopter_scenario::parse(black_box(text), label)?;
-    let mut log = LogWriter::create(dir, &log::columns(&s.simulation))?;
+    let mut log = LogWriter::create(dir, &log::columns(s.simulation()))?;
     let loop_start = Instant::now();
     let outcome = s
-        .simulation
-        .run(s.initial, &mut |sample: &Sample<'_>| log.write(sample));
+        .simulation()
+        .run(s.initial(), &mut |sample: &Sample<'_>| log.write(sample));
     let loop_time = loop_start.elapsed().as_secs_f64();
     let (_, rows) = log.finish()?;
-    let summary = SummaryFile::new(label, &outcome, rows, s.seed, loop_time);
+    let summary = SummaryFile::new(label, &outcome, rows, s.seed(), loop_time);
     let json = serde_json::to_string_pretty(&summary)
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     write_atomic(dir, "summary.json", format!("{json}\n").as_bytes())?;

@@ -71,13 +71,13 @@ pub struct BatchReport {
 /// `n` vehicles of scenario `s`, vehicle `i` starting `i mod 1000` mm
 /// further out along x.
 fn specs(s: &Scenario, n: usize) -> Result<Vec<VehicleSpec>, CliError> {
-    let base =
-        VehicleSpec::from_simulation(&s.simulation, s.initial, s.seed).map_err(bench_error)?;
+    let base = VehicleSpec::from_simulation(s.simulation(), s.initial(), s.seed())
+        .map_err(bench_error)?;
     Ok((0..n)
         .map(|i| {
             let mut spec = base.clone();
             spec.initial.position_i += Vector3::new(1e-3 * (i % 1000) as f64, 0.0, 0.0);
-            spec.seed = s.seed.wrapping_add(i as u64);
+            spec.seed = s.seed().wrapping_add(i as u64);
             spec
         })
         .collect())
@@ -95,7 +95,7 @@ pub fn measure(
     work: u64,
     repeats: usize,
 ) -> Result<BatchReport, CliError> {
-    let dt = s.simulation.clock.dt();
+    let dt = s.simulation().clock.dt();
     let mut figures = Vec::with_capacity(sizes.len());
     for &n in sizes {
         let mut batch = Batch::new(dt, &specs(s, n)?).map_err(bench_error)?;

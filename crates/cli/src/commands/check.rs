@@ -7,7 +7,7 @@ use crate::error::CliError;
 pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
-    let sim = &s.simulation;
+    let sim = s.simulation();
     let v = &sim.vehicle;
     let g = sim.environment.gravity();
     let clock = &sim.clock;
@@ -17,7 +17,7 @@ pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
         "# {}: valid. Resolved scenario, every default filled in:\n",
         source.label
     );
-    print!("{}", s.raw.to_toml());
+    print!("{}", s.to_toml());
     println!("\n# Derived:");
     println!(
         "#   motor time constant t_c = {} s",

@@ -9,6 +9,8 @@ mod scenarios;
 mod scheme;
 mod sweep;
 
+pub use sweep::SweepArgs;
+
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -26,14 +28,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         } => run::run(&scenario, out.as_deref(), quiet, plots),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario } => check::check(&scenario),
-        Command::Sweep {
-            scenario,
-            runs,
-            vary,
-            out,
-            quiet,
-            engine,
-        } => sweep::sweep(&scenario, runs, &vary, out.as_deref(), quiet, engine),
+        Command::Sweep(args) => sweep::sweep(&args),
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),

@@ -26,11 +26,11 @@ pub fn write(
     scenario: Option<&quatcopter_scenario::Scenario>,
 ) -> Result<usize, CliError> {
     let limits = quatcopter_plot::Limits {
-        max_rotor_speed: scenario.map(|s| s.simulation.vehicle.motor().max_speed()),
+        max_rotor_speed: scenario.map(|s| s.simulation().vehicle.motor().max_speed()),
         snapshot_times: scenario.and_then(|s| {
             crate::output::replay::paper_ghost_times(
-                &s.simulation.trajectory,
-                s.simulation.clock.duration(),
+                &s.simulation().trajectory,
+                s.simulation().clock.duration(),
             )
         }),
     };

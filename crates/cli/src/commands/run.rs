@@ -25,12 +25,12 @@ pub fn run(
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
     std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
-    let clock = s.simulation.clock;
-    let mut log = LogWriter::create(&dir, &log::columns(&s.simulation))?;
+    let clock = s.simulation().clock;
+    let mut log = LogWriter::create(&dir, &log::columns(s.simulation()))?;
     let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
     let mut progress = Progress::new(clock.steps(), quiet);
     let start = Instant::now();
-    let outcome = s.simulation.run(s.initial, &mut |sample: &Sample<'_>| {
+    let outcome = s.simulation().run(s.initial(), &mut |sample: &Sample<'_>| {
         log.write(sample);
         replay.push(sample);
         progress.update(sample.tick);
@@ -39,11 +39,11 @@ pub fn run(
     progress.finish();
 
     let (log_path, rows) = log.finish()?;
-    let summary = SummaryFile::new(&source.label, &outcome, rows, s.seed, wall_time);
+    let summary = SummaryFile::new(&source.label, &outcome, rows, s.seed(), wall_time);
     let json = serde_json::to_string_pretty(&summary)
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     write_atomic(&dir, "summary.json", format!("{json}\n").as_bytes())?;
-    write_atomic(&dir, "scenario.toml", s.raw.to_toml().as_bytes())?;
+    write_atomic(&dir, "scenario.toml", s.to_toml().as_bytes())?;
     let replay_note = match replay.render() {
         Ok(html) => {
             write_atomic(&dir, "replay.html", html.as_bytes())?;

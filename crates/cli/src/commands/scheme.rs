@@ -15,7 +15,7 @@ use crate::output::write_atomic;
 pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
-    let sim = &s.simulation;
+    let sim = s.simulation();
     let (scheme, note) = match &sim.controller {
         Controller::Scheme(scheme) => ((**scheme).clone(), ""),
         Controller::Preset(cascade) => {

@@ -173,7 +173,7 @@ mod tests {
     fn scheme() -> Scheme {
         let text = crate::builtin::get("paper-circle-scheme").unwrap();
         let s = quatcopter_scenario::parse(text, "paper-circle-scheme").unwrap();
-        s.simulation.controller.scheme().unwrap().clone()
+        s.simulation().controller.scheme().unwrap().clone()
     }
 
     #[test]

@@ -37,9 +37,9 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
 
 impl ReplayCollector {
     pub fn new(title: &str, scenario: &Scenario, rows: usize) -> Self {
-        let rotors = scenario.simulation.vehicle.rotors();
+        let rotors = scenario.simulation().vehicle.rotors();
         let objects = scenario
-            .objects
+            .objects()
             .iter()
             .map(|o| match o {
                 SceneObject::CircleCenter { position } => quatcopter_replay::SceneObject::Robot {
@@ -70,8 +70,8 @@ impl ReplayCollector {
             },
             last_desired: None,
             ghosts: paper_ghost_times(
-                &scenario.simulation.trajectory,
-                scenario.simulation.clock.duration(),
+                &scenario.simulation().trajectory,
+                scenario.simulation().clock.duration(),
             ),
         }
     }

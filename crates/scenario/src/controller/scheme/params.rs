@@ -299,13 +299,24 @@ impl<'a> Params<'a> {
         }
     }
 
-    /// Rejects parameters that were not read.
+    /// Rejects parameters that were not read; a parameter read but not in
+    /// [`super::kinds::params_of`] is a bug named here.
     pub(crate) fn finish(self) -> Result<(), ParamIssue> {
+        let listed = super::kinds::params_of(self.kind);
+        if let Some(k) = self.used.iter().find(|k| !listed.contains(k)) {
+            return Err((
+                None,
+                format!(
+                    "internal error: a {} block reads `{k}`, which params_of does not list",
+                    self.kind
+                ),
+            ));
+        }
         if let Some(k) = self.table.keys().find(|k| !self.used.contains(k.as_str())) {
-            let takes = if self.used.is_empty() {
+            let takes = if listed.is_empty() {
                 "none".to_owned()
             } else {
-                self.used.iter().copied().collect::<Vec<_>>().join(", ")
+                listed.join(", ")
             };
             return Err(issue(
                 k,

@@ -46,6 +46,36 @@ pub const KINDS: &[&str] = &[
     "demux",
 ];
 
+/// The parameters each kind takes (what `docs/scenario.md` documents; a
+/// kind that reads a parameter not listed here fails to build).
+#[must_use]
+pub fn params_of(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "position_control" => &["kp", "kv", "feedforward"],
+        "thrust_tilt" | "weight" => &["mass", "gravity"],
+        "attitude_control" => &["kp", "kv", "error"],
+        "quaternion_error" => &["error"],
+        "mixer" => &["allocation"],
+        "actuator" => &["motor_gain"],
+        "constant" => &["value", "quaternion"],
+        "unit_delay" => &["initial", "quaternion"],
+        "gain" => &["k"],
+        "sum" => &["signs"],
+        "saturation" | "dead_zone" => &["lower", "upper"],
+        "rate_limiter" => &["rising", "falling", "initial"],
+        "low_pass" => &["time_constant", "initial"],
+        "pid" => &["kp", "ki", "kd", "lower", "upper"],
+        "switch" => &["criterion", "threshold"],
+        "time_switch" => &["at", "at_exactly"],
+        "step" => &["time", "before", "after"],
+        "ramp" => &["start", "slope", "initial"],
+        "sine" => &["amplitude", "frequency", "phase", "bias"],
+        "schedule" => &["times", "values", "interpolation"],
+        "mux" | "demux" => &["size"],
+        _ => &[],
+    }
+}
+
 /// What blocks need from the rest of the scenario.
 pub(crate) struct Context<'a> {
     pub(crate) vehicle: &'a Vehicle,

@@ -28,27 +28,30 @@ use quatcopter_core::scheme::{Block, BlockSpec, Endpoint, Place, Scheme, SchemeS
 use quatcopter_core::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
 
+use crate::context::Ctx;
 use crate::error::ScenarioError;
-use crate::locate::span_of;
 
-pub use kinds::KINDS;
+pub use kinds::{KINDS, params_of};
+
+/// The keys of a block other than its parameters.
+pub const BLOCK_KEYS: &[&str] = &["name", "kind", "inputs"];
 
 /// `[controller.scheme]`.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScheme {
     /// Block outputs to log (`block.port`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub probes: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probes: Option<Vec<String>>,
     /// `[controller.scheme.output]`: `port = "block.port"`; `voltages` is
     /// required, the rest are logged as the cascade's signals.
     pub output: BTreeMap<String, String>,
     /// `[[controller.scheme.block]]`.
-    #[serde(default)]
-    pub block: Vec<RawBlock>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block: Option<Vec<RawBlock>>,
     /// `[[controller.scheme.wire]]`: wires drawn apart from the blocks.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub wire: Vec<RawWire>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wire: Option<Vec<RawWire>>,
 }
 
 /// One `[[controller.scheme.block]]`.
@@ -78,29 +81,17 @@ pub struct RawWire {
 
 const PREFIX: &str = "controller.scheme";
 
-struct Keys<'a> {
-    text: &'a str,
-    file: &'a str,
-}
-
-impl Keys<'_> {
-    fn error(&self, key: String, message: impl Into<String>) -> ScenarioError {
-        let span = span_of(self.text, &key);
-        ScenarioError::at(self.text, self.file, Some(key), span, message)
-    }
-}
-
-fn endpoint(keys: &Keys<'_>, key: &str, s: &str) -> Result<Endpoint, ScenarioError> {
+fn endpoint(cx: &Ctx<'_>, key: &str, s: &str) -> Result<Endpoint, ScenarioError> {
     Endpoint::parse(s).ok_or_else(|| {
-        keys.error(
-            key.to_owned(),
+        cx.error(
+            key,
             format!("expected \"block.port\" (e.g. \"sensor.position\"), got \"{s}\""),
         )
     })
 }
 
 /// Builds the scheme for `vehicle` in `environment` at the control period
-/// `dt` [s]. `text` and `file` place the errors.
+/// `dt` [s], with at most `cx.limits.scheme_blocks` blocks.
 ///
 /// # Errors
 /// A [`ScenarioError`] at the key of the block, wire, output or probe at
@@ -108,14 +99,24 @@ fn endpoint(keys: &Keys<'_>, key: &str, s: &str) -> Result<Endpoint, ScenarioErr
 /// parameters out of range, and every error of [`Scheme::build`].
 pub(crate) fn build(
     raw: &RawScheme,
-    text: &str,
-    file: &str,
+    cx: &Ctx<'_>,
     vehicle: &Vehicle,
     environment: &Environment,
     dt: f64,
 ) -> Result<Scheme, ScenarioError> {
-    let keys = Keys { text, file };
-    let cx = kinds::Context {
+    let keys = cx;
+    let blocks = raw.block.as_deref().unwrap_or_default();
+    if blocks.len() > cx.limits.scheme_blocks {
+        return Err(cx.error(
+            format!("{PREFIX}.block"),
+            format!(
+                "{} blocks, above the limit of {} (`--max-blocks` raises it)",
+                blocks.len(),
+                cx.limits.scheme_blocks
+            ),
+        ));
+    }
+    let kx = kinds::Context {
         vehicle,
         environment,
         dt,
@@ -124,9 +125,9 @@ pub(crate) fn build(
     // The key each wire came from, for errors.
     let mut wire_keys = Vec::new();
     let mut block_keys = Vec::new();
-    for (i, b) in raw.block.iter().enumerate() {
+    for (i, b) in blocks.iter().enumerate() {
         let key = format!("{PREFIX}.block[{i}]");
-        let block = match kinds::block(&b.kind, &b.params, &cx) {
+        let block = match kinds::block(&b.kind, &b.params, &kx) {
             None => {
                 return Err(keys.error(
                     format!("{key}.kind"),
@@ -152,7 +153,7 @@ pub(crate) fn build(
         for (port, from) in &b.inputs {
             let k = format!("{key}.inputs.{port}");
             spec.wires.push(Wire {
-                from: endpoint(&keys, &k, from)?,
+                from: endpoint(keys, &k, from)?,
                 to: Endpoint {
                     block: b.name.clone(),
                     port: port.clone(),
@@ -161,11 +162,11 @@ pub(crate) fn build(
             wire_keys.push(k);
         }
     }
-    for (i, w) in raw.wire.iter().enumerate() {
+    for (i, w) in raw.wire.iter().flatten().enumerate() {
         let k = format!("{PREFIX}.wire[{i}]");
         spec.wires.push(Wire {
-            from: endpoint(&keys, &format!("{k}.from"), &w.from)?,
-            to: endpoint(&keys, &format!("{k}.to"), &w.to)?,
+            from: endpoint(keys, &format!("{k}.from"), &w.from)?,
+            to: endpoint(keys, &format!("{k}.to"), &w.to)?,
         });
         wire_keys.push(k);
     }
@@ -177,7 +178,7 @@ pub(crate) fn build(
     for (port, from) in &raw.output {
         let k = format!("{PREFIX}.output.{port}");
         spec.wires.push(Wire {
-            from: endpoint(&keys, &k, from)?,
+            from: endpoint(keys, &k, from)?,
             to: Endpoint {
                 block: "output".into(),
                 port: port.clone(),
@@ -185,20 +186,22 @@ pub(crate) fn build(
         });
         wire_keys.push(k);
     }
-    for (i, p) in raw.probes.iter().enumerate() {
+    for (i, p) in raw.probes.iter().flatten().enumerate() {
         spec.probes
-            .push(endpoint(&keys, &format!("{PREFIX}.probes[{i}]"), p)?);
+            .push(endpoint(keys, &format!("{PREFIX}.probes[{i}]"), p)?);
     }
     Scheme::build(&spec).map_err(|e| {
         // An unconnected input of a block without `inputs` points at its name.
         if let Place::Block(i) = e.place
             && e.message.contains("not connected")
-            && i < raw.block.len()
-            && raw.block[i].inputs.is_empty()
+            && i < blocks.len()
+            && blocks[i].inputs.is_empty()
         {
             let key = format!("{}.inputs", block_keys[i]);
-            let span = span_of(text, &format!("{}.name", block_keys[i]));
-            return ScenarioError::at(text, file, Some(key), span, e.message);
+            let span = cx
+                .text
+                .and_then(|t| crate::document::span_of(t, &format!("{}.name", block_keys[i])));
+            return ScenarioError::at(cx.text, cx.file, Some(key), span, e.message);
         }
         let key = match e.place {
             Place::Block(i) => {
@@ -214,6 +217,6 @@ pub(crate) fn build(
             Place::Wire(i) => wire_keys[i].clone(),
             Place::Probe(i) => format!("{PREFIX}.probes[{i}]"),
         };
-        keys.error(key, e.message)
+        cx.error(key, e.message)
     })
 }

@@ -1,0 +1,412 @@
+//! The whole scenario: the file's sections as read ([`RawScenario`]), every
+//! default filled in ([`Resolved`], what `quatcopter check` prints), and
+//! the simulation built from them ([`Scenario`]).
+
+use std::sync::Arc;
+
+use quatcopter_core::dynamics::State;
+use quatcopter_core::environment::Environment as CoreEnvironment;
+use quatcopter_core::nalgebra::Vector3;
+use quatcopter_core::sim::{Clock, Sensing, Simulation};
+use serde::{Deserialize, Serialize};
+use toml::{Table, Value};
+
+use crate::context::Ctx;
+use crate::controller::{self, Controller, RawController};
+use crate::error::ScenarioError;
+use crate::estimator::{self, Estimator, RawEstimator};
+use crate::initial::{self, Initial, RawInitial};
+use crate::limits::Limits;
+use crate::sensors::{self, RawSensors, Sensors};
+use crate::sim::{self, RawSim, Sim};
+use crate::trajectory::{self, RawTrajectory, Trajectory};
+use crate::vehicle::{self, MotorForm, RawVehicle, Vehicle};
+use crate::world::{
+    Aero, Disturbance, Environment, Ground, Mission, RawAero, RawDisturbance, RawEnvironment,
+    RawGround, RawMission, RawWind, Wind, aero, disturbance, environment, ground, mission, wind,
+};
+
+/// Something in the scene that is not the vehicle (for the visualisation).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SceneObject {
+    /// The object a circle flies around, standing on the ground at its centre.
+    CircleCenter {
+        /// m.
+        position: Vector3<f64>,
+    },
+    /// A marked point (a waypoint, the loop's recovery point).
+    Marker {
+        /// m.
+        position: Vector3<f64>,
+        /// Short label.
+        label: String,
+    },
+}
+
+/// The top-level tables as serde reads them; `[trajectory]` is read after,
+/// by its `kind` ([`crate::trajectory`]). The schema ([`crate::schema`]) is
+/// traced from this struct.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Sections {
+    sim: RawSim,
+    environment: Option<RawEnvironment>,
+    vehicle: RawVehicle,
+    controller: Option<RawController>,
+    trajectory: Table,
+    initial: Option<RawInitial>,
+    sensors: Option<RawSensors>,
+    estimator: Option<RawEstimator>,
+    wind: Option<RawWind>,
+    aero: Option<RawAero>,
+    ground: Option<RawGround>,
+    disturbance: Option<Vec<RawDisturbance>>,
+    mission: Option<RawMission>,
+}
+
+/// A scenario as its file gives it: each section's raw form, `None` (and
+/// `None` fields) where the file leaves a default.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RawScenario {
+    /// `[sim]`.
+    pub sim: RawSim,
+    /// `[environment]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub environment: Option<RawEnvironment>,
+    /// `[vehicle]`.
+    pub vehicle: RawVehicle,
+    /// `[controller]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub controller: Option<RawController>,
+    /// `[trajectory]`.
+    pub trajectory: RawTrajectory,
+    /// `[initial]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial: Option<RawInitial>,
+    /// `[sensors]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<RawSensors>,
+    /// `[estimator]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<RawEstimator>,
+    /// `[wind]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind: Option<RawWind>,
+    /// `[aero]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aero: Option<RawAero>,
+    /// `[ground]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground: Option<RawGround>,
+    /// `[[disturbance]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub disturbance: Option<Vec<RawDisturbance>>,
+    /// `[mission]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mission: Option<RawMission>,
+}
+
+/// A scenario with every default filled in: what `quatcopter check` prints
+/// and a run writes as `scenario.toml` ([`Scenario::to_toml`]). Optional
+/// sections that are off stay absent.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Resolved {
+    /// `[sim]`.
+    pub sim: Sim,
+    /// `[environment]`.
+    pub environment: Environment,
+    /// `[vehicle]`.
+    pub vehicle: Vehicle,
+    /// `[controller]`.
+    pub controller: Controller,
+    /// `[trajectory]`.
+    pub trajectory: Trajectory,
+    /// `[initial]`.
+    pub initial: Initial,
+    /// `[sensors]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<Sensors>,
+    /// `[estimator]` (with `[sensors]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<Estimator>,
+    /// `[wind]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind: Option<Wind>,
+    /// `[aero]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aero: Option<Aero>,
+    /// `[ground]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ground: Option<Ground>,
+    /// `[[disturbance]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub disturbance: Vec<Disturbance>,
+    /// `[mission]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mission: Option<Mission>,
+}
+
+/// A validated scenario, ready to run: its raw and resolved forms and the
+/// simulation built from them. Changed only through [`Scenario::set`] and
+/// its kin, which validate the change as the file would be.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub(crate) file: String,
+    /// The text it was read from, to place errors of later changes.
+    pub(crate) text: Option<Arc<str>>,
+    pub(crate) limits: Limits,
+    pub(crate) raw: RawScenario,
+    resolved: Resolved,
+    simulation: Simulation,
+    initial: State,
+    objects: Vec<SceneObject>,
+}
+
+impl Scenario {
+    /// Vehicle, world, controller, reference and clock.
+    #[must_use]
+    pub fn simulation(&self) -> &Simulation {
+        &self.simulation
+    }
+
+    /// The state at `t = 0`.
+    #[must_use]
+    pub fn initial(&self) -> State {
+        self.initial
+    }
+
+    /// `sim.seed`.
+    #[must_use]
+    pub fn seed(&self) -> u64 {
+        self.resolved.sim.seed
+    }
+
+    /// Objects to draw.
+    #[must_use]
+    pub fn objects(&self) -> &[SceneObject] {
+        &self.objects
+    }
+
+    /// The sections as the file gives them.
+    #[must_use]
+    pub fn raw(&self) -> &RawScenario {
+        &self.raw
+    }
+
+    /// Every section with every default filled in.
+    #[must_use]
+    pub fn resolved(&self) -> &Resolved {
+        &self.resolved
+    }
+
+    /// The file name errors show.
+    #[must_use]
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// The limits it was validated within.
+    #[must_use]
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// The scenario as TOML, every default filled in (read back, it gives
+    /// the same scenario).
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.resolved)
+            .unwrap_or_else(|e| format!("# could not print the scenario: {e}\n"))
+    }
+
+    /// Reads and validates the file's table (`text`, if any, places the
+    /// errors; errors about `overridden` keys point at no line).
+    pub(crate) fn from_table(
+        table: Table,
+        text: Option<Arc<str>>,
+        file: &str,
+        limits: &Limits,
+        overridden: &[String],
+    ) -> Result<Self, ScenarioError> {
+        let cx = Ctx {
+            text: text.as_deref(),
+            file,
+            limits,
+            overridden,
+        };
+        let raw = read(table, &cx)?;
+        Self::validate(raw, text.clone(), &cx)
+    }
+
+    /// Validates `raw` into a scenario.
+    pub(crate) fn validate(
+        raw: RawScenario,
+        text: Option<Arc<str>>,
+        cx: &Ctx<'_>,
+    ) -> Result<Self, ScenarioError> {
+        let rate = raw.controller.as_ref().and_then(|c| c.rate);
+        let (sim, clock) = sim::resolve(&raw.sim, rate, cx)?;
+        let env = environment::resolve(raw.environment.as_ref(), cx)?;
+        let (vehicle, mut core_vehicle) = vehicle::resolve(&raw.vehicle, env.gravity, cx)?;
+        let hover_speed = core_vehicle.hover_speed(env.gravity);
+        let aero = match &raw.aero {
+            None => None,
+            Some(a) => {
+                let passport = match vehicle.motor.form {
+                    MotorForm::Passport { inertia, .. } => Some(inertia),
+                    MotorForm::TimeConstant(_) => None,
+                };
+                let (aero, core) = aero::resolve(a, passport, cx)?;
+                core_vehicle = core_vehicle.with_aero(core);
+                Some(aero)
+            }
+        };
+        let mut core_env =
+            CoreEnvironment::new(env.gravity).map_err(|e| cx.param("environment", e))?;
+        let wind = match &raw.wind {
+            None => None,
+            Some(w) => {
+                let (wind, core) = wind::resolve(w, sim.seed, cx)?;
+                core_env = core_env.with_wind(core);
+                Some(wind)
+            }
+        };
+        let ground = match &raw.ground {
+            None => None,
+            Some(g) => {
+                let (ground, core) = ground::resolve(g, cx)?;
+                core_env = core_env.with_ground(core);
+                Some(ground)
+            }
+        };
+        let mut disturbances = Vec::new();
+        let mut core_disturbances = Vec::new();
+        for (i, d) in raw.disturbance.iter().flatten().enumerate() {
+            let (d, core) = disturbance::resolve(d, i, cx)?;
+            disturbances.push(d);
+            core_disturbances.push(core);
+        }
+        if !core_disturbances.is_empty() {
+            core_env = core_env.with_disturbances(core_disturbances);
+        }
+        let controller = controller::resolve(raw.controller.as_ref(), cx)?;
+        let core_controller = controller::build(&controller, &core_vehicle, &core_env, &clock, cx)?;
+        let (trajectory, built) = trajectory::resolve(&raw.trajectory, cx)?;
+        let (mission, core_trajectory) = match &raw.mission {
+            None => (None, built.trajectory),
+            Some(m) => {
+                let (m, t) = mission::resolve(m, built.trajectory, cx)?;
+                (Some(m), t)
+            }
+        };
+        let start = core_trajectory
+            .reference(0.0)
+            .position()
+            .copied()
+            .unwrap_or(built.start);
+        let (initial, state) = initial::resolve(
+            raw.initial.as_ref(),
+            &initial::Defaults {
+                position: (start, &built.start_key),
+                hover_speed,
+                ground: ground.is_some(),
+            },
+            cx,
+        )?;
+        let (sensors, estimator, sensing) = match &raw.sensors {
+            None => {
+                if raw.estimator.is_some() {
+                    return Err(cx.error(
+                        "estimator",
+                        "an estimator needs sensors: add a [sensors] section (or remove [estimator])",
+                    ));
+                }
+                (None, None, None)
+            }
+            Some(s) => {
+                let (sensors, config) = sensors::resolve(s, cx)?;
+                let (estimator, e) = estimator::resolve(raw.estimator.as_ref());
+                let sensing =
+                    Sensing::new(config, e, sim.seed, &clock).map_err(|e| cx.param("", e))?;
+                (Some(sensors), Some(estimator), Some(sensing))
+            }
+        };
+        let simulation = simulation(
+            core_vehicle,
+            core_env,
+            core_controller,
+            core_trajectory,
+            clock,
+            sim.divergence_distance,
+            sensing,
+        );
+        let resolved = Resolved {
+            sim,
+            environment: env,
+            vehicle,
+            controller,
+            trajectory,
+            initial,
+            sensors,
+            estimator,
+            wind,
+            aero,
+            ground,
+            disturbance: disturbances,
+            mission,
+        };
+        Ok(Self {
+            file: cx.file.to_owned(),
+            text,
+            limits: *cx.limits,
+            raw,
+            resolved,
+            simulation,
+            initial: state,
+            objects: built.objects,
+        })
+    }
+}
+
+/// The file's table as raw sections: every key checked against the format
+/// first, then each section read by serde, `[trajectory]` by its kind.
+pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioError> {
+    crate::read::check_keys(&table, cx)?;
+    let s: Sections = crate::read::value(Value::Table(table), "", None, cx)?;
+    Ok(RawScenario {
+        trajectory: trajectory::read(s.trajectory, cx)?,
+        sim: s.sim,
+        environment: s.environment,
+        vehicle: s.vehicle,
+        controller: s.controller,
+        initial: s.initial,
+        sensors: s.sensors,
+        estimator: s.estimator,
+        wind: s.wind,
+        aero: s.aero,
+        ground: s.ground,
+        disturbance: s.disturbance,
+        mission: s.mission,
+    })
+}
+
+/// The one place the core's [`Simulation`] is built.
+fn simulation(
+    vehicle: quatcopter_core::vehicle::Vehicle,
+    environment: CoreEnvironment,
+    controller: quatcopter_core::control::Controller,
+    trajectory: quatcopter_core::trajectory::Trajectory,
+    clock: Clock,
+    divergence_distance: f64,
+    sensing: Option<Sensing>,
+) -> Simulation {
+    Simulation {
+        vehicle,
+        environment,
+        controller,
+        trajectory,
+        clock,
+        divergence_distance,
+        sensing,
+    }
+}
