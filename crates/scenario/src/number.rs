@@ -1,8 +1,8 @@
 //! Numbers as messages echo them: short, whatever their size.
 //!
 //! A value is printed as Rust prints it (the shortest text that reads back
-//! to the same `f64`) while its decimal exponent is between −5 and 15, and
-//! in exponent form outside that (`1e308`, not 309 digits).
+//! to the same `f64`) while its decimal exponent is between −5 and 8, and
+//! in exponent form outside that (`1e9`, `1e308`, not 309 digits).
 //!
 //! ```
 //! use quatcopter_scenario::number::short;
@@ -19,7 +19,7 @@ pub fn short(x: f64) -> String {
         return format!("{x}");
     }
     let exponent = x.abs().log10().floor();
-    if (-5.0..16.0).contains(&exponent) {
+    if (-5.0..9.0).contains(&exponent) {
         format!("{x}")
     } else {
         format!("{x:e}")

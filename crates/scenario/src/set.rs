@@ -242,17 +242,40 @@ impl Scenario {
         }
         let plain: String = strip(key);
         let leaves = schema().leaves();
-        let candidates = leaves
-            .iter()
-            .filter(|(k, _)| k.is_none() || *k == kind)
-            .map(|(_, p)| p.as_str());
         let mut message = "the scenario format has no such key".to_owned();
-        if let Some(c) = closest(&plain, candidates) {
+        let other_kinds: Vec<&str> = leaves
+            .iter()
+            .filter(|(k, p)| *p == plain && k.is_some() && *k != kind)
+            .filter_map(|(k, _)| *k)
+            .collect();
+        if !other_kinds.is_empty() {
+            message = format!(
+                "is a key of a trajectory of kind = {}, not of this one (kind = \"{}\")",
+                crate::schema::quoted(&other_kinds),
+                kind.unwrap_or("?")
+            );
+            return Err(cx.error(key, message));
+        }
+        let here = leaves.iter().filter(|(k, _)| k.is_none() || *k == kind);
+        let (parent, last) = plain.rsplit_once('.').unwrap_or(("", plain.as_str()));
+        let siblings: Vec<&str> = here
+            .clone()
+            .filter_map(|(_, p)| {
+                let (pp, l) = p.rsplit_once('.').unwrap_or(("", p.as_str()));
+                (pp == parent).then_some(l)
+            })
+            .collect();
+        let suggestion = closest(last, siblings.iter().copied())
+            .map(|l| {
+                if parent.is_empty() {
+                    l.to_owned()
+                } else {
+                    format!("{parent}.{l}")
+                }
+            })
+            .or_else(|| closest(&plain, here.map(|(_, p)| p.as_str())).map(str::to_owned));
+        if let Some(c) = suggestion {
             message.push_str(&format!("; did you mean `{c}`?"));
-        } else if let Some(kind) = kind
-            && leaves.iter().any(|(_, p)| *p == plain)
-        {
-            message.push_str(&format!(" for a trajectory of kind = \"{kind}\""));
         }
         Err(cx.error(key, message))
     }

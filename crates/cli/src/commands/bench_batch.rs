@@ -71,8 +71,8 @@ pub struct BatchReport {
 /// `n` vehicles of scenario `s`, vehicle `i` starting `i mod 1000` mm
 /// further out along x.
 fn specs(s: &Scenario, n: usize) -> Result<Vec<VehicleSpec>, CliError> {
-    let base = VehicleSpec::from_simulation(s.simulation(), s.initial(), s.seed())
-        .map_err(bench_error)?;
+    let base =
+        VehicleSpec::from_simulation(s.simulation(), s.initial(), s.seed()).map_err(bench_error)?;
     Ok((0..n)
         .map(|i| {
             let mut spec = base.clone();

@@ -11,7 +11,6 @@ use super::Built;
 use crate::context::Ctx;
 use crate::error::ScenarioError;
 use crate::number::{approx, short};
-use crate::read::MAX_MAGNITUDE;
 use crate::scenario::SceneObject;
 
 /// `kind = "loop"` as the file gives it.
@@ -64,7 +63,13 @@ impl Loop {
     pub const APPROACH_ROLL: f64 = -PI / 9.0;
 }
 
-pub(crate) fn resolve(l: &RawLoop, cx: &Ctx<'_>) -> Result<(Loop, Built), ScenarioError> {
+/// The loop, resolved and built for a vehicle whose thrust at full speed is
+/// `thrust_to_weight` times its weight.
+pub(crate) fn resolve(
+    l: &RawLoop,
+    thrust_to_weight: f64,
+    cx: &Ctx<'_>,
+) -> Result<(Loop, Built), ScenarioError> {
     let approach_roll = cx.finite(
         "trajectory.approach_roll",
         l.approach_roll.unwrap_or(Loop::APPROACH_ROLL),
@@ -74,13 +79,14 @@ pub(crate) fn resolve(l: &RawLoop, cx: &Ctx<'_>) -> Result<(Loop, Built), Scenar
         None => {
             // Level flight at roll φ needs 1/cos φ times the weight.
             let level = 1.0 / approach_roll.cos();
-            if !(approach_roll.abs() < FRAC_PI_2 && level <= MAX_MAGNITUDE) {
+            if !(approach_roll.abs() < FRAC_PI_2 && level <= thrust_to_weight) {
                 return Err(cx.error(
                     "trajectory.approach_roll",
                     format!(
-                        "{} rad: level flight at this roll needs 1/cos(roll) = {} times the weight; keep |approach_roll| below π/2 or give approach_thrust",
+                        "{} rad: level flight at this roll needs 1/cos(roll) = {} times the weight, more than the vehicle's thrust-to-weight ratio {}; give a smaller roll, or approach_thrust",
                         short(approach_roll),
-                        approx(level)
+                        approx(level),
+                        approx(thrust_to_weight)
                     ),
                 ));
             }

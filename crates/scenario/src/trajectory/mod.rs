@@ -133,9 +133,11 @@ pub(crate) struct Built {
     pub(crate) start_key: String,
 }
 
-/// `[trajectory]`, resolved and built.
+/// `[trajectory]`, resolved and built for a vehicle whose full thrust is
+/// `thrust_to_weight` times its weight.
 pub(crate) fn resolve(
     raw: &RawTrajectory,
+    thrust_to_weight: f64,
     cx: &Ctx<'_>,
 ) -> Result<(Trajectory, Built), ScenarioError> {
     Ok(match raw {
@@ -148,7 +150,7 @@ pub(crate) fn resolve(
             (Trajectory::Circle(r), b)
         }
         RawTrajectory::Loop(l) => {
-            let (r, b) = loop_maneuver::resolve(l, cx)?;
+            let (r, b) = loop_maneuver::resolve(l, thrust_to_weight, cx)?;
             (Trajectory::Loop(r), b)
         }
         RawTrajectory::Waypoints(w) => {
