@@ -229,3 +229,20 @@ fn every_key_of_the_schema_can_be_found_and_every_section_is_traced() {
         assert!(keys.contains(&key), "{key} missing from {keys:?}");
     }
 }
+
+#[test]
+fn a_gain_table_with_one_key_keeps_the_papers_other() {
+    let text = EXAMPLE.replace(
+        "[trajectory]",
+        "[controller]\nposition_gains = { kp = 2.0 }\n\n[trajectory]",
+    );
+    let s = parse(&text, "gains.toml").unwrap();
+    assert_eq!(
+        s.get("controller.position_gains.kp").unwrap().as_float(),
+        Some(2.0)
+    );
+    assert_eq!(
+        s.get("controller.position_gains.kv").unwrap().as_float(),
+        Some(0.75)
+    );
+}
