@@ -30,8 +30,7 @@ pub struct SweepArgs {
     /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
     #[arg(long, value_name = "SPEC")]
     vary: Vec<String>,
-    /// Output folder [default: runs/<scenario name>-sweep].
-    #[arg(long)]
+    #[arg(long, help = "Output folder [default: runs/<scenario name>-sweep]")]
     out: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long, short)]
