@@ -11,22 +11,15 @@ pub enum CliError {
     /// The scenario did not validate.
     #[error("{0}")]
     Scenario(#[from] ScenarioError),
-    /// No such file or built-in scenario.
-    #[error("cannot read scenario `{name}`: {source}{hint}")]
-    Read {
-        name: String,
-        source: std::io::Error,
-        hint: String,
-    },
+    /// Reading a scenario or writing a run's files failed.
+    #[error(transparent)]
+    Files(#[from] quatcopter_files::FilesError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Write {
         path: PathBuf,
         source: std::io::Error,
     },
-    /// Plotting failed.
-    #[error("cannot plot: {0}")]
-    Plot(String),
     /// A sweep's specs or one of its runs' scenarios are wrong.
     #[error("{0}")]
     Sweep(String),

@@ -1,6 +1,5 @@
 //! `quatcopter`: run, check and inspect quadcopter scenarios.
 
-mod builtin;
 mod cli;
 mod commands;
 mod error;
@@ -10,6 +9,7 @@ mod progress;
 use std::process::ExitCode;
 
 use clap::Parser;
+use quatcopter_files::builtin;
 
 fn main() -> ExitCode {
     let cli = cli::Cli::parse();

@@ -9,10 +9,8 @@ mod scenarios;
 mod scheme;
 mod sweep;
 
-use std::path::Path;
 use std::process::ExitCode;
 
-use crate::builtin;
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
 
@@ -40,43 +38,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
     }
 }
 
-/// A scenario's text and its name: a file, or else a built-in scenario.
-pub struct Source {
-    /// Shown in messages (the path, or the built-in name).
-    pub label: String,
-    /// Names the output folder.
-    pub name: String,
-    pub text: String,
-}
-
-pub fn load(scenario: &str) -> Result<Source, CliError> {
-    let path = Path::new(scenario);
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok(Source {
-            label: scenario.to_owned(),
-            name: path
-                .file_stem()
-                .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned()),
-            text,
-        }),
-        Err(source) => match builtin::get(scenario) {
-            Some(text) => Ok(Source {
-                label: format!("{scenario} (built-in)"),
-                name: scenario.to_owned(),
-                text: text.to_owned(),
-            }),
-            None => Err(CliError::Read {
-                name: scenario.to_owned(),
-                source,
-                hint: format!(
-                    " (nor is it a built-in scenario: {})",
-                    builtin::SCENARIOS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            }),
-        },
-    }
+/// The scenario `scenario` names: a file, or else a built-in scenario.
+pub fn load(scenario: &str) -> Result<quatcopter_files::Source, CliError> {
+    quatcopter_files::source::load(scenario).map_err(|e| CliError::Files(e.into()))
 }

@@ -1,16 +1,11 @@
-//! `quatcopter run`: fly a scenario, write its files.
+//! `quatcopter run`: fly a scenario, write its files (`quatcopter_files::fly`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
-use quatcopter_core::sim::Sample;
+use quatcopter_files::{FlyOptions, fly};
 
 use crate::error::CliError;
-use crate::output::log::{self, LogWriter};
-use crate::output::replay::ReplayCollector;
-use crate::output::summary::SummaryFile;
-use crate::output::write_atomic;
 use crate::progress::Progress;
 
 pub fn run(
@@ -23,39 +18,31 @@ pub fn run(
     // Validate everything before anything is written.
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
-    std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
-    let clock = s.simulation.clock;
-    let mut log = LogWriter::create(&dir, &log::columns(&s.simulation))?;
-    let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
-    let mut progress = Progress::new(clock.steps(), quiet);
-    let start = Instant::now();
-    let outcome = s.simulation.run(s.initial, &mut |sample: &Sample<'_>| {
-        log.write(sample);
-        replay.push(sample);
-        progress.update(sample.tick);
-    });
-    let wall_time = start.elapsed().as_secs_f64();
+    let mut progress = Progress::new(s.simulation.clock.steps(), quiet);
+    let options = FlyOptions {
+        plots,
+        keep_columns: false,
+    };
+    let flight = fly(
+        &s,
+        &source.label,
+        &source.name,
+        &dir,
+        &options,
+        &mut |tick| {
+            progress.update(tick);
+        },
+    )?;
     progress.finish();
-
-    let (log_path, rows) = log.finish()?;
-    let summary = SummaryFile::new(&source.label, &outcome, rows, s.seed, wall_time);
-    let json = serde_json::to_string_pretty(&summary)
-        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
-    write_atomic(&dir, "summary.json", format!("{json}\n").as_bytes())?;
-    write_atomic(&dir, "scenario.toml", s.raw.to_toml().as_bytes())?;
-    let replay_note = match replay.render() {
-        Ok(html) => {
-            write_atomic(&dir, "replay.html", html.as_bytes())?;
-            "replay.html".to_owned()
-        }
+    let (outcome, summary) = (&flight.outcome, &flight.summary);
+    let replay_note = match &flight.replay {
+        Ok(()) => "replay.html".to_owned(),
         Err(e) => format!("no replay.html ({e})"),
     };
-    let replay_note = if plots {
-        let n = super::plot::write(&log_path, &dir.join("plots"), Some(&s))?;
-        format!("{replay_note}, {n} figures in plots/")
-    } else {
-        replay_note
+    let replay_note = match flight.figures {
+        Some(n) => format!("{replay_note}, {n} figures in plots/"),
+        None => replay_note,
     };
 
     if !quiet {
@@ -66,7 +53,7 @@ pub fn run(
             source.label,
             outcome.status.name(),
             sm.simulated_time,
-            wall_time,
+            summary.wall_time,
             summary.real_time_factor
         );
         println!(
@@ -79,14 +66,12 @@ pub fn run(
             sm.total_rotation.z
         );
         println!(
-            "  wrote {} ({rows} rows), summary.json, scenario.toml, {replay_note} in {}",
-            log_path
-                .file_name()
-                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+            "  wrote log.csv ({} rows), summary.json, scenario.toml, {replay_note} in {}",
+            summary.log_rows,
             dir.display()
         );
     }
-    match summary.stop_reason {
+    match &summary.stop_reason {
         None => Ok(ExitCode::SUCCESS),
         Some(reason) => {
             let message = format!(

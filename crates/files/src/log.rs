@@ -23,7 +23,7 @@ use std::thread::JoinHandle;
 
 use quatcopter_core::sim::{Sample, Simulation};
 
-use crate::error::CliError;
+use crate::error::FilesError;
 
 /// The column names, in order.
 pub const COLUMNS: [&str; 53] = [
@@ -163,44 +163,59 @@ const CHUNK_ROWS: usize = 256;
 /// A chunk of rows, `width` values each, `None` for an empty field.
 type Chunk = Vec<Option<f64>>;
 
-/// Streams rows into `dir/.log.csv.partial`; [`LogWriter::finish`] renames it
-/// to `log.csv`.
+/// The header line of a log with these columns (CSV-quoted where needed).
+fn header_line(header: &[String]) -> io::Result<Vec<u8>> {
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    csv.write_record(header).map_err(io::Error::from)?;
+    csv.into_inner().map_err(|e| e.into_error())
+}
+
+/// Streams log rows as CSV into any writer (a file, a socket, a `Vec<u8>`).
 ///
 /// Logging stays off the simulation's hot path: [`LogWriter::write`] only
 /// appends the row's values to a chunk; a writer thread formats full chunks
-/// (shortest round-trip decimal, `ryu`) into a buffered file and hands the
+/// (shortest round-trip decimal, `ryu`) into a buffered writer and hands the
 /// emptied chunks back for reuse, so a long run allocates nothing per row.
-/// Rows reach the file in order, so the bytes are the same run to run.
-pub struct LogWriter {
+/// Rows reach the writer in order, so the bytes are the same run to run.
+///
+/// ```
+/// use quatcopter_files::log::{LogWriter, columns};
+///
+/// let text = quatcopter_files::builtin::get("hover").unwrap();
+/// let text = text.replace("duration = 30.0", "duration = 0.05");
+/// let s = quatcopter_scenario::parse(&text, "hover").unwrap();
+/// let mut log = LogWriter::new(Vec::new(), &columns(&s.simulation)).unwrap();
+/// s.simulation.run(s.initial, &mut |sample: &quatcopter_core::sim::Sample<'_>| log.write(sample));
+/// let (bytes, rows) = log.finish().unwrap();
+/// let csv = String::from_utf8(bytes).unwrap();
+/// assert_eq!(rows, 6); // t = 0, 0.01, ..., 0.05
+/// assert_eq!(csv.lines().count(), 1 + 6);
+/// assert!(csv.starts_with("t,x,y,z,"));
+/// ```
+pub struct LogWriter<W: Write + Send + 'static> {
     chunk: Chunk,
     width: usize,
     to_writer: Option<SyncSender<Chunk>>,
     spare: Receiver<Chunk>,
-    thread: Option<JoinHandle<io::Result<()>>>,
-    tmp: PathBuf,
-    path: PathBuf,
+    thread: Option<JoinHandle<io::Result<W>>>,
     rows: u64,
 }
 
-impl LogWriter {
-    /// A log with the `header` columns ([`columns`] of the simulation).
-    pub fn create(dir: &Path, header: &[String]) -> Result<Self, CliError> {
-        let tmp = super::partial_path(dir, "log.csv");
-        let file = File::create(&tmp).map_err(CliError::write(&tmp))?;
+impl<W: Write + Send + 'static> LogWriter<W> {
+    /// A log with the `header` columns ([`columns`] of the simulation),
+    /// written to `out` (buffered here: pass the bare writer).
+    ///
+    /// # Errors
+    /// The writer thread could not be started.
+    pub fn new(out: W, header: &[String]) -> io::Result<Self> {
         let width = header.len();
-        let mut header_csv = csv::Writer::from_writer(Vec::new());
-        header_csv
-            .write_record(header)
-            .map_err(|e| CliError::write(&tmp)(e.into()))?;
-        let header = header_csv
-            .into_inner()
-            .map_err(|e| CliError::write(&tmp)(e.into_error()))?;
+        let header = header_line(header)?;
         let (to_writer, chunks) = sync_channel::<Chunk>(4);
         let (give_back, spare) = sync_channel::<Chunk>(8);
         let thread = std::thread::Builder::new()
             .name("log.csv".to_owned())
             .spawn(move || {
-                let mut out = BufWriter::with_capacity(1 << 16, file);
+                let mut out = BufWriter::with_capacity(1 << 16, out);
                 out.write_all(&header)?;
                 for mut chunk in chunks {
                     for row in chunk.chunks(width) {
@@ -209,17 +224,14 @@ impl LogWriter {
                     chunk.clear();
                     let _ = give_back.try_send(chunk);
                 }
-                out.flush()
-            })
-            .map_err(CliError::write(&tmp))?;
+                out.into_inner().map_err(io::IntoInnerError::into_error)
+            })?;
         Ok(Self {
             chunk: Vec::with_capacity(CHUNK_ROWS * width),
             width,
             to_writer: Some(to_writer),
             spare,
             thread: Some(thread),
-            tmp,
-            path: dir.join("log.csv"),
             rows: 0,
         })
     }
@@ -232,6 +244,12 @@ impl LogWriter {
         if self.chunk.len() >= CHUNK_ROWS * self.width {
             self.hand_over();
         }
+    }
+
+    /// Rows written so far.
+    #[must_use]
+    pub fn rows(&self) -> u64 {
+        self.rows
     }
 
     /// Sends the current chunk to the writer thread and takes a spare one.
@@ -250,41 +268,174 @@ impl LogWriter {
         }
     }
 
-    /// Waits for the writer thread; its I/O error, if any.
-    fn join(&mut self) -> Result<(), CliError> {
+    /// Waits for the writer thread: the writer back, or its I/O error.
+    fn join(&mut self) -> io::Result<W> {
         if !self.chunk.is_empty() {
             self.hand_over();
         }
         self.to_writer = None;
         let Some(thread) = self.thread.take() else {
-            return Ok(());
+            return Err(io::Error::other("the log writer was already finished"));
         };
-        match thread.join() {
-            Ok(result) => result.map_err(CliError::write(&self.tmp)),
-            Err(_) => Err(CliError::write(&self.tmp)(io::Error::other(
-                "the log writer thread panicked",
-            ))),
+        thread
+            .join()
+            .unwrap_or_else(|_| Err(io::Error::other("the log writer thread panicked")))
+    }
+
+    /// Flushes every row; returns the writer and the row count.
+    ///
+    /// # Errors
+    /// The first I/O error of the writer.
+    pub fn finish(mut self) -> io::Result<(W, u64)> {
+        let out = self.join()?;
+        Ok((out, self.rows))
+    }
+}
+
+/// A writer dropped without `finish` waits for its thread (and drops `W`).
+impl<W: Write + Send + 'static> Drop for LogWriter<W> {
+    fn drop(&mut self) {
+        if self.thread.is_some() {
+            let _ = self.join();
+        }
+    }
+}
+
+/// Streams rows into `dir/.log.csv.partial`; [`LogFile::finish`] renames it
+/// to `log.csv`. Dropped without `finish`, it removes the partial file.
+pub struct LogFile {
+    writer: Option<LogWriter<File>>,
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+impl LogFile {
+    /// A log with the `header` columns in `dir` (which must exist).
+    ///
+    /// # Errors
+    /// The file could not be created.
+    pub fn create(dir: &Path, header: &[String]) -> Result<Self, FilesError> {
+        let tmp = crate::atomic::partial_path(dir, "log.csv");
+        let file = File::create(&tmp).map_err(FilesError::write(&tmp))?;
+        let writer = LogWriter::new(file, header).map_err(FilesError::write(&tmp))?;
+        Ok(Self {
+            writer: Some(writer),
+            tmp,
+            path: dir.join("log.csv"),
+        })
+    }
+
+    /// Appends one sample (a write error is reported by `finish`).
+    pub fn write(&mut self, s: &Sample<'_>) {
+        if let Some(w) = &mut self.writer {
+            w.write(s);
         }
     }
 
     /// Flushes and renames into place; returns the path and the row count.
-    pub fn finish(mut self) -> Result<(PathBuf, u64), CliError> {
-        if let Err(e) = self.join() {
-            let _ = std::fs::remove_file(&self.tmp);
-            return Err(e);
+    ///
+    /// # Errors
+    /// The first I/O error; the partial file is removed.
+    pub fn finish(mut self) -> Result<(PathBuf, u64), FilesError> {
+        let Some(writer) = self.writer.take() else {
+            unreachable!("finish consumes the log");
+        };
+        match writer.finish() {
+            Ok((_, rows)) => {
+                std::fs::rename(&self.tmp, &self.path).map_err(FilesError::write(&self.path))?;
+                Ok((self.path.clone(), rows))
+            }
+            Err(e) => {
+                let _ = std::fs::remove_file(&self.tmp);
+                Err(FilesError::write(&self.tmp)(e))
+            }
         }
-        std::fs::rename(&self.tmp, &self.path).map_err(CliError::write(&self.path))?;
-        Ok((self.path.clone(), self.rows))
     }
 }
 
-/// A writer dropped without `finish` (an error elsewhere) leaves no partial file.
-impl Drop for LogWriter {
+/// A log dropped without `finish` (an error elsewhere) leaves no partial file.
+impl Drop for LogFile {
     fn drop(&mut self) {
-        if self.thread.is_some() {
-            let _ = self.join();
+        if let Some(w) = self.writer.take() {
+            drop(w);
             let _ = std::fs::remove_file(&self.tmp);
         }
+    }
+}
+
+/// The log's columns held in memory, one `Vec<f64>` per column, with the
+/// names and values `log.csv` has, bit for bit (an empty field is `NaN`,
+/// as numpy and pandas read one).
+///
+/// ```
+/// use quatcopter_files::log::{LogColumns, LogWriter, columns};
+/// use quatcopter_core::sim::Sample;
+///
+/// let text = quatcopter_files::builtin::get("paper-circle").unwrap();
+/// let text = text.replace("duration = 60.0", "duration = 0.2");
+/// let s = quatcopter_scenario::parse(&text, "paper-circle").unwrap();
+/// let names = columns(&s.simulation);
+/// let mut kept = LogColumns::new(names.clone());
+/// let mut csv = LogWriter::new(Vec::new(), &names).unwrap();
+/// s.simulation.run(s.initial, &mut |x: &Sample<'_>| { kept.push(x); csv.write(x); });
+/// let text = String::from_utf8(csv.finish().unwrap().0).unwrap();
+/// let second_row: Vec<&str> = text.lines().nth(2).unwrap().split(',').collect();
+/// let x = kept.column("x").unwrap();
+/// assert_eq!(x.len(), 21);
+/// assert_eq!(second_row[1].parse::<f64>().unwrap().to_bits(), x[1].to_bits());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogColumns {
+    names: Vec<String>,
+    values: Vec<Vec<f64>>,
+    row: Vec<Option<f64>>,
+}
+
+impl LogColumns {
+    /// Empty columns named `names` ([`columns`] of the simulation).
+    #[must_use]
+    pub fn new(names: Vec<String>) -> Self {
+        let values = vec![Vec::new(); names.len()];
+        Self {
+            names,
+            values,
+            row: Vec::new(),
+        }
+    }
+
+    /// Appends one sample.
+    pub fn push(&mut self, s: &Sample<'_>) {
+        self.row.clear();
+        row(s, &mut self.row);
+        debug_assert_eq!(self.row.len(), self.names.len(), "a row of another width");
+        for (col, v) in self.values.iter_mut().zip(&self.row) {
+            col.push(v.unwrap_or(f64::NAN));
+        }
+    }
+
+    /// The column names, in order.
+    #[must_use]
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The values of column `name`, one per row.
+    #[must_use]
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(&self.values[i])
+    }
+
+    /// Rows held.
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.values.first().map_or(0, Vec::len)
+    }
+
+    /// `(name, values)` of every column, in order.
+    #[must_use]
+    pub fn into_columns(self) -> Vec<(String, Vec<f64>)> {
+        self.names.into_iter().zip(self.values).collect()
     }
 }
 

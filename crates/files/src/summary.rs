@@ -5,10 +5,10 @@ use quatcopter_core::sim::{Outcome, Status, Summary};
 use serde::Serialize;
 
 /// The file's content.
-#[derive(Debug, Serialize)]
-pub struct SummaryFile<'a> {
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SummaryFile {
     /// The scenario's name or file.
-    pub scenario: &'a str,
+    pub scenario: String,
     /// `"ok"`, `"nonfinite"`, `"diverged"` or `"crashed"`.
     pub status: &'static str,
     /// Why the run stopped early, in words; absent when it completed.
@@ -26,7 +26,7 @@ pub struct SummaryFile<'a> {
     /// `max_position_estimate_error` (m), `rms_velocity_estimate_error` (m/s),
     /// `rms_attitude_estimate_error`, `max_attitude_estimate_error` (rad).
     #[serde(flatten)]
-    pub summary: &'a Summary,
+    pub summary: Summary,
     /// Rows in log.csv.
     pub log_rows: u64,
     /// `sim.seed`.
@@ -39,10 +39,13 @@ pub struct SummaryFile<'a> {
     pub quatcopter_version: &'static str,
 }
 
-impl<'a> SummaryFile<'a> {
+impl SummaryFile {
+    /// The summary of a run of `scenario` (its label) that ended in `outcome`,
+    /// wrote `log_rows` rows, used `seed` and took `wall_time` seconds.
+    #[must_use]
     pub fn new(
-        scenario: &'a str,
-        outcome: &'a Outcome,
+        scenario: &str,
+        outcome: &Outcome,
         log_rows: u64,
         seed: u64,
         wall_time: f64,
@@ -71,11 +74,11 @@ impl<'a> SummaryFile<'a> {
             }),
         };
         Self {
-            scenario,
+            scenario: scenario.to_owned(),
             status: outcome.status.name(),
             stop_reason,
             nonfinite: matches!(outcome.status, Status::NonFinite { .. }),
-            summary: s,
+            summary: s.clone(),
             log_rows,
             seed,
             wall_time,
@@ -86,5 +89,15 @@ impl<'a> SummaryFile<'a> {
             },
             quatcopter_version: env!("CARGO_PKG_VERSION"),
         }
+    }
+}
+
+impl SummaryFile {
+    /// The file's text: pretty JSON and a final newline.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        let json = serde_json::to_string_pretty(self)
+            .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+        format!("{json}\n")
     }
 }

@@ -1,6 +1,7 @@
-//! The scenarios shipped in `scenarios/`, built into the binary.
+//! The scenarios shipped in `scenarios/`, built into the library.
 
-/// `(name, file text)` of each built-in scenario.
+/// `(name, file text)` of each built-in scenario, in the order
+/// `quatcopter scenarios` lists them.
 pub const SCENARIOS: &[(&str, &str)] = &[
     (
         "paper-circle",
@@ -46,11 +47,23 @@ pub const SCENARIOS: &[(&str, &str)] = &[
 ];
 
 /// The text of built-in scenario `name`.
+///
+/// ```
+/// assert!(quatcopter_files::builtin::get("paper-circle").is_some());
+/// assert!(quatcopter_files::builtin::get("no-such").is_none());
+/// ```
+#[must_use]
 pub fn get(name: &str) -> Option<&'static str> {
     SCENARIOS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
+/// The names of the built-in scenarios, in order.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    SCENARIOS.iter().map(|(n, _)| *n)
+}
+
 /// The first comment line of a scenario: its one-line description.
+#[must_use]
 pub fn description(text: &str) -> &str {
     text.lines()
         .find_map(|l| l.strip_prefix("# "))

@@ -1,0 +1,34 @@
+//! The one error type of the crate.
+
+use std::path::PathBuf;
+
+use crate::source::SourceError;
+
+/// What went wrong reading a scenario or writing a run's files.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FilesError {
+    /// No such file or built-in scenario.
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    /// Writing a file failed.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Drawing the figures failed.
+    #[error("cannot plot: {0}")]
+    Plot(String),
+}
+
+impl FilesError {
+    /// A closure turning an I/O error at `path` into [`FilesError::Write`].
+    pub fn write(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| Self::Write { path, source }
+    }
+}
