@@ -13,6 +13,11 @@ Getting started:
   quatcopter sweep paper-circle --runs 100   a Monte Carlo study on every core
   quatcopter scheme paper-circle-scheme      print and draw a block-diagram controller
 
+SCENARIO is a path or a built-in name: a path that exists (a file, a folder,
+a link) is always read as the scenario, and an error reading it is reported;
+the built-in of that name is used only when nothing exists at that path.
+Scenario files are read up to 4 MiB.
+
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
 3 the run went non-finite or diverged, 4 it crashed on the ground (the output
@@ -33,7 +38,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario and write its log, summary and replay.
     Run {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
         /// Output folder [default: runs/<scenario name>].
         #[arg(long)]
@@ -55,7 +61,8 @@ pub enum Command {
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
     },
     /// Fly a scenario many times (seeds, and parameters drawn from ranges) on

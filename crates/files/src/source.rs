@@ -1,5 +1,6 @@
 //! Where a scenario's text comes from: a file, or a built-in scenario.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use crate::builtin;
@@ -27,17 +28,44 @@ pub struct Source {
     pub origin: Origin,
 }
 
+/// The largest scenario file read, bytes (4 MiB).
+pub const MAX_SCENARIO_BYTES: usize = 4 << 20;
+
 /// Why a scenario's text could not be had.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot read scenario `{name}`: {source}{hint}")]
-pub struct SourceError {
-    /// The argument as given.
-    pub name: String,
-    /// What the operating system said.
-    #[source]
-    pub source: std::io::Error,
-    /// What would be valid.
-    pub hint: String,
+#[non_exhaustive]
+pub enum SourceError {
+    /// A path that exists (a file, a folder, a link) could not be read as
+    /// a scenario. It is never replaced by a built-in of the same name.
+    #[error("cannot read scenario file `{arg}`: {reason}{shadow}")]
+    Unreadable {
+        /// The argument as given.
+        arg: String,
+        /// What is wrong, in words.
+        reason: String,
+        /// Names the built-in of the same name, which is not used.
+        shadow: String,
+    },
+    /// The file is larger than [`MAX_SCENARIO_BYTES`].
+    #[error(
+        "cannot read scenario file `{arg}`: it is larger than {limit_mib} MiB, the limit for a scenario file (is it a scenario?)"
+    )]
+    TooLarge {
+        /// The argument as given.
+        arg: String,
+        /// The limit, MiB.
+        limit_mib: usize,
+    },
+    /// No such path, and no built-in of that name.
+    #[error(
+        "no scenario `{arg}`: there is no such file, nor a built-in scenario of that name (built-ins: {builtins})"
+    )]
+    NotFound {
+        /// The argument as given.
+        arg: String,
+        /// The built-in names, comma-separated.
+        builtins: String,
+    },
 }
 
 impl Source {
@@ -52,34 +80,117 @@ impl Source {
             origin: Origin::Builtin(name),
         })
     }
-}
 
-/// The scenario `arg` names: the file at that path, or else the built-in
-/// scenario of that name.
-///
-/// # Errors
-/// Neither a readable file nor a built-in name.
-pub fn load(arg: &str) -> Result<Source, SourceError> {
-    let path = Path::new(arg);
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok(Source {
+    /// The scenario file at `path`, read whole (at most
+    /// [`MAX_SCENARIO_BYTES`]); `arg` is how the user named it.
+    ///
+    /// # Errors
+    /// The file cannot be read, is a folder, is larger than the limit or
+    /// is not UTF-8 text.
+    pub fn file(path: &Path, arg: &str) -> Result<Source, SourceError> {
+        let text = read_bounded(path).map_err(|reason| match reason {
+            Unread::TooLarge => SourceError::TooLarge {
+                arg: arg.to_owned(),
+                limit_mib: MAX_SCENARIO_BYTES >> 20,
+            },
+            Unread::Other(reason) => SourceError::Unreadable {
+                arg: arg.to_owned(),
+                reason,
+                shadow: shadow_note(arg),
+            },
+        })?;
+        Ok(Source {
             label: arg.to_owned(),
             name: path
                 .file_stem()
                 .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned()),
             text,
             origin: Origin::File(path.to_path_buf()),
-        }),
-        Err(source) => match Source::builtin(arg) {
-            Some(s) => Ok(s),
-            None => Err(SourceError {
-                name: arg.to_owned(),
-                source,
-                hint: format!(
-                    " (nor is it a built-in scenario: {})",
-                    builtin::names().collect::<Vec<_>>().join(", ")
-                ),
-            }),
-        },
+        })
     }
+}
+
+/// The scenario `arg` names. A path that exists (a file, a folder, a link,
+/// even a broken one) is read as a file, and its errors are reported; only
+/// when nothing exists at that path is `arg` the name of a built-in
+/// scenario ([`builtin::SCENARIOS`]).
+///
+/// # Errors
+/// A path that exists but does not read as a scenario's text
+/// ([`SourceError::Unreadable`], [`SourceError::TooLarge`]), or neither a
+/// path nor a built-in name ([`SourceError::NotFound`]).
+///
+/// ```
+/// use quatcopter_files::source::{Origin, load};
+///
+/// let s = load("paper-loop").unwrap(); // no file of that name here
+/// assert_eq!(s.origin, Origin::Builtin("paper-loop"));
+/// let err = load("no-such-scenario").unwrap_err();
+/// assert!(err.to_string().contains("paper-circle"), "{err}");
+/// ```
+pub fn load(arg: &str) -> Result<Source, SourceError> {
+    let path = Path::new(arg);
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Source::builtin(arg).ok_or_else(|| SourceError::NotFound {
+                arg: arg.to_owned(),
+                builtins: builtin::names().collect::<Vec<_>>().join(", "),
+            })
+        }
+        // It exists, or may (a parent folder that cannot be searched):
+        // read it, and report what goes wrong.
+        _ => Source::file(path, arg),
+    }
+}
+
+/// `", so the built-in scenario NAME is not used"` when `arg` is a built-in name.
+fn shadow_note(arg: &str) -> String {
+    if builtin::get(arg).is_some() {
+        format!(
+            " (a path `{arg}` exists, so the built-in scenario `{arg}` is not used; run it from another folder, or copy it with `quatcopter scenarios --print {arg}`)"
+        )
+    } else {
+        String::new()
+    }
+}
+
+enum Unread {
+    TooLarge,
+    Other(String),
+}
+
+/// Reads at most [`MAX_SCENARIO_BYTES`] of `path` as UTF-8 text.
+fn read_bounded(path: &Path) -> Result<String, Unread> {
+    let os = |e: std::io::Error| Unread::Other(e.to_string());
+    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => {
+            Unread::Other("it is a link to a file that does not exist".to_owned())
+        }
+        _ => os(e),
+    })?;
+    if meta.is_dir() {
+        return Err(Unread::Other(
+            "it is a folder, not a scenario file".to_owned(),
+        ));
+    }
+    if meta.len() > MAX_SCENARIO_BYTES as u64 {
+        return Err(Unread::TooLarge);
+    }
+    let file = std::fs::File::open(path).map_err(os)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENARIO_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(os)?;
+    if bytes.len() > MAX_SCENARIO_BYTES {
+        return Err(Unread::TooLarge);
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        Unread::Other(format!(
+            "it is not UTF-8 text (line {line}, byte {} of the file, is not; a scenario is a TOML text file)",
+            at + 1
+        ))
+    })
 }

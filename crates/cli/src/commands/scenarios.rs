@@ -2,12 +2,23 @@
 
 use std::process::ExitCode;
 
+use quatcopter_files::source::{Source, SourceError};
+
 use crate::builtin::{self, SCENARIOS};
 use crate::error::CliError;
 
 pub fn scenarios(print: Option<&str>) -> Result<ExitCode, CliError> {
     if let Some(name) = print {
-        let source = super::load(name)?;
+        // Built-ins only: a file of the same name is not printed instead.
+        let source = Source::builtin(name).ok_or_else(|| {
+            CliError::Files(
+                SourceError::NotFound {
+                    arg: name.to_owned(),
+                    builtins: builtin::names().collect::<Vec<_>>().join(", "),
+                }
+                .into(),
+            )
+        })?;
         print!("{}", source.text);
         return Ok(ExitCode::SUCCESS);
     }
