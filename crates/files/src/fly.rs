@@ -78,15 +78,17 @@ pub fn fly(
     let wall_time = start.elapsed().as_secs_f64();
 
     let (log_path, rows) = log.finish()?;
-    let summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
+    let replay = replay.render_or_say_why();
+    let mut summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
+    summary.replay_error = replay.as_ref().err().cloned();
     write_atomic(dir, "summary.json", summary.to_json().as_bytes())?;
     write_atomic(dir, "scenario.toml", s.raw.to_toml().as_bytes())?;
-    let replay = match replay.render() {
+    let replay = match replay {
         Ok(html) => {
             write_atomic(dir, "replay.html", html.as_bytes())?;
             Ok(())
         }
-        Err(e) => Err(e.to_string()),
+        Err(e) => Err(e),
     };
     let figures = if options.plots {
         Some(crate::plots::draw(&log_path, &dir.join("plots"), Some(s))?)

@@ -100,6 +100,14 @@ impl ReplayCollector {
         }
     }
 
+    /// The page, or why it cannot be drawn, in words ([`describe`]).
+    ///
+    /// # Errors
+    /// The run cannot be drawn (a value beyond float32, ...).
+    pub fn render_or_say_why(self) -> Result<String, String> {
+        self.render().map_err(|e| describe(&e))
+    }
+
     /// The page, with ghost snapshots at the paper's numbered positions (or
     /// eight evenly spaced times), those the run reached.
     pub fn render(mut self) -> Result<String, quatcopter_replay::ReplayError> {
@@ -109,5 +117,21 @@ impl ReplayCollector {
             None => self.replay.evenly_spaced_ghost_times(8),
         };
         quatcopter_replay::render_html(&self.replay)
+    }
+}
+
+/// Why a replay cannot be drawn, in words, with numbers in short form
+/// (`1.7e308`, not 309 digits).
+#[must_use]
+pub fn describe(e: &quatcopter_replay::ReplayError) -> String {
+    use quatcopter_replay::ReplayError as E;
+    match e {
+        E::OutOfRange { column, row, value } => format!(
+            "column `{column}` holds {value:e} at log row {row}, beyond the ±3.4e38 the replay draws in (float32)"
+        ),
+        E::NonFinite { column, row, value } => {
+            format!("column `{column}` holds {value} at log row {row}")
+        }
+        other => other.to_string(),
     }
 }

@@ -35,6 +35,9 @@ pub struct SummaryFile {
     pub wall_time: f64,
     /// Simulated time over wall time.
     pub real_time_factor: f64,
+    /// Why `replay.html` was not written; absent when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replay_error: Option<String>,
     /// The quatcopter version that wrote it.
     pub quatcopter_version: &'static str,
 }
@@ -87,6 +90,7 @@ impl SummaryFile {
             } else {
                 f64::INFINITY
             },
+            replay_error: None,
             quatcopter_version: env!("CARGO_PKG_VERSION"),
         }
     }

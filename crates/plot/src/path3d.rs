@@ -12,7 +12,7 @@ use crate::figures::title;
 use crate::log::Log;
 use crate::series::{active_window, rotate, snapshot_indices};
 use crate::sheet::{DrawResult, legend_sample};
-use crate::style;
+use crate::style::{self, Scale};
 
 /// Number of vehicle snapshots, as in the paper's Figs. 3–4.
 pub const SNAPSHOTS: usize = 8;
@@ -26,8 +26,11 @@ const THRUST: RGBColor = style::Z;
 
 type P3 = [f64; 3];
 
-/// The flown path, the desired path (gaps split it) and the snapshots.
+/// The flown path, the desired path (gaps split it) and the snapshots, in
+/// axis numbers (metres divided by `scale.unit`, one unit for all three
+/// axes so the scale stays equal).
 pub(crate) struct PathData {
+    pub scale: Scale,
     pub flown: Vec<P3>,
     pub desired: Vec<Vec<P3>>,
     /// `(time, position, quaternion)` for each snapshot.
@@ -67,7 +70,7 @@ pub(crate) fn path_data(log: &Log, snapshot_times: Option<&[f64]>) -> PathData {
             .collect(),
         None => snapshot_indices(log.time(), active_window(log), SNAPSHOTS),
     };
-    let snapshots = indices
+    let snapshots: Vec<(f64, P3, [f64; 4])> = indices
         .into_iter()
         .filter_map(|i| {
             let p = pos(i)?;
@@ -80,10 +83,24 @@ pub(crate) fn path_data(log: &Log, snapshot_times: Option<&[f64]>) -> PathData {
             Some((log.time()[i], p, qi))
         })
         .collect();
+    let mag = flown
+        .iter()
+        .chain(desired.iter().flatten())
+        .flatten()
+        .fold(0.0, |m: f64, v| m.max(v.abs()));
+    let scale = Scale::fit(-mag, mag);
+    let to_axis = |p: &P3| p.map(|v| scale.apply(v));
     PathData {
-        flown,
-        desired,
-        snapshots,
+        scale,
+        flown: flown.iter().map(to_axis).collect(),
+        desired: desired
+            .iter()
+            .map(|seg| seg.iter().map(to_axis).collect())
+            .collect(),
+        snapshots: snapshots
+            .into_iter()
+            .map(|(t, p, q)| (t, to_axis(&p), q))
+            .collect(),
     }
 }
 
@@ -206,7 +223,7 @@ where
         pad_top + (sh as f64 - pad_top - pad_bottom) / 2.0 + scale * 0.5 * (vmin + vmax),
     );
 
-    draw_floor(&scene, &view, lo, hi)?;
+    draw_floor(&scene, &view, lo, hi, d.scale)?;
 
     // Shadow of the flown path on the floor.
     let floor_z = lo[2];
@@ -313,6 +330,7 @@ fn draw_floor<DB: DrawingBackend>(
     view: &View,
     lo: P3,
     hi: P3,
+    scale: Scale,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -320,10 +338,14 @@ where
     let z0 = lo[2];
     let widest = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     let step = style::nice_step(widest, 6);
+    // At most a few dozen ticks, whatever the numbers (the box is in axis
+    // numbers, so there are about six).
     let ticks = |a: f64, b: f64| -> Vec<f64> {
         let first = (a / step).ceil() as i64;
         let last = (b / step).floor() as i64;
-        (first..=last).map(|i| i as f64 * step).collect()
+        (first..=last.min(first.saturating_add(40)))
+            .map(|i| i as f64 * step)
+            .collect()
     };
     let fmt = style::tick_formatter(0.0, widest * 8.0 / 6.0);
     let grid = style::GRID.stroke_width(1);
@@ -379,13 +401,13 @@ where
     let axis_text = style::font(style::AXIS_PX).pos(Pos::new(HPos::Center, VPos::Center));
     let mid_x = [0.5 * (lo[0] + hi[0]), front_y, z0];
     area.draw(&Text::new(
-        "x (m)",
+        scale.label("x (m)"),
         away(mid_x, out_y, 46.0),
         axis_text.clone(),
     ))?;
     let mid_y = [front_x, 0.5 * (lo[1] + hi[1]), z0];
     area.draw(&Text::new(
-        "y (m)",
+        scale.label("y (m)"),
         away(mid_y, out_x, 52.0),
         axis_text.clone(),
     ))?;
@@ -418,7 +440,7 @@ where
     }
     let (x, y) = view.px(top);
     area.draw(&Text::new(
-        "z (m)",
+        scale.label("z (m)"),
         (x, y - 18),
         style::font(style::AXIS_PX).pos(Pos::new(HPos::Center, VPos::Center)),
     ))?;

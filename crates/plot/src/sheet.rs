@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::series::{Segment, decimate};
-use crate::style;
+use crate::style::{self, Scale};
 
 /// The error drawing functions return; converted to `PlotError::Draw`.
 pub(crate) type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -71,9 +71,10 @@ pub(crate) struct Sheet {
     pub panels: Vec<Panel>,
 }
 
-fn y_range(p: &Panel) -> (f64, f64) {
+/// The panel's y scale and its axis range (in axis numbers).
+fn y_range(p: &Panel) -> (Scale, (f64, f64)) {
     if let Some(r) = p.y_range {
-        return r;
+        return (Scale::ONE, r);
     }
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -89,7 +90,15 @@ fn y_range(p: &Panel) -> (f64, f64) {
         lo = lo.min(h.y);
         hi = hi.max(h.y);
     }
-    style::padded(lo, hi)
+    let scale = Scale::fit(lo, hi);
+    (scale, style::padded(scale.apply(lo), scale.apply(hi)))
+}
+
+/// A polyline in axis numbers.
+fn scaled(seg: &[(f64, f64)], ts: Scale, ys: Scale) -> Vec<(f64, f64)> {
+    seg.iter()
+        .map(|&(t, y)| (ts.apply(t), ys.apply(y)))
+        .collect()
 }
 
 pub(crate) fn draw_sheet<DB: DrawingBackend>(
@@ -123,8 +132,14 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let (y0, y1) = y_range(p);
-    let (t0, t1) = if t1 > t0 { (t0, t1) } else { (t0, t0 + 1.0) };
+    let (ys, (y0, y1)) = y_range(p);
+    let ts = Scale::fit(t0, t1);
+    let (t0, t1) = (ts.apply(t0), ts.apply(t1));
+    let (t0, t1) = if t1 > t0 {
+        (t0, t1)
+    } else {
+        style::padded(t0, t0)
+    };
     let mut chart = ChartBuilder::on(area)
         .margin_top(8)
         .margin_right(16)
@@ -142,24 +157,22 @@ where
         .y_label_formatter(&tick_fmt_y)
         .label_style(style::font(style::TICK_PX))
         .axis_desc_style(style::font(style::AXIS_PX))
-        .y_desc(p.y_label.as_str())
+        .y_desc(ys.label(&p.y_label))
         .bold_line_style(style::GRID)
         .light_line_style(style::GRID_LIGHT);
     if last {
-        mesh.x_desc("t (s)");
+        mesh.x_desc(ts.label("t (s)"));
     }
     mesh.draw()?;
 
     if let Some((_, bands)) = &p.bands {
-        chart.draw_series(
-            bands
-                .iter()
-                .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], style::BAND.filled())),
-        )?;
+        chart.draw_series(bands.iter().map(|&(a, b)| {
+            Rectangle::new([(ts.apply(a), y0), (ts.apply(b), y1)], style::BAND.filled())
+        }))?;
     }
     for h in &p.hlines {
         chart.draw_series(std::iter::once(DashedPathElement::new(
-            vec![(t0, h.y), (t1, h.y)],
+            vec![(t0, ys.apply(h.y)), (t1, ys.apply(h.y))],
             style::DASH,
             style::GAP,
             h.color.stroke_width(2),
@@ -170,13 +183,15 @@ where
         for l in p.lines.iter().filter(|l| l.dashed == dashed) {
             let st = l.color.stroke_width(style::LINE_W);
             if dashed {
+                chart.draw_series(l.segments.iter().map(|s| {
+                    DashedPathElement::new(scaled(s, ts, ys), style::DASH, style::GAP, st)
+                }))?;
+            } else {
                 chart.draw_series(
                     l.segments
                         .iter()
-                        .map(|s| DashedPathElement::new(s.clone(), style::DASH, style::GAP, st)),
+                        .map(|s| PathElement::new(scaled(s, ts, ys), st)),
                 )?;
-            } else {
-                chart.draw_series(l.segments.iter().map(|s| PathElement::new(s.clone(), st)))?;
             }
         }
     }

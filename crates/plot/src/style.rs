@@ -59,6 +59,64 @@ pub fn font(px: f64) -> TextStyle<'static> {
     (FAMILY, px).into_font().color(&BLACK)
 }
 
+/// How an axis's values map to the numbers drawn on it: `axis = value /
+/// unit`, `unit` a power of ten that keeps the axis numbers moderate.
+///
+/// Values far from 1 (a hover at 1.7e308 m, a span that overflows f64, a
+/// subnormal) would otherwise reach plotters' tick search, which does not
+/// finish on them, and overflow the range arithmetic. With a `unit` the axis
+/// reads e.g. `z (m) ×1e308`; for ordinary values (magnitudes from 1e-4 to
+/// 1e6) the unit is 1 and nothing changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale {
+    /// The power of ten one axis number stands for.
+    pub unit: f64,
+    /// Its exponent.
+    pub exponent: i32,
+}
+
+impl Scale {
+    /// The identity.
+    pub const ONE: Scale = Scale {
+        unit: 1.0,
+        exponent: 0,
+    };
+
+    /// The scale for finite values within `[lo, hi]` (the identity for
+    /// anything else).
+    pub fn fit(lo: f64, hi: f64) -> Scale {
+        let mag = lo.abs().max(hi.abs());
+        if !(mag.is_finite() && mag > 0.0) {
+            return Scale::ONE;
+        }
+        let e = mag.log10().floor();
+        if (-4.0..=6.0).contains(&e) {
+            return Scale::ONE;
+        }
+        // 1e-307 is the smallest power of ten that is a normal f64.
+        let exponent = e.clamp(-307.0, 308.0) as i32;
+        Scale {
+            // The nearest f64 to 10^exponent (powi rounds on the way).
+            unit: format!("1e{exponent}").parse().unwrap_or(1.0),
+            exponent,
+        }
+    }
+
+    /// The axis number for `v`.
+    pub fn apply(self, v: f64) -> f64 {
+        if self.unit == 1.0 { v } else { v / self.unit }
+    }
+
+    /// An axis label with the unit named, e.g. `z (m) ×1e308`.
+    pub fn label(self, text: &str) -> String {
+        if self.unit == 1.0 {
+            text.to_owned()
+        } else {
+            format!("{text} ×1e{}", self.exponent)
+        }
+    }
+}
+
 /// `[lo, hi]` widened by 6 % (or to a sensible span when flat or empty).
 pub fn padded(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {

@@ -38,7 +38,14 @@ pub fn run(
     let (outcome, summary) = (&flight.outcome, &flight.summary);
     let replay_note = match &flight.replay {
         Ok(()) => "replay.html".to_owned(),
-        Err(e) => format!("no replay.html ({e})"),
+        Err(e) => {
+            // Said even with --quiet: a file the user expects is missing.
+            eprintln!(
+                "warning: {}: no replay.html: {e}; the log and summary are written",
+                source.label
+            );
+            "no replay.html (see the warning)".to_owned()
+        }
     };
     let replay_note = match flight.figures {
         Some(n) => format!("{replay_note}, {n} figures in plots/"),
