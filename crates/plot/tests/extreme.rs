@@ -61,7 +61,8 @@ fn plots_within(log: PathBuf, out: PathBuf, limits: Limits, what: &str) {
 
 #[test]
 fn extreme_values_are_drawn_not_hung_on() {
-    let cases: Vec<(&str, Box<dyn Fn(usize, usize) -> f64>)> = vec![
+    type Value = Box<dyn Fn(usize, usize) -> f64>;
+    let cases: Vec<(&str, Value)> = vec![
         // A hover at 1.7e308 m: every value the same huge number.
         ("hover at 1.7e308", Box::new(|_, _| 1.7e308)),
         // f64::MAX itself, and its negation, in one column: the span overflows.
