@@ -20,6 +20,9 @@ pub enum CliError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// An argument that names nothing usable (exit code 1).
+    #[error("{0}")]
+    Usage(String),
     /// A sweep's specs or one of its runs' scenarios are wrong.
     #[error("{0}")]
     Sweep(String),

@@ -12,13 +12,22 @@ pub enum FilesError {
     #[error(transparent)]
     Source(#[from] SourceError),
     /// Writing a file failed.
-    #[error("cannot write {}: {source}", path.display())]
+    #[error("cannot write `{}`: {}", path.display(), crate::folder::os_words(source))]
     Write {
         /// The file or folder.
         path: PathBuf,
         /// What the operating system said.
         #[source]
         source: std::io::Error,
+    },
+    /// A folder cannot be written or replaced: it is a file, holds files
+    /// quatcopter did not write, or its parent is not writable.
+    #[error("cannot write into `{}`: {problem}", dir.display())]
+    Folder {
+        /// The folder as the user named it.
+        dir: PathBuf,
+        /// What is wrong and what would do.
+        problem: String,
     },
     /// Drawing the figures failed.
     #[error("cannot plot: {0}")]

@@ -1,15 +1,16 @@
 //! Flying a scenario into a run folder: what `quatcopter run` does, shared
 //! by every front end.
 
+use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use quatcopter_core::sim::{Outcome, Sample};
 use quatcopter_scenario::Scenario;
 
-use crate::atomic::write_atomic;
 use crate::error::FilesError;
-use crate::log::{self, LogColumns, LogFile};
+use crate::folder::{Contents, StagedDir};
+use crate::log::{self, LogColumns, LogWriter};
 use crate::replay::ReplayCollector;
 use crate::summary::SummaryFile;
 
@@ -26,7 +27,7 @@ pub struct FlyOptions {
 /// What a flight wrote.
 #[derive(Debug, Clone)]
 pub struct Flight {
-    /// The run folder.
+    /// The run folder, as given.
     pub dir: PathBuf,
     /// How the run ended, and its statistics.
     pub outcome: Outcome,
@@ -46,11 +47,17 @@ pub struct Flight {
 /// `summary.json` (the file or `NAME (built-in)`), `name` titles the replay.
 /// `progress` is called now and then with the current tick.
 ///
+/// The folder is written whole ([`StagedDir`]): the files go into a hidden
+/// folder next to `dir`, which replaces `dir` when every file is written.
+/// So `dir` holds the previous run until this one is complete, then this
+/// one alone; an error removes what was written, and `dir` is as it was.
 /// A run that stops early (non-finite, diverged, crashed) still writes every
 /// file; its status is in [`Flight::outcome`].
 ///
 /// # Errors
-/// A file or folder that cannot be written.
+/// `dir` is a file or holds files quatcopter did not write
+/// ([`FilesError::Folder`]); a file cannot be written ([`FilesError::Write`],
+/// naming the file in `dir`).
 pub fn fly(
     scenario: &Scenario,
     label: &str,
@@ -59,11 +66,19 @@ pub fn fly(
     options: &FlyOptions,
     progress: &mut dyn FnMut(u64),
 ) -> Result<Flight, FilesError> {
-    std::fs::create_dir_all(dir).map_err(FilesError::write(dir))?;
+    let staged = StagedDir::new(dir, Contents::Run)?;
+    let at = staged.path();
+    // Errors name the file as it will be, in the user's folder.
+    let shown = |file: &str| dir.join(file);
+    let put = |file: &str, bytes: &[u8]| {
+        std::fs::write(at.join(file), bytes).map_err(FilesError::write(shown(file)))
+    };
+
     let s = scenario;
     let clock = s.simulation.clock;
     let names = log::columns(&s.simulation);
-    let mut log = LogFile::create(dir, &names)?;
+    let file = File::create(at.join("log.csv")).map_err(FilesError::write(shown("log.csv")))?;
+    let mut log = LogWriter::new(file, &names).map_err(FilesError::write(shown("log.csv")))?;
     let mut columns = options.keep_columns.then(|| LogColumns::new(names));
     let mut replay = ReplayCollector::new(name, s, clock.log_rows() as usize);
     let start = Instant::now();
@@ -77,24 +92,35 @@ pub fn fly(
     });
     let wall_time = start.elapsed().as_secs_f64();
 
-    let (log_path, rows) = log.finish()?;
+    let (_, rows) = log.finish().map_err(FilesError::write(shown("log.csv")))?;
     let replay = replay.render_or_say_why();
     let mut summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
     summary.replay_error = replay.as_ref().err().cloned();
-    write_atomic(dir, "summary.json", summary.to_json().as_bytes())?;
-    write_atomic(dir, "scenario.toml", s.raw.to_toml().as_bytes())?;
+    put("summary.json", summary.to_json().as_bytes())?;
+    put("scenario.toml", s.raw.to_toml().as_bytes())?;
     let replay = match replay {
         Ok(html) => {
-            write_atomic(dir, "replay.html", html.as_bytes())?;
+            put("replay.html", html.as_bytes())?;
             Ok(())
         }
         Err(e) => Err(e),
     };
     let figures = if options.plots {
-        Some(crate::plots::draw(&log_path, &dir.join("plots"), Some(s))?)
+        let out = at.join("plots");
+        std::fs::create_dir(&out).map_err(FilesError::write(shown("plots")))?;
+        let log = at.join("log.csv");
+        let (log_shown, out_shown) = (shown("log.csv"), shown("plots"));
+        Some(crate::plots::draw_into(
+            &log,
+            &log_shown,
+            &out,
+            &out_shown,
+            Some(s),
+        )?)
     } else {
         None
     };
+    staged.commit()?;
     Ok(Flight {
         dir: dir.to_path_buf(),
         outcome,

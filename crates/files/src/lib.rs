@@ -11,6 +11,8 @@
 //! - [`summary`]: `summary.json` ([`summary::SummaryFile`]);
 //! - [`replay`]: the collector behind `replay.html`;
 //! - [`atomic`]: files written under a temporary name and renamed into place;
+//! - [`folder`]: a folder written whole, in a fresh hidden folder that
+//!   takes its place when complete (so it always holds one run);
 //! - [`fly()`]: a scenario flown into a run folder, as `quatcopter run` does.
 //!
 //! The file formats are documented in `docs/files.md`.
@@ -37,6 +39,7 @@ pub mod atomic;
 pub mod builtin;
 mod error;
 mod fly;
+pub mod folder;
 pub mod log;
 pub mod plots;
 pub mod replay;

@@ -301,27 +301,28 @@ impl<W: Write + Send + 'static> Drop for LogWriter<W> {
     }
 }
 
-/// Streams rows into `dir/.log.csv.partial`; [`LogFile::finish`] renames it
-/// to `log.csv`. Dropped without `finish`, it removes the partial file.
+/// Streams rows into a temporary file in `dir` (`.log.csv.XXXXXX.partial`);
+/// [`LogFile::finish`] renames it to `log.csv`. Dropped without `finish`,
+/// or on an error, it removes the temporary file.
 pub struct LogFile {
     writer: Option<LogWriter<File>>,
-    tmp: PathBuf,
-    path: PathBuf,
+    tmp: Option<tempfile::TempPath>,
+    dir: PathBuf,
 }
 
 impl LogFile {
     /// A log with the `header` columns in `dir` (which must exist).
     ///
     /// # Errors
-    /// The file could not be created.
+    /// The file could not be created; the error names `dir/log.csv`.
     pub fn create(dir: &Path, header: &[String]) -> Result<Self, FilesError> {
-        let tmp = crate::atomic::partial_path(dir, "log.csv");
-        let file = File::create(&tmp).map_err(FilesError::write(&tmp))?;
-        let writer = LogWriter::new(file, header).map_err(FilesError::write(&tmp))?;
+        let (file, tmp) = crate::atomic::temporary(dir, "log.csv")?.into_parts();
+        let writer =
+            LogWriter::new(file, header).map_err(FilesError::write(dir.join("log.csv")))?;
         Ok(Self {
             writer: Some(writer),
-            tmp,
-            path: dir.join("log.csv"),
+            tmp: Some(tmp),
+            dir: dir.to_path_buf(),
         })
     }
 
@@ -335,31 +336,24 @@ impl LogFile {
     /// Flushes and renames into place; returns the path and the row count.
     ///
     /// # Errors
-    /// The first I/O error; the partial file is removed.
+    /// The first I/O error; the temporary file is removed.
     pub fn finish(mut self) -> Result<(PathBuf, u64), FilesError> {
-        let Some(writer) = self.writer.take() else {
+        let path = self.dir.join("log.csv");
+        let (Some(writer), Some(tmp)) = (self.writer.take(), self.tmp.take()) else {
             unreachable!("finish consumes the log");
         };
-        match writer.finish() {
-            Ok((_, rows)) => {
-                std::fs::rename(&self.tmp, &self.path).map_err(FilesError::write(&self.path))?;
-                Ok((self.path.clone(), rows))
-            }
-            Err(e) => {
-                let _ = std::fs::remove_file(&self.tmp);
-                Err(FilesError::write(&self.tmp)(e))
-            }
-        }
+        let (_, rows) = writer.finish().map_err(FilesError::write(&path))?;
+        tmp.persist(&path)
+            .map_err(|e| FilesError::write(&path)(e.error))?;
+        Ok((path, rows))
     }
 }
 
-/// A log dropped without `finish` (an error elsewhere) leaves no partial file.
+/// Waits for the writer thread before the temporary file is removed.
 impl Drop for LogFile {
     fn drop(&mut self) {
-        if let Some(w) = self.writer.take() {
-            drop(w);
-            let _ = std::fs::remove_file(&self.tmp);
-        }
+        drop(self.writer.take());
+        drop(self.tmp.take());
     }
 }
 

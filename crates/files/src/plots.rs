@@ -5,15 +5,39 @@ use std::path::Path;
 use quatcopter_scenario::Scenario;
 
 use crate::error::FilesError;
+use crate::folder::{Contents, StagedDir};
 
-/// Draws the figures of the log at `log` into `out` (PNG and SVG); the
-/// scenario, when known, gives the rotor limit and the paper's snapshot
-/// times. Returns how many figures were drawn.
+/// Draws the figures of the log at `log` into the folder `out` (PNG and
+/// SVG), which replaces any previous `out` as a whole when every figure is
+/// written ([`StagedDir`]): figures not drawn again are removed, and a
+/// failed or interrupted plot leaves `out` as it was. The scenario, when
+/// known, gives the rotor limit and the paper's snapshot times. Returns how
+/// many figures were drawn.
+///
+/// # Errors
+/// `out` is a file or holds files other than figures; the log does not
+/// read; a figure cannot be written.
+pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize, FilesError> {
+    let staged = StagedDir::new(out, Contents::Figures)?;
+    let n = draw_into(log, log, staged.path(), out, scenario)?;
+    staged.commit()?;
+    Ok(n)
+}
+
+/// [`draw`] into the folder `out` as it is (one being staged already). The
+/// titles and errors name the log as `log_shown` and the figures as in
+/// `shown`: where the files will be once the staged folder is in place.
 ///
 /// # Errors
 /// The log does not read or a figure cannot be written.
 #[cfg(feature = "plots")]
-pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize, FilesError> {
+pub fn draw_into(
+    log: &Path,
+    log_shown: &Path,
+    out: &Path,
+    shown: &Path,
+    scenario: Option<&Scenario>,
+) -> Result<usize, FilesError> {
     let limits = quatcopter_plot::Limits {
         max_rotor_speed: scenario.map(|s| s.simulation.vehicle.motor().max_speed()),
         snapshot_times: scenario.and_then(|s| {
@@ -23,9 +47,28 @@ pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize
             )
         }),
     };
-    let log = quatcopter_plot::read_log(log).map_err(|e| FilesError::Plot(e.to_string()))?;
-    let figures = quatcopter_plot::plot_all(&log, out, &limits)
+    let file = std::fs::File::open(log).map_err(|e| {
+        FilesError::Plot(format!(
+            "{}: {}",
+            log_shown.display(),
+            crate::folder::os_words(&e)
+        ))
+    })?;
+    let log = quatcopter_plot::Log::from_reader(std::io::BufReader::new(file), log_shown)
         .map_err(|e| FilesError::Plot(e.to_string()))?;
+    let figures = quatcopter_plot::plot_all(&log, out, &limits).map_err(|e| match e {
+        quatcopter_plot::PlotError::Io { path, source } => FilesError::Write {
+            path: path
+                .strip_prefix(out)
+                .map_or_else(|_| path.clone(), |p| shown.join(p)),
+            source,
+        },
+        other => FilesError::Plot(
+            other
+                .to_string()
+                .replace(&out.display().to_string(), &shown.display().to_string()),
+        ),
+    })?;
     Ok(figures.len())
 }
 
@@ -34,7 +77,12 @@ pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize
 /// # Errors
 /// Always.
 #[cfg(not(feature = "plots"))]
-pub fn draw(_log: &Path, _out: &Path, _scenario: Option<&Scenario>) -> Result<usize, FilesError> {
+pub fn draw_into(
+    _log: &Path,
+    _log_shown: &Path,
+    _out: &Path,
+    _scenario: Option<&Scenario>,
+) -> Result<usize, FilesError> {
     Err(FilesError::Plot(
         "this quatcopter was built without the `plots` feature".into(),
     ))

@@ -36,7 +36,7 @@ pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> 
     };
     let scheme = &scheme;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
-    std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
+    quatcopter_files::folder::create(&dir)?;
     let title = format!("{} ({} blocks)", source.name, scheme.blocks().len());
     write_atomic(&dir, "scheme.dot", diagram::dot(scheme, &title).as_bytes())?;
     let md = format!(
