@@ -148,3 +148,31 @@ fn help_says_how_paths_and_builtin_names_are_told_apart() {
     );
     assert!(help.contains(&limit), "{limit} missing from {help}");
 }
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // `quatcopter check FILE | head` with head already gone: the reading end
+    // of the pipe is closed before quatcopter writes.
+    use std::os::unix::process::ExitStatusExt;
+    for args in [
+        vec!["check", "paper-circle"],
+        vec!["scenarios"],
+        vec!["scenarios", "--print", "hover"],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_quatcopter"))
+            .args(&args)
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            out.status.success() || out.status.signal() == Some(13),
+            "{args:?}: {:?} {err}",
+            out.status
+        );
+    }
+}
