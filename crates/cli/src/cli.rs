@@ -16,7 +16,7 @@ Getting started:
 SCENARIO is a path or a built-in name: a path that exists (a file, a folder,
 a link) is always read as the scenario, and an error reading it is reported;
 the built-in of that name is used only when nothing exists at that path.
-Scenario files are read up to 4 MiB.
+Scenario files are read up to 10 MB.
 
 A run writes log.csv, summary.json and replay.html into runs/<scenario>/
 (or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,

@@ -112,7 +112,7 @@ fn reading_a_scenario_is_bounded() {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("/dev/zero") && err.contains("larger than") && err.contains("MiB"),
+        err.contains("/dev/zero") && err.contains("larger than 10000000 bytes"),
         "{err}"
     );
     // A regular file over the limit names its size and the limit.
@@ -143,8 +143,8 @@ fn help_says_how_paths_and_builtin_names_are_told_apart() {
         "{help}"
     );
     let limit = format!(
-        "read up to {} MiB",
-        quatcopter_files::source::MAX_SCENARIO_BYTES >> 20
+        "read up to {} MB",
+        quatcopter_files::source::MAX_SCENARIO_BYTES / 1_000_000
     );
     assert!(help.contains(&limit), "{limit} missing from {help}");
 }

@@ -93,8 +93,11 @@ pub fn fly(
     let wall_time = start.elapsed().as_secs_f64();
 
     let (_, rows) = log.finish().map_err(FilesError::write(shown("log.csv")))?;
+    let (every, frames) = (replay.every(), replay.frames());
     let replay = replay.render_or_say_why();
     let mut summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
+    summary.replay_every = every;
+    summary.replay_frames = replay.is_ok().then_some(frames);
     summary.replay_error = replay.as_ref().err().cloned();
     put("summary.json", summary.to_json().as_bytes())?;
     put("scenario.toml", s.raw.to_toml().as_bytes())?;

@@ -1,13 +1,41 @@
 //! `replay.html`: the run as a 3-D scene in one self-contained page.
+//!
+//! The collector keeps at most [`MAX_REPLAY_FRAMES`] frames, whatever the
+//! run's length: when it is full it keeps every other frame and from then on
+//! takes every second log sample (then every fourth, ...), so memory stays
+//! bounded and the frames stay evenly spaced; the last sample is always
+//! kept. The page's title and `summary.json` (`replay_every`) say when
+//! frames were left out.
 
 use quatcopter_core::sim::Sample;
 use quatcopter_core::trajectory::Trajectory;
 use quatcopter_replay::{Replay, VehicleGeometry};
 use quatcopter_scenario::{Scenario, SceneObject};
 
-/// Collects what the replay draws, one entry per log sample.
+/// The most frames a replay holds (about 100 B each in the page, 150 B
+/// while collected): 100 000 frames are 16 min 40 s at 100 log rows a second.
+pub const MAX_REPLAY_FRAMES: usize = 100_000;
+
+/// One frame, before it goes into the [`Replay`]'s columns.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    time: f64,
+    position: [f64; 3],
+    attitude: [f64; 4],
+    rotor_speeds: [f64; 4],
+    desired: [f64; 3],
+    wind: Option<[f64; 3]>,
+}
+
+/// Collects what the replay draws, one frame per log sample (or per
+/// `every` samples once [`MAX_REPLAY_FRAMES`] is reached).
 pub struct ReplayCollector {
     replay: Replay,
+    frames: Vec<Frame>,
+    max_frames: usize,
+    every: u64,
+    seen: u64,
+    last: Option<Frame>,
     last_desired: Option<[f64; 3]>,
     ghosts: Option<Vec<f64>>,
 }
@@ -36,7 +64,22 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
 }
 
 impl ReplayCollector {
+    /// A collector for a run of `scenario` that logs `rows` rows (space for
+    /// at most [`MAX_REPLAY_FRAMES`] is reserved), titled `title`.
+    #[must_use]
     pub fn new(title: &str, scenario: &Scenario, rows: usize) -> Self {
+        Self::with_max_frames(title, scenario, rows, MAX_REPLAY_FRAMES)
+    }
+
+    /// [`ReplayCollector::new`] keeping at most `max_frames` (at least 2).
+    #[must_use]
+    pub fn with_max_frames(
+        title: &str,
+        scenario: &Scenario,
+        rows: usize,
+        max_frames: usize,
+    ) -> Self {
+        let max_frames = max_frames.max(2);
         let rotors = scenario.simulation.vehicle.rotors();
         let objects = scenario
             .objects
@@ -55,11 +98,11 @@ impl ReplayCollector {
         Self {
             replay: Replay {
                 title: title.to_owned(),
-                time: Vec::with_capacity(rows),
-                position: Vec::with_capacity(rows),
-                attitude: Vec::with_capacity(rows),
-                rotor_speeds: Vec::with_capacity(rows),
-                desired_position: Vec::with_capacity(rows),
+                time: Vec::new(),
+                position: Vec::new(),
+                attitude: Vec::new(),
+                rotor_speeds: Vec::new(),
+                desired_position: Vec::new(),
                 wind: None,
                 vehicle: VehicleGeometry {
                     arm: [rotors.lx(), rotors.ly()],
@@ -68,6 +111,11 @@ impl ReplayCollector {
                 objects,
                 ghost_times: Vec::new(),
             },
+            frames: Vec::with_capacity(rows.min(max_frames)),
+            max_frames,
+            every: 1,
+            seen: 0,
+            last: None,
             last_desired: None,
             ghosts: paper_ghost_times(
                 &scenario.simulation.trajectory,
@@ -76,8 +124,8 @@ impl ReplayCollector {
         }
     }
 
+    /// Takes one log sample.
     pub fn push(&mut self, s: &Sample<'_>) {
-        let r = &mut self.replay;
         let st = s.state;
         let q = st.attitude_ib.quaternion();
         let position: [f64; 3] = st.position_i.into();
@@ -90,14 +138,50 @@ impl ReplayCollector {
             .or(self.last_desired)
             .unwrap_or(position);
         self.last_desired = Some(desired);
-        r.time.push(s.time);
-        r.position.push(position);
-        r.attitude.push([q.w, q.i, q.j, q.k]);
-        r.rotor_speeds.push(st.rotor_speeds.into());
-        r.desired_position.push(desired);
-        if let Some(w) = s.wind_i {
-            r.wind.get_or_insert_with(Vec::new).push(w.into());
+        let frame = Frame {
+            time: s.time,
+            position,
+            attitude: [q.w, q.i, q.j, q.k],
+            rotor_speeds: st.rotor_speeds.into(),
+            desired,
+            wind: s.wind_i.map(Into::into),
+        };
+        let index = self.seen;
+        self.seen += 1;
+        self.last = Some(frame);
+        if index % self.every != 0 {
+            return;
         }
+        if self.frames.len() == self.max_frames {
+            // Full: keep every other frame, take every other sample from now.
+            let mut i = 0;
+            self.frames.retain(|_| {
+                i += 1;
+                i % 2 == 1
+            });
+            self.every *= 2;
+            if index % self.every != 0 {
+                return;
+            }
+        }
+        self.frames.push(frame);
+    }
+
+    /// One frame kept in the page for every `every` log samples (1: all).
+    #[must_use]
+    pub fn every(&self) -> u64 {
+        self.every
+    }
+
+    /// Frames the page will hold.
+    #[must_use]
+    pub fn frames(&self) -> usize {
+        let last_kept = self.last.is_some_and(|l| {
+            self.frames
+                .last()
+                .is_some_and(|f| f.time.to_bits() == l.time.to_bits())
+        });
+        self.frames.len() + usize::from(!last_kept && self.last.is_some())
     }
 
     /// The page, or why it cannot be drawn, in words ([`describe`]).
@@ -110,7 +194,37 @@ impl ReplayCollector {
 
     /// The page, with ghost snapshots at the paper's numbered positions (or
     /// eight evenly spaced times), those the run reached.
+    ///
+    /// # Errors
+    /// The run cannot be drawn (a value beyond float32, ...).
     pub fn render(mut self) -> Result<String, quatcopter_replay::ReplayError> {
+        if let Some(last) = self.last
+            && self
+                .frames
+                .last()
+                .is_none_or(|f| f.time.to_bits() != last.time.to_bits())
+        {
+            self.frames.push(last);
+        }
+        if self.every > 1 {
+            self.replay.title = format!(
+                "{} (one frame every {} log rows: {} frames)",
+                self.replay.title,
+                self.every,
+                self.frames.len()
+            );
+        }
+        let r = &mut self.replay;
+        for f in std::mem::take(&mut self.frames) {
+            r.time.push(f.time);
+            r.position.push(f.position);
+            r.attitude.push(f.attitude);
+            r.rotor_speeds.push(f.rotor_speeds);
+            r.desired_position.push(f.desired);
+            if let Some(w) = f.wind {
+                r.wind.get_or_insert_with(Vec::new).push(w);
+            }
+        }
         let end = self.replay.time.last().copied().unwrap_or(0.0);
         self.replay.ghost_times = match self.ghosts.take() {
             Some(t) => t.into_iter().filter(|&t| t <= end).collect(),

@@ -28,8 +28,9 @@ pub struct Source {
     pub origin: Origin,
 }
 
-/// The largest scenario file read, bytes (4 MiB).
-pub const MAX_SCENARIO_BYTES: usize = 4 << 20;
+/// The largest scenario file [`load`] reads, bytes (10 MB; the default of
+/// the scenario crate's text limit). [`load_with_limit`] takes another.
+pub const MAX_SCENARIO_BYTES: usize = 10_000_000;
 
 /// Why a scenario's text could not be had.
 #[derive(Debug, thiserror::Error)]
@@ -46,15 +47,15 @@ pub enum SourceError {
         /// Names the built-in of the same name, which is not used.
         shadow: String,
     },
-    /// The file is larger than [`MAX_SCENARIO_BYTES`].
+    /// The file is larger than the limit ([`MAX_SCENARIO_BYTES`]).
     #[error(
-        "cannot read scenario file `{arg}`: it is larger than {limit_mib} MiB, the limit for a scenario file (is it a scenario?)"
+        "cannot read scenario file `{arg}`: it is larger than {limit} bytes, the limit for a scenario file (is it a scenario?)"
     )]
     TooLarge {
         /// The argument as given.
         arg: String,
-        /// The limit, MiB.
-        limit_mib: usize,
+        /// The limit, bytes.
+        limit: usize,
     },
     /// No such path, and no built-in of that name.
     #[error(
@@ -81,17 +82,17 @@ impl Source {
         })
     }
 
-    /// The scenario file at `path`, read whole (at most
-    /// [`MAX_SCENARIO_BYTES`]); `arg` is how the user named it.
+    /// The scenario file at `path`, read whole (at most `limit` bytes);
+    /// `arg` is how the user named it.
     ///
     /// # Errors
     /// The file cannot be read, is a folder, is larger than the limit or
     /// is not UTF-8 text.
-    pub fn file(path: &Path, arg: &str) -> Result<Source, SourceError> {
-        let text = read_bounded(path).map_err(|reason| match reason {
+    pub fn file(path: &Path, arg: &str, limit: usize) -> Result<Source, SourceError> {
+        let text = read_bounded(path, limit).map_err(|reason| match reason {
             Unread::TooLarge => SourceError::TooLarge {
                 arg: arg.to_owned(),
-                limit_mib: MAX_SCENARIO_BYTES >> 20,
+                limit,
             },
             Unread::Other(reason) => SourceError::Unreadable {
                 arg: arg.to_owned(),
@@ -129,6 +130,14 @@ impl Source {
 /// assert!(err.to_string().contains("paper-circle"), "{err}");
 /// ```
 pub fn load(arg: &str) -> Result<Source, SourceError> {
+    load_with_limit(arg, MAX_SCENARIO_BYTES)
+}
+
+/// [`load`], reading a file of at most `limit` bytes.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_with_limit(arg: &str, limit: usize) -> Result<Source, SourceError> {
     let path = Path::new(arg);
     match std::fs::symlink_metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -139,7 +148,7 @@ pub fn load(arg: &str) -> Result<Source, SourceError> {
         }
         // It exists, or may (a parent folder that cannot be searched):
         // read it, and report what goes wrong.
-        _ => Source::file(path, arg),
+        _ => Source::file(path, arg, limit),
     }
 }
 
@@ -159,8 +168,8 @@ enum Unread {
     Other(String),
 }
 
-/// Reads at most [`MAX_SCENARIO_BYTES`] of `path` as UTF-8 text.
-fn read_bounded(path: &Path) -> Result<String, Unread> {
+/// Reads at most `limit` bytes of `path` as UTF-8 text.
+fn read_bounded(path: &Path, limit: usize) -> Result<String, Unread> {
     let os = |e: std::io::Error| Unread::Other(e.to_string());
     let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => {
@@ -173,15 +182,15 @@ fn read_bounded(path: &Path) -> Result<String, Unread> {
             "it is a folder, not a scenario file".to_owned(),
         ));
     }
-    if meta.len() > MAX_SCENARIO_BYTES as u64 {
+    if meta.len() > limit as u64 {
         return Err(Unread::TooLarge);
     }
     let file = std::fs::File::open(path).map_err(os)?;
     let mut bytes = Vec::new();
-    file.take(MAX_SCENARIO_BYTES as u64 + 1)
+    file.take(limit as u64 + 1)
         .read_to_end(&mut bytes)
         .map_err(os)?;
-    if bytes.len() > MAX_SCENARIO_BYTES {
+    if bytes.len() > limit {
         return Err(Unread::TooLarge);
     }
     String::from_utf8(bytes).map_err(|e| {

@@ -35,6 +35,11 @@ pub struct SummaryFile {
     pub wall_time: f64,
     /// Simulated time over wall time.
     pub real_time_factor: f64,
+    /// Frames in `replay.html` (`null` when it was not written).
+    pub replay_frames: Option<usize>,
+    /// One replay frame for every this many log rows: 1 keeps them all;
+    /// long runs keep at most `quatcopter_files::replay::MAX_REPLAY_FRAMES`.
+    pub replay_every: u64,
     /// Why `replay.html` was not written; absent when it was.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub replay_error: Option<String>,
@@ -90,6 +95,8 @@ impl SummaryFile {
             } else {
                 f64::INFINITY
             },
+            replay_frames: None,
+            replay_every: 1,
             replay_error: None,
             quatcopter_version: env!("CARGO_PKG_VERSION"),
         }

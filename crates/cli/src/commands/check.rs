@@ -6,6 +6,7 @@ use crate::error::CliError;
 
 pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
+    // HOOK(limits): as in `run`, parse with the `--max-*` flags' limits.
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let sim = &s.simulation;
     let v = &sim.vehicle;

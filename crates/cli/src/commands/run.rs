@@ -16,6 +16,9 @@ pub fn run(
 ) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     // Validate everything before anything is written.
+    // HOOK(limits): once the scenario crate's `Limits` lands, parse with the
+    // limits of the `--max-*` flags (`quatcopter_scenario::parse_with`) and
+    // read the file with `source::load_with_limit(scenario, limits.text_bytes)`.
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
 
@@ -37,6 +40,11 @@ pub fn run(
     progress.finish();
     let (outcome, summary) = (&flight.outcome, &flight.summary);
     let replay_note = match &flight.replay {
+        Ok(()) if summary.replay_every > 1 => format!(
+            "replay.html ({} frames: one every {} log rows)",
+            summary.replay_frames.unwrap_or(0),
+            summary.replay_every
+        ),
         Ok(()) => "replay.html".to_owned(),
         Err(e) => {
             // Said even with --quiet: a file the user expects is missing.
