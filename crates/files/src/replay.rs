@@ -149,7 +149,7 @@ impl ReplayCollector {
         let index = self.seen;
         self.seen += 1;
         self.last = Some(frame);
-        if index % self.every != 0 {
+        if !index.is_multiple_of(self.every) {
             return;
         }
         if self.frames.len() == self.max_frames {
@@ -160,7 +160,7 @@ impl ReplayCollector {
                 i % 2 == 1
             });
             self.every *= 2;
-            if index % self.every != 0 {
+            if !index.is_multiple_of(self.every) {
                 return;
             }
         }
