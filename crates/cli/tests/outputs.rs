@@ -334,3 +334,95 @@ fn a_killed_run_leaves_the_previous_run_whole() {
     assert!(leftovers(&base).is_empty(), "{:?}", leftovers(&base));
     let _ = std::fs::remove_dir_all(base);
 }
+
+fn svg(dir: &Path, name: &str) -> String {
+    text(&dir.join("plots").join(format!("{name}.svg")))
+}
+
+#[test]
+fn the_loop_is_told_phase_by_phase_and_its_figures_agree_with_its_summary() {
+    let dir = scratch("loop-numbers");
+    let out = quatcopter(&[
+        "run",
+        "paper-loop",
+        "--out",
+        dir.to_str().unwrap(),
+        "--plots",
+    ]);
+    common::assert_ok(&out);
+    let said = String::from_utf8_lossy(&out.stdout).into_owned();
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(&dir.join("summary.json"))).unwrap();
+    // The recovery starts far from its hover point: said so, phase by phase.
+    let phases = summary["phases"].as_array().unwrap();
+    let names: Vec<&str> = phases.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["approach", "turn", "recovery"]);
+    assert_eq!(phases[1]["reference"], "attitude");
+    assert!(phases[1]["rms_position_error"].is_null());
+    let recovery = &phases[2];
+    let first = recovery["initial_position_error"].as_f64().unwrap();
+    assert!((8.0..9.5).contains(&first), "{recovery}");
+    assert!(recovery["final_position_error"].as_f64().unwrap() < 0.01);
+    assert!(recovery["settle_time"].as_f64().unwrap() > 0.0);
+    assert!(
+        said.contains("turn 1.00–2.00 s: an attitude schedule, no desired position"),
+        "{said}"
+    );
+    assert!(
+        said.contains(&format!(
+            "recovery 2.00–30.00 s: starts {first:.3} m from its desired position"
+        )),
+        "{said}"
+    );
+    // The tracking-error figure's title has summary.json's numbers.
+    let (rms, max) = (
+        summary["rms_position_error"].as_f64().unwrap(),
+        summary["max_position_error"].as_f64().unwrap(),
+    );
+    let title = format!("RMS {rms:.3} m, max {max:.3} m");
+    assert!(svg(&dir, "tracking_error").contains(&title), "{title}");
+    // The quaternion turns through −q in the loop: the figure says q and −q
+    // are the same attitude.
+    assert!(svg(&dir, "attitude").contains("q ↔ −q (same attitude)"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_figures_of_a_diverged_run_say_so() {
+    let dir = scratch("diverged-figures");
+    let input = scratch("diverged.toml");
+    let t = text(Path::new(&scenario("paper-circle"))).replace(
+        "attitude_error = \"geodesic\"",
+        "attitude_error = \"paper\"",
+    );
+    std::fs::write(&input, t).unwrap();
+    let out = quatcopter(&run_args(input.to_str().unwrap(), &dir, &["--plots"]));
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(&dir.join("summary.json"))).unwrap();
+    assert_eq!(summary["status"], "diverged");
+    let at = format!(
+        "DIVERGED at t = {:.2} s",
+        summary["simulated_time"].as_f64().unwrap()
+    );
+    for name in quatcopter_plot_figures() {
+        assert!(svg(&dir, name).contains(&at), "{name}: {at}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    let _ = std::fs::remove_file(input);
+}
+
+#[test]
+fn rotor_speeds_are_scaled_to_what_was_flown() {
+    // The hover's rotors stay near 700 rad/s: the panel fits them and says
+    // the 1000 rad/s limit is above it, instead of squeezing them between 0
+    // and the limit.
+    let base = scratch("rotor-scale");
+    let (input, dir) = (base.join("hover.toml"), base.join("run"));
+    std::fs::create_dir_all(&base).unwrap();
+    short_hover("5.0", &input);
+    let out = quatcopter(&run_args(input.to_str().unwrap(), &dir, &["--plots"]));
+    common::assert_ok(&out);
+    assert!(svg(&dir, "rotors").contains("max 1000 rad/s (above)"));
+    let _ = std::fs::remove_dir_all(base);
+}

@@ -62,10 +62,12 @@ pub fn names() -> impl Iterator<Item = &'static str> {
     SCENARIOS.iter().map(|(n, _)| *n)
 }
 
-/// The first comment line of a scenario: its one-line description.
+/// A scenario's one-line description: the first line of its header comment
+/// (for the built-ins a whole sentence; the lines after it say more).
 #[must_use]
 pub fn description(text: &str) -> &str {
     text.lines()
+        .take_while(|l| l.starts_with('#'))
         .find_map(|l| l.strip_prefix("# "))
         .unwrap_or("")
 }

@@ -11,6 +11,7 @@ use quatcopter_scenario::Scenario;
 use crate::error::FilesError;
 use crate::folder::{Contents, StagedDir};
 use crate::log::{self, LogColumns, LogWriter};
+use crate::phases::PhaseStats;
 use crate::replay::ReplayCollector;
 use crate::summary::SummaryFile;
 
@@ -81,6 +82,7 @@ pub fn fly(
     let mut log = LogWriter::new(file, &names).map_err(FilesError::write(shown("log.csv")))?;
     let mut columns = options.keep_columns.then(|| LogColumns::new(names));
     let mut replay = ReplayCollector::new(name, s, clock.log_rows() as usize);
+    let mut phases = PhaseStats::new(&s.simulation.trajectory);
     let start = Instant::now();
     let outcome = s.simulation.run(s.initial, &mut |sample: &Sample<'_>| {
         log.write(sample);
@@ -88,6 +90,7 @@ pub fn fly(
             c.push(sample);
         }
         replay.push(sample);
+        phases.push(sample);
         progress(sample.tick);
     });
     let wall_time = start.elapsed().as_secs_f64();
@@ -96,6 +99,7 @@ pub fn fly(
     let (every, frames) = (replay.every(), replay.frames());
     let replay = replay.render_or_say_why();
     let mut summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
+    summary.phases = phases.finish();
     summary.replay_every = every;
     summary.replay_frames = replay.is_ok().then_some(frames);
     summary.replay_error = replay.as_ref().err().cloned();
@@ -113,12 +117,14 @@ pub fn fly(
         std::fs::create_dir(&out).map_err(FilesError::write(shown("plots")))?;
         let log = at.join("log.csv");
         let (log_shown, out_shown) = (shown("log.csv"), shown("plots"));
+        let json = serde_json::to_value(&summary).ok();
         Some(crate::plots::draw_into(
             &log,
             &log_shown,
             &out,
             &out_shown,
             Some(s),
+            json.as_ref(),
         )?)
     } else {
         None

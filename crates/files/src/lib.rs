@@ -8,7 +8,8 @@
 //! - [`log`]: `log.csv`, its columns for a simulation, streamed to any
 //!   writer on its own thread ([`log::LogWriter`]), to a run folder
 //!   ([`log::LogFile`]) or kept in memory ([`log::LogColumns`]);
-//! - [`summary`]: `summary.json` ([`summary::SummaryFile`]);
+//! - [`summary`]: `summary.json` ([`summary::SummaryFile`]), with the
+//!   run told [`phases`] by phase where its reference changes kind;
 //! - [`replay`]: the collector behind `replay.html`;
 //! - [`atomic`]: files written under a temporary name and renamed into place;
 //! - [`folder`]: a folder written whole, in a fresh hidden folder that
@@ -41,6 +42,7 @@ mod error;
 mod fly;
 pub mod folder;
 pub mod log;
+pub mod phases;
 pub mod plots;
 pub mod replay;
 pub mod source;

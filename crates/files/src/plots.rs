@@ -7,7 +7,8 @@ use quatcopter_scenario::Scenario;
 use crate::error::FilesError;
 use crate::folder::{Contents, StagedDir};
 
-/// Draws the figures of the log at `log` into the folder `out` (PNG and
+/// Draws the figures of the log at `log` (titled with the numbers of the
+/// run's `summary.json`, `summary`, when given) into the folder `out` (PNG and
 /// SVG), which replaces any previous `out` as a whole when every figure is
 /// written ([`StagedDir`]): figures not drawn again are removed, and a
 /// failed or interrupted plot leaves `out` as it was. The scenario, when
@@ -17,9 +18,14 @@ use crate::folder::{Contents, StagedDir};
 /// # Errors
 /// `out` is a file or holds files other than figures; the log does not
 /// read; a figure cannot be written.
-pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize, FilesError> {
+pub fn draw(
+    log: &Path,
+    out: &Path,
+    scenario: Option<&Scenario>,
+    summary: Option<&serde_json::Value>,
+) -> Result<usize, FilesError> {
     let staged = StagedDir::new(out, Contents::Figures)?;
-    let n = draw_into(log, log, staged.path(), out, scenario)?;
+    let n = draw_into(log, log, staged.path(), out, scenario, summary)?;
     staged.commit()?;
     Ok(n)
 }
@@ -37,8 +43,10 @@ pub fn draw_into(
     out: &Path,
     shown: &Path,
     scenario: Option<&Scenario>,
+    summary: Option<&serde_json::Value>,
 ) -> Result<usize, FilesError> {
     let limits = quatcopter_plot::Limits {
+        headline: summary.map(headline),
         max_rotor_speed: scenario.map(|s| s.simulation.vehicle.motor().max_speed()),
         snapshot_times: scenario.and_then(|s| {
             crate::replay::paper_ghost_times(
@@ -86,4 +94,26 @@ pub fn draw_into(
     Err(FilesError::Plot(
         "this quatcopter was built without the `plots` feature".into(),
     ))
+}
+
+/// The titles' figures from `summary.json`'s keys (`status`,
+/// `simulated_time`, `stop_reason`, `rms_position_error`,
+/// `max_position_error`), so the figures say what the summary says.
+#[cfg(feature = "plots")]
+fn headline(summary: &serde_json::Value) -> quatcopter_plot::Headline {
+    let number = |k: &str| summary.get(k).and_then(serde_json::Value::as_f64);
+    let status = summary
+        .get("status")
+        .and_then(|v| v.as_str())
+        .unwrap_or("ok")
+        .to_owned();
+    let stop = summary
+        .get("stop_reason")
+        .and_then(|v| v.as_str())
+        .map(|why| (number("simulated_time").unwrap_or(0.0), why.to_owned()));
+    quatcopter_plot::Headline {
+        status,
+        stop,
+        tracking: number("rms_position_error").zip(number("max_position_error")),
+    }
 }

@@ -27,6 +27,10 @@ pub struct SummaryFile {
     /// `rms_attitude_estimate_error`, `max_attitude_estimate_error` (rad).
     #[serde(flatten)]
     pub summary: Summary,
+    /// The run phase by phase, where its reference changes kind (the loop's
+    /// approach, turn and recovery); absent for a trajectory of one kind.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub phases: Vec<crate::phases::Phase>,
     /// Rows in log.csv.
     pub log_rows: u64,
     /// `sim.seed`.
@@ -87,6 +91,7 @@ impl SummaryFile {
             stop_reason,
             nonfinite: matches!(outcome.status, Status::NonFinite { .. }),
             summary: s.clone(),
+            phases: Vec::new(),
             log_rows,
             seed,
             wall_time,

@@ -26,6 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &Limits {
             max_rotor_speed,
             snapshot_times: None,
+            ..Limits::default()
         },
     )?;
     let total = start.elapsed();

@@ -5,7 +5,7 @@ use plotters::style::RGBColor;
 use crate::Limits;
 use crate::log::Log;
 use crate::series::{self, Segment, segments};
-use crate::sheet::{HLine, Line, Panel, Sheet};
+use crate::sheet::{HLine, Line, Panel, Sheet, VLine};
 use crate::style;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -72,11 +72,12 @@ pub(crate) fn position(log: &Log) -> Sheet {
     Sheet {
         title: title(log, "Position: actual (solid) and desired (dashed)"),
         t_range: t_range(log),
+        stop: None,
         panels,
     }
 }
 
-pub(crate) fn tracking_error(log: &Log) -> Sheet {
+pub(crate) fn tracking_error(log: &Log, limits: &Limits) -> Sheet {
     let t = log.time();
     let mut norm = Panel {
         y_label: "‖r − r_d‖ (m)".into(),
@@ -90,8 +91,17 @@ pub(crate) fn tracking_error(log: &Log) -> Sheet {
     };
     let mut what = "Tracking error".to_owned();
     if let Some(e) = series::tracking_error(log) {
-        if let Some((rms, max)) = series::rms_max(&e) {
-            what = format!("Tracking error (RMS {rms:.3} m, max {max:.3} m)");
+        // The summary's figures (every control step), as summary.json has
+        // them; without a summary, the log's rows (and the title says so).
+        let headline = limits.headline.as_ref().and_then(|h| h.tracking);
+        match (headline, series::rms_max(&e)) {
+            (Some((rms, max)), _) => {
+                what = format!("Tracking error (RMS {rms:.3} m, max {max:.3} m)");
+            }
+            (None, Some((rms, max))) => {
+                what = format!("Tracking error (RMS {rms:.3} m, max {max:.3} m over the log rows)");
+            }
+            (None, None) => {}
         }
         norm.lines
             .push(Line::new("‖r − r_d‖", style::W, false, segments(t, &e)));
@@ -111,6 +121,7 @@ pub(crate) fn tracking_error(log: &Log) -> Sheet {
     Sheet {
         title: title(log, &what),
         t_range: t_range(log),
+        stop: None,
         panels: vec![norm, comps],
     }
 }
@@ -129,6 +140,23 @@ pub(crate) fn attitude(log: &Log) -> Sheet {
             .zip([style::W, style::X, style::Y, style::Z])
     {
         with_desired(log, &mut quat.lines, name, name, c);
+    }
+    let flips: Vec<f64> = [["qw", "qx", "qy", "qz"], ["qw_d", "qx_d", "qy_d", "qz_d"]]
+        .iter()
+        .flat_map(|names| series::sign_flips(log, *names))
+        .collect();
+    if !flips.is_empty() {
+        quat.vlines = flips
+            .iter()
+            .map(|&t| VLine {
+                t,
+                color: style::GREY,
+            })
+            .collect();
+        quat.notes.push((
+            style::GREY,
+            format!("q ↔ −q (same attitude) ×{}", flips.len()),
+        ));
     }
     let mut rot = Panel {
         y_label: "rotation ∫ω dt (rad)".into(),
@@ -156,6 +184,7 @@ pub(crate) fn attitude(log: &Log) -> Sheet {
             "Attitude: quaternion (body → inertial) and rotation about body axes",
         ),
         t_range: t_range(log),
+        stop: None,
         panels: vec![quat, rot],
     }
 }
@@ -173,6 +202,7 @@ pub(crate) fn rates(log: &Log) -> Sheet {
     Sheet {
         title: title(log, "Body rates: actual (solid) and desired (dashed)"),
         t_range: t_range(log),
+        stop: None,
         panels: vec![p],
     }
 }
@@ -204,6 +234,7 @@ pub(crate) fn thrust_torque(log: &Log) -> Sheet {
     Sheet {
         title: title(log, "Commanded thrust and body torque"),
         t_range: t_range(log),
+        stop: None,
         panels: vec![thrust, torque],
     }
 }
@@ -245,16 +276,24 @@ pub(crate) fn rotors(log: &Log, limits: &Limits) -> Sheet {
         let name = format!("omega{}", i + 1);
         with_desired(log, &mut speed.lines, &name, &format!("Ω{}", i + 1), c);
     }
+    // The panel fits what was flown; the limit Ω_max is drawn when the
+    // rotors come near it (within 20 %), else its label says it is above.
     if let Some(m) = limits.max_rotor_speed.filter(|m| m.is_finite()) {
+        let flown = speed
+            .lines
+            .iter()
+            .flat_map(|l| l.segments.iter().flatten())
+            .fold(f64::NEG_INFINITY, |a, p| a.max(p.1));
+        let near = flown >= 0.8 * m;
         speed.hlines.push(HLine {
             y: m,
-            label: Some(format!("max {m:.0} rad/s")),
+            label: Some(if near {
+                format!("max {m:.0} rad/s")
+            } else {
+                format!("max {m:.0} rad/s (above)")
+            }),
             color: style::LIMIT,
-        });
-        speed.hlines.push(HLine {
-            y: 0.0,
-            label: None,
-            color: style::LIMIT,
+            fit: near,
         });
     }
     let mut volt = Panel {
@@ -275,11 +314,13 @@ pub(crate) fn rotors(log: &Log, limits: &Limits) -> Sheet {
         y: 1.0,
         label: Some("limits 0 and 1".into()),
         color: style::LIMIT,
+        fit: true,
     });
     volt.hlines.push(HLine {
         y: 0.0,
         label: None,
         color: style::LIMIT,
+        fit: true,
     });
     Sheet {
         title: title(
@@ -287,6 +328,7 @@ pub(crate) fn rotors(log: &Log, limits: &Limits) -> Sheet {
             "Rotors: speed (solid actual, dashed commanded) and motor voltage",
         ),
         t_range: t_range(log),
+        stop: None,
         panels: vec![speed, volt],
     }
 }
@@ -312,6 +354,7 @@ pub(crate) fn wind(log: &Log) -> Sheet {
     Sheet {
         title: title(log, "Wind (inertial frame)"),
         t_range: t_range(log),
+        stop: None,
         panels: vec![p],
     }
 }

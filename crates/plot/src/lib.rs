@@ -25,7 +25,7 @@
 //! use quatcopter_plot::{Limits, plot_all, read_log};
 //!
 //! let log = read_log(Path::new("runs/paper-loop/log.csv"))?;
-//! let limits = Limits { max_rotor_speed: Some(800.0), snapshot_times: None };
+//! let limits = Limits { max_rotor_speed: Some(800.0), ..Limits::default() };
 //! let figures = plot_all(&log, Path::new("runs/paper-loop/plots"), &limits)?;
 //! for f in &figures {
 //!     println!("{}: {}", f.name, f.png.display());
@@ -51,7 +51,19 @@ pub use crate::error::PlotError;
 pub use crate::log::{Log, REQUIRED_COLUMNS, read_log};
 pub use crate::path3d::SNAPSHOTS;
 
-/// Reference lines and snapshot times.
+/// What the run's `summary.json` says, for the titles: the same numbers.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Headline {
+    /// `ok`, `nonfinite`, `diverged` or `crashed`.
+    pub status: String,
+    /// For a run that stopped early: when (s) and why.
+    pub stop: Option<(f64, String)>,
+    /// RMS and largest ‖r − r_d‖ over the control steps with a desired
+    /// position, m.
+    pub tracking: Option<(f64, f64)>,
+}
+
+/// Reference lines, snapshot times and the run's headline figures.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Limits {
     /// Maximum rotor speed Ω_max (rad/s), drawn as a dashed line on the
@@ -61,6 +73,9 @@ pub struct Limits {
     /// paper's numbered positions); `None`: [`SNAPSHOTS`] spread over the
     /// part of the run in which the vehicle moves.
     pub snapshot_times: Option<Vec<f64>>,
+    /// The run's summary (`None`: titles computed from the log's rows, and
+    /// said to be).
+    pub headline: Option<Headline>,
 }
 
 /// One written figure.
@@ -95,10 +110,7 @@ enum Kind {
 fn kinds(log: &Log) -> Vec<(&'static str, Kind)> {
     let mut v: Vec<(&'static str, Kind)> = vec![
         ("position", Kind::Sheet(|l, _| figures::position(l))),
-        (
-            "tracking_error",
-            Kind::Sheet(|l, _| figures::tracking_error(l)),
-        ),
+        ("tracking_error", Kind::Sheet(figures::tracking_error)),
         ("attitude", Kind::Sheet(|l, _| figures::attitude(l))),
         ("rates", Kind::Sheet(|l, _| figures::rates(l))),
         (
@@ -127,7 +139,7 @@ pub fn plot_all(log: &Log, out_dir: &Path, limits: &Limits) -> Result<Vec<Figure
         let png = out_dir.join(format!("{name}.png"));
         let svg = out_dir.join(format!("{name}.svg"));
         let sheet = match kind {
-            Kind::Sheet(f) => Some(f(log, limits)),
+            Kind::Sheet(f) => Some(mark_stop(f(log, limits), limits)),
             Kind::Path3d => None,
         };
         let draw_err = |path: &Path, e: &dyn std::fmt::Display| PlotError::Draw {
@@ -165,6 +177,34 @@ pub fn plot_all(log: &Log, out_dir: &Path, limits: &Limits) -> Result<Vec<Figure
     Ok(out)
 }
 
+/// A run that stopped early says so in every title, with a red line at the
+/// time it stopped.
+fn mark_stop(mut sheet: sheet::Sheet, limits: &Limits) -> sheet::Sheet {
+    if let Some(h) = &limits.headline
+        && let Some((t, _)) = &h.stop
+    {
+        sheet.title = format!(
+            "{} — {} at t = {t:.2} s",
+            sheet.title,
+            h.status.to_uppercase()
+        );
+        sheet.stop = Some(*t);
+    }
+    sheet
+}
+
+/// The note path3d's title carries for a run that stopped early.
+fn stop_note(limits: &Limits) -> String {
+    match limits
+        .headline
+        .as_ref()
+        .and_then(|h| Some((h, h.stop.as_ref()?)))
+    {
+        Some((h, (t, _))) => format!(" — {} at t = {t:.2} s", h.status.to_uppercase()),
+        None => String::new(),
+    }
+}
+
 /// Encodes an RGB8 buffer as PNG (deterministic: same pixels, same bytes).
 fn write_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(), png::EncodingError> {
     let file = std::io::BufWriter::new(std::fs::File::create(path)?);
@@ -187,6 +227,11 @@ where
 {
     match sheet {
         Some(s) => sheet::draw_sheet(root, s),
-        None => path3d::draw(root, log, limits.snapshot_times.as_deref()),
+        None => path3d::draw(
+            root,
+            log,
+            limits.snapshot_times.as_deref(),
+            &stop_note(limits),
+        ),
     }
 }

@@ -172,6 +172,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     log: &Log,
     snapshot_times: Option<&[f64]>,
+    note: &str,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -180,7 +181,10 @@ where
     root.fill(&WHITE)?;
     let (w, _) = root.dim_in_pixel();
     let (title_area, body) = root.split_vertically(style::TITLE_H);
-    style::draw_title(&title_area, &title(log, "3-D path with vehicle snapshots"))?;
+    style::draw_title(
+        &title_area,
+        &title(log, &format!("3-D path with vehicle snapshots{note}")),
+    )?;
     let (scene, legend) = body.split_horizontally(w - style::LEGEND_W - 40);
 
     let (lo, hi) = scene_box(&d);

@@ -206,3 +206,22 @@ pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
         v[2] + 2.0 * (w * c1[2] + c2[2]),
     ]
 }
+
+/// Times at which the quaternion in columns `names` (w, x, y, z) changes
+/// sign between two rows (their dot product is negative): q and −q are the
+/// same attitude, so the curves jump there though the vehicle does not.
+pub fn sign_flips(log: &Log, names: [&str; 4]) -> Vec<f64> {
+    let cols = names.map(|n| log.column(n));
+    let [Some(w), Some(x), Some(y), Some(z)] = cols else {
+        return Vec::new();
+    };
+    let q = |i: usize| Some([w[i]?, x[i]?, y[i]?, z[i]?]);
+    let t = log.time();
+    (1..log.len())
+        .filter(|&i| {
+            matches!((q(i - 1), q(i)), (Some(a), Some(b))
+                if a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0.0)
+        })
+        .map(|i| t[i])
+        .collect()
+}

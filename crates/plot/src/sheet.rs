@@ -48,6 +48,15 @@ pub(crate) struct HLine {
     pub y: f64,
     pub label: Option<String>,
     pub color: RGBColor,
+    /// Whether the panel's range is widened to show it (else it is drawn
+    /// only when the data reach it, and its label says it is off scale).
+    pub fit: bool,
+}
+
+/// A vertical marker at a time (the run's stop, a quaternion sign flip).
+pub(crate) struct VLine {
+    pub t: f64,
+    pub color: RGBColor,
 }
 
 /// One panel of a sheet.
@@ -62,6 +71,9 @@ pub(crate) struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Shown in the middle of an empty panel.
     pub empty_note: String,
+    /// Vertical markers, and the legend's words for them.
+    pub vlines: Vec<VLine>,
+    pub notes: Vec<(RGBColor, String)>,
 }
 
 /// A whole figure.
@@ -69,6 +81,8 @@ pub(crate) struct Sheet {
     pub title: String,
     pub t_range: (f64, f64),
     pub panels: Vec<Panel>,
+    /// When a run that stopped early stopped (a red line on every panel).
+    pub stop: Option<f64>,
 }
 
 /// The panel's y scale and its axis range (in axis numbers).
@@ -86,7 +100,7 @@ fn y_range(p: &Panel) -> (Scale, (f64, f64)) {
             }
         }
     }
-    for h in &p.hlines {
+    for h in p.hlines.iter().filter(|h| h.fit) {
         lo = lo.min(h.y);
         hi = hi.max(h.y);
     }
@@ -117,7 +131,7 @@ where
     for (i, (panel, area)) in sheet.panels.iter().zip(&areas).enumerate() {
         let last = i + 1 == n;
         let (chart_area, legend_area) = area.split_horizontally(w - style::LEGEND_W);
-        draw_panel(&chart_area, panel, sheet.t_range, last)?;
+        draw_panel(&chart_area, panel, sheet.t_range, sheet.stop, last)?;
         draw_legend(&legend_area, panel)?;
     }
     Ok(())
@@ -127,6 +141,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     (t0, t1): (f64, f64),
+    stop: Option<f64>,
     last: bool,
 ) -> DrawResult
 where
@@ -170,7 +185,11 @@ where
             Rectangle::new([(ts.apply(a), y0), (ts.apply(b), y1)], style::BAND.filled())
         }))?;
     }
-    for h in &p.hlines {
+    for h in p
+        .hlines
+        .iter()
+        .filter(|h| (y0..=y1).contains(&ys.apply(h.y)))
+    {
         chart.draw_series(std::iter::once(DashedPathElement::new(
             vec![(t0, ys.apply(h.y)), (t1, ys.apply(h.y))],
             style::DASH,
@@ -178,8 +197,20 @@ where
             h.color.stroke_width(2),
         )))?;
     }
-    // Desired (dashed) first, actual (solid) on top.
-    for dashed in [true, false] {
+    let vlines = p.vlines.iter().map(|v| (v.t, v.color, 1));
+    let stop = stop.map(|t| (t, style::X, 3));
+    for (t, color, width) in vlines.chain(stop) {
+        let t = ts.apply(t);
+        chart.draw_series(std::iter::once(DashedPathElement::new(
+            vec![(t, y0), (t, y1)],
+            4,
+            4,
+            color.stroke_width(width),
+        )))?;
+    }
+    // Actual (solid) first, desired (dashed) on top, so that a desired
+    // curve the run follows closely stays visible through the dashes.
+    for dashed in [false, true] {
         for l in p.lines.iter().filter(|l| l.dashed == dashed) {
             let st = l.color.stroke_width(style::LINE_W);
             if dashed {
@@ -239,6 +270,11 @@ where
     for l in p.lines.iter().filter(|l| !l.is_empty()) {
         legend_sample(area, (4, y), l.color, l.dashed)?;
         area.draw(&Text::new(l.label.clone(), (48, y), text.clone()))?;
+        y += style::LEGEND_ROW;
+    }
+    for (color, note) in &p.notes {
+        area.draw(&Rectangle::new([(4, y - 1), (40, y + 1)], color.filled()))?;
+        area.draw(&Text::new(note.clone(), (48, y), text.clone()))?;
         y += style::LEGEND_ROW;
     }
     for h in &p.hlines {

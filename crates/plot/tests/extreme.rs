@@ -86,6 +86,7 @@ fn extreme_values_are_drawn_not_hung_on() {
         let limits = Limits {
             max_rotor_speed: Some(800.0),
             snapshot_times: None,
+            ..Limits::default()
         };
         plots_within(log, dir.join("plots"), limits, what);
         for name in FIGURES {

@@ -385,6 +385,7 @@ fn a_sixty_second_circle_plots_with_given_snapshot_times() {
         &Limits {
             max_rotor_speed: Some(800.0),
             snapshot_times: Some(vec![0.0, 1.0, 2.0]),
+            ..Limits::default()
         },
     )
     .unwrap();

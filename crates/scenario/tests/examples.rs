@@ -137,8 +137,8 @@ fn paper_attitude_error_diverges_on_the_circle_once_yaw_passes_pi() {
 #[test]
 fn hover_at_the_target_is_an_equilibrium_of_the_closed_loop() {
     let (text, _) = scenario("hover");
-    // Start exactly at the hover point, at the target heading (0.7 rad).
-    let (s, c) = (0.35f64.sin(), 0.35f64.cos());
+    // Start exactly at the hover point, at the target heading (0 rad).
+    let (s, c) = (0.0f64.sin(), 0.0f64.cos());
     let text = text.replace(
         "position = [0.0, 0.0, 2.0]",
         &format!("position = [1.0, -0.5, 2.5]\nattitude = [{c}, 0.0, 0.0, {s}]"),

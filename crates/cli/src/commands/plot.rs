@@ -7,7 +7,8 @@ use crate::error::CliError;
 
 /// Plots `run_dir/log.csv` into `out` (default `run_dir/plots`), which is
 /// replaced as a whole. The run's `scenario.toml`, when it reads, gives the
-/// rotor limit and the paper's snapshot times.
+/// rotor limit and the paper's snapshot times; its `summary.json` the
+/// titles' figures.
 pub fn plot(run_dir: &Path, out: Option<&Path>) -> Result<ExitCode, CliError> {
     let log = run_dir.join("log.csv");
     if !log.is_file() {
@@ -27,7 +28,10 @@ pub fn plot(run_dir: &Path, out: Option<&Path>) -> Result<ExitCode, CliError> {
     let scenario = std::fs::read_to_string(run_dir.join("scenario.toml"))
         .ok()
         .and_then(|text| quatcopter_scenario::parse(&text, "scenario.toml").ok());
-    let figures = quatcopter_files::plots::draw(&log, &out, scenario.as_ref())?;
+    let summary = std::fs::read_to_string(run_dir.join("summary.json"))
+        .ok()
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok());
+    let figures = quatcopter_files::plots::draw(&log, &out, scenario.as_ref(), summary.as_ref())?;
     println!("wrote {figures} figures (PNG and SVG) in {}", out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -71,10 +71,40 @@ pub fn run(
             summary.wall_time,
             summary.real_time_factor
         );
+        match (sm.rms_position_error, sm.max_position_error) {
+            _ if !summary.phases.is_empty() => println!(
+                "  phase by phase (the reference changes kind; the tracking error ‖r − r_d‖ exists where a desired position does):"
+            ),
+            (Some(rms), Some(max)) => println!(
+                "  tracking error ‖r − r_d‖ over the steps with a desired position: rms {}, max {}, final {}",
+                fmt(Some(rms)),
+                fmt(Some(max)),
+                fmt(sm.final_position_error)
+            ),
+            _ => println!("  no desired position at any step: no tracking error"),
+        }
+        for p in &summary.phases {
+            let span = format!("{} {:.2}–{:.2} s", p.name, p.from, p.to);
+            match (p.initial_position_error, p.rms_position_error) {
+                (Some(first), Some(rms)) => println!(
+                    "    {span}: starts {first:.3} m from its desired position, {}, rms {rms:.4} m, final {}",
+                    p.settle_time.map_or_else(
+                        || format!(
+                            "never within {} m",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        ),
+                        |t| format!(
+                            "within {} m after {t:.2} s",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        )
+                    ),
+                    fmt(p.final_position_error)
+                ),
+                _ => println!("    {span}: an attitude schedule, no desired position"),
+            }
+        }
         println!(
-            "  position error: rms {}, max {}; max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
-            fmt(sm.rms_position_error),
-            fmt(sm.max_position_error),
+            "  max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
             sm.max_tilt.to_degrees(),
             sm.total_rotation.x,
             sm.total_rotation.y,
