@@ -18,8 +18,12 @@ a link) is always read as the scenario, and an error reading it is reported;
 the built-in of that name is used only when nothing exists at that path.
 Scenario files are read up to 10 MB.
 
-A run writes log.csv, summary.json and replay.html into runs/<scenario>/
-(or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
+A run writes four files into runs/<scenario>/ (or --out DIR): log.csv,
+summary.json, scenario.toml and replay.html (and the figures in plots/ with
+--plots). The folder is replaced whole when the run is complete, so it
+always holds one run; a folder holding other files is refused.
+
+Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
 3 the run went non-finite or diverged, 4 it crashed on the ground (the output
 is still written in both cases).";
 
@@ -36,7 +40,8 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario and write its log, summary and replay.
+    /// Run a scenario and write its folder: log.csv, summary.json,
+    /// scenario.toml and replay.html.
     Run {
         /// A scenario file, or the name of a built-in scenario (see SCENARIO
         /// below).

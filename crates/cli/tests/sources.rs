@@ -176,3 +176,29 @@ fn a_closed_pipe_ends_the_output_quietly() {
         );
     }
 }
+
+#[test]
+fn help_names_the_four_files_a_run_writes() {
+    let out = common::quatcopter(&["--help"]);
+    let help = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        help.contains("writes four files")
+            && help.contains("log.csv, summary.json, scenario.toml and replay.html"),
+        "{help}"
+    );
+    let dir = common::scratch("sources", "four");
+    common::run_ok("hover", &dir);
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["log.csv", "replay.html", "scenario.toml", "summary.json"]
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
