@@ -46,8 +46,8 @@ pub enum Command {
         /// A scenario file, or the name of a built-in scenario (see SCENARIO
         /// below).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -82,8 +82,8 @@ pub enum Command {
         /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
         #[arg(long, value_name = "SPEC")]
         vary: Vec<String>,
-        /// Output folder [default: runs/<scenario name>-sweep].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME-sweep`).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>-sweep]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -98,8 +98,8 @@ pub enum Command {
         /// A scenario file or a built-in name (a preset cascade is drawn as
         /// the scheme that computes the same).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
@@ -122,7 +122,10 @@ pub enum Engine {
     /// The batch engine when every run can fly in it, else `simulation`.
     Auto,
     /// All runs together in the batch engine (an error says why when a run
-    /// cannot fly in it: a scheme, [sensors], wind, aero, ground, ...).
+    /// cannot fly in it: a scheme, `[sensors]`, wind, aero, ground, ...).
+    #[value(
+        help = "All runs together in the batch engine (an error says why when a run cannot fly in it: a scheme, [sensors], wind, aero, ground, ...)"
+    )]
     Batch,
     /// Each run by `Simulation::run`, the runs over the cores.
     Simulation,
