@@ -88,11 +88,25 @@ fn quatcopter_unprivileged(args: &[&str]) -> std::process::Output {
     std::fs::write(&probe, b"").unwrap();
     let root = std::fs::metadata(&probe).unwrap().uid() == 0;
     let _ = std::fs::remove_file(&probe);
-    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_quatcopter"));
+    let mut cmd = if root {
+        // A copy `nobody` can run wherever the build tree is (a checkout
+        // under a private folder).
+        use std::os::unix::fs::PermissionsExt;
+        let bin = scratch("bin-as-nobody");
+        std::fs::create_dir_all(&bin).unwrap();
+        std::fs::set_permissions(&bin, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let exe = bin.join("quatcopter");
+        if !exe.exists() {
+            std::fs::copy(env!("CARGO_BIN_EXE_quatcopter"), &exe).unwrap();
+        }
+        std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let mut cmd = std::process::Command::new(exe);
+        cmd.uid(65534).gid(65534).current_dir("/");
+        cmd
+    } else {
+        std::process::Command::new(env!("CARGO_BIN_EXE_quatcopter"))
+    };
     cmd.args(args);
-    if root {
-        cmd.uid(65534).gid(65534);
-    }
     cmd.output().unwrap()
 }
 
