@@ -13,8 +13,17 @@ Getting started:
   quatcopter sweep paper-circle --runs 100   a Monte Carlo study on every core
   quatcopter scheme paper-circle-scheme      print and draw a block-diagram controller
 
-A run writes log.csv, summary.json and replay.html into runs/<scenario>/
-(or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
+SCENARIO is a path or a built-in name: a path that exists (a file, a folder,
+a link) is always read as the scenario, and an error reading it is reported;
+the built-in of that name is used only when nothing exists at that path.
+Scenario files are read up to 10 MB.
+
+A run writes four files into runs/<scenario>/ (or --out DIR): log.csv,
+summary.json, scenario.toml and replay.html (and the figures in plots/ with
+--plots). The folder is replaced whole when the run is complete, so it
+always holds one run; a folder holding other files is refused.
+
+Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
 3 the run went non-finite or diverged, 4 it crashed on the ground (the output
 is still written in both cases).";
 
@@ -31,12 +40,14 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario and write its log, summary and replay.
+    /// Run a scenario and write its folder: log.csv, summary.json,
+    /// scenario.toml and replay.html.
     Run {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -44,6 +55,8 @@ pub enum Command {
         /// Also write the figures (PNG and SVG) into DIR/plots.
         #[arg(long)]
         plots: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Draw the figures of a run (PNG and SVG) from its log.csv.
     Plot {
@@ -55,8 +68,11 @@ pub enum Command {
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Fly a scenario many times (seeds, and parameters drawn from ranges) on
     /// every core; write a table and its statistics.
@@ -67,8 +83,8 @@ pub enum Command {
         /// A scenario file or a built-in name (a preset cascade is drawn as
         /// the scheme that computes the same).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
@@ -83,4 +99,38 @@ pub enum Command {
         #[arg(long)]
         print: Option<String>,
     },
+}
+
+/// How much work a scenario may ask for (`quatcopter_scenario::Limits`; the
+/// defaults are docs/scenario.md's). A run that legitimately needs more raises
+/// the limit it hits: the error names the flag.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct LimitArgs {
+    /// The largest scenario file read, bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = quatcopter_scenario::Limits::TEXT_BYTES)]
+    pub max_file_size: usize,
+    /// The most physics steps a run may take (sim.duration / sim.dt).
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::STEPS)]
+    pub max_steps: u64,
+    /// The most rows log.csv may hold (sim.duration x sim.log_rate + 1).
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::LOG_ROWS)]
+    pub max_log_rows: u64,
+    /// The most blocks a [controller.scheme] may have.
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::SCHEME_BLOCKS)]
+    pub max_blocks: usize,
+    /// The most waypoints a waypoints trajectory may have.
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::WAYPOINTS)]
+    pub max_waypoints: usize,
+}
+
+impl From<LimitArgs> for quatcopter_scenario::Limits {
+    fn from(a: LimitArgs) -> Self {
+        Self {
+            text_bytes: a.max_file_size,
+            steps: a.max_steps,
+            log_rows: a.max_log_rows,
+            scheme_blocks: a.max_blocks,
+            waypoints: a.max_waypoints,
+        }
+    }
 }

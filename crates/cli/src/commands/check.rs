@@ -4,9 +4,8 @@ use std::process::ExitCode;
 
 use crate::error::CliError;
 
-pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
-    let source = super::load(scenario)?;
-    let s = quatcopter_scenario::parse(&source.text, &source.label)?;
+pub fn check(scenario: &str, limits: &quatcopter_scenario::Limits) -> Result<ExitCode, CliError> {
+    let (source, s) = super::parse(scenario, limits)?;
     let sim = s.simulation();
     let v = &sim.vehicle;
     let g = sim.environment.gravity();

@@ -11,10 +11,8 @@ mod sweep;
 
 pub use sweep::SweepArgs;
 
-use std::path::Path;
 use std::process::ExitCode;
 
-use crate::builtin;
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
 
@@ -25,9 +23,10 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             out,
             quiet,
             plots,
-        } => run::run(&scenario, out.as_deref(), quiet, plots),
+            limits,
+        } => run::run(&scenario, out.as_deref(), quiet, plots, &limits.into()),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
-        Command::Check { scenario } => check::check(&scenario),
+        Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
         Command::Sweep(args) => sweep::sweep(&args),
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
@@ -35,43 +34,26 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
     }
 }
 
-/// A scenario's text and its name: a file, or else a built-in scenario.
-pub struct Source {
-    /// Shown in messages (the path, or the built-in name).
-    pub label: String,
-    /// Names the output folder.
-    pub name: String,
-    pub text: String,
+/// The scenario `scenario` names: a file, or else a built-in scenario.
+pub fn load(scenario: &str) -> Result<quatcopter_files::Source, CliError> {
+    load_with(scenario, &quatcopter_scenario::Limits::default())
 }
 
-pub fn load(scenario: &str) -> Result<Source, CliError> {
-    let path = Path::new(scenario);
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok(Source {
-            label: scenario.to_owned(),
-            name: path
-                .file_stem()
-                .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned()),
-            text,
-        }),
-        Err(source) => match builtin::get(scenario) {
-            Some(text) => Ok(Source {
-                label: format!("{scenario} (built-in)"),
-                name: scenario.to_owned(),
-                text: text.to_owned(),
-            }),
-            None => Err(CliError::Read {
-                name: scenario.to_owned(),
-                source,
-                hint: format!(
-                    " (nor is it a built-in scenario: {})",
-                    builtin::SCENARIOS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            }),
-        },
-    }
+/// [`load`] read within `limits.text_bytes`.
+pub fn load_with(
+    scenario: &str,
+    limits: &quatcopter_scenario::Limits,
+) -> Result<quatcopter_files::Source, CliError> {
+    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes)
+        .map_err(|e| CliError::Files(e.into()))
+}
+
+/// The scenario `scenario` names, read and validated within `limits`.
+pub fn parse(
+    scenario: &str,
+    limits: &quatcopter_scenario::Limits,
+) -> Result<(quatcopter_files::Source, quatcopter_scenario::Scenario), CliError> {
+    let source = load_with(scenario, limits)?;
+    let s = quatcopter_scenario::parse_with(&source.text, &source.label, limits)?;
+    Ok((source, s))
 }

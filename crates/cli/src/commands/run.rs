@@ -1,16 +1,11 @@
-//! `quatcopter run`: fly a scenario, write its files.
+//! `quatcopter run`: fly a scenario, write its files (`quatcopter_files::fly`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
-use quatcopter_core::sim::Sample;
+use quatcopter_files::{FlyOptions, fly};
 
 use crate::error::CliError;
-use crate::output::log::{self, LogWriter};
-use crate::output::replay::ReplayCollector;
-use crate::output::summary::SummaryFile;
-use crate::output::write_atomic;
 use crate::progress::Progress;
 
 pub fn run(
@@ -18,44 +13,48 @@ pub fn run(
     out: Option<&Path>,
     quiet: bool,
     plots: bool,
+    limits: &quatcopter_scenario::Limits,
 ) -> Result<ExitCode, CliError> {
-    let source = super::load(scenario)?;
     // Validate everything before anything is written.
-    let s = quatcopter_scenario::parse(&source.text, &source.label)?;
+    let (source, s) = super::parse(scenario, limits)?;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
-    std::fs::create_dir_all(&dir).map_err(CliError::write(&dir))?;
 
-    let clock = s.simulation().clock;
-    let mut log = LogWriter::create(&dir, &log::columns(s.simulation()))?;
-    let mut replay = ReplayCollector::new(&source.name, &s, clock.log_rows() as usize);
-    let mut progress = Progress::new(clock.steps(), quiet);
-    let start = Instant::now();
-    let outcome = s.simulation().run(s.initial(), &mut |sample: &Sample<'_>| {
-        log.write(sample);
-        replay.push(sample);
-        progress.update(sample.tick);
-    });
-    let wall_time = start.elapsed().as_secs_f64();
-    progress.finish();
-
-    let (log_path, rows) = log.finish()?;
-    let summary = SummaryFile::new(&source.label, &outcome, rows, s.seed(), wall_time);
-    let json = serde_json::to_string_pretty(&summary)
-        .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
-    write_atomic(&dir, "summary.json", format!("{json}\n").as_bytes())?;
-    write_atomic(&dir, "scenario.toml", s.to_toml().as_bytes())?;
-    let replay_note = match replay.render() {
-        Ok(html) => {
-            write_atomic(&dir, "replay.html", html.as_bytes())?;
-            "replay.html".to_owned()
-        }
-        Err(e) => format!("no replay.html ({e})"),
+    let mut progress = Progress::new(s.simulation().clock.steps(), quiet);
+    let options = FlyOptions {
+        plots,
+        keep_columns: false,
     };
-    let replay_note = if plots {
-        let n = super::plot::write(&log_path, &dir.join("plots"), Some(&s))?;
-        format!("{replay_note}, {n} figures in plots/")
-    } else {
-        replay_note
+    let flight = fly(
+        &s,
+        &source.label,
+        &source.name,
+        &dir,
+        &options,
+        &mut |tick| {
+            progress.update(tick);
+        },
+    )?;
+    progress.finish();
+    let (outcome, summary) = (&flight.outcome, &flight.summary);
+    let replay_note = match &flight.replay {
+        Ok(()) if summary.replay_every > 1 => format!(
+            "replay.html ({} frames: one every {} log rows)",
+            summary.replay_frames.unwrap_or(0),
+            summary.replay_every
+        ),
+        Ok(()) => "replay.html".to_owned(),
+        Err(e) => {
+            // Said even with --quiet: a file the user expects is missing.
+            eprintln!(
+                "warning: {}: no replay.html: {e}; the log and summary are written",
+                source.label
+            );
+            "no replay.html (see the warning)".to_owned()
+        }
+    };
+    let replay_note = match flight.figures {
+        Some(n) => format!("{replay_note}, {n} figures in plots/"),
+        None => replay_note,
     };
 
     if !quiet {
@@ -66,27 +65,55 @@ pub fn run(
             source.label,
             outcome.status.name(),
             sm.simulated_time,
-            wall_time,
+            summary.wall_time,
             summary.real_time_factor
         );
+        match (sm.rms_position_error, sm.max_position_error) {
+            _ if !summary.phases.is_empty() => println!(
+                "  phase by phase (the reference changes kind; the tracking error ‖r − r_d‖ exists where a desired position does):"
+            ),
+            (Some(rms), Some(max)) => println!(
+                "  tracking error ‖r − r_d‖ over the steps with a desired position: rms {}, max {}, final {}",
+                fmt(Some(rms)),
+                fmt(Some(max)),
+                fmt(sm.final_position_error)
+            ),
+            _ => println!("  no desired position at any step: no tracking error"),
+        }
+        for p in &summary.phases {
+            let span = format!("{} {:.2}–{:.2} s", p.name, p.from, p.to);
+            match (p.initial_position_error, p.rms_position_error) {
+                (Some(first), Some(rms)) => println!(
+                    "    {span}: starts {first:.3} m from its desired position, {}, rms {rms:.4} m, final {}",
+                    p.settle_time.map_or_else(
+                        || format!(
+                            "never within {} m",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        ),
+                        |t| format!(
+                            "within {} m after {t:.2} s",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        )
+                    ),
+                    fmt(p.final_position_error)
+                ),
+                _ => println!("    {span}: an attitude schedule, no desired position"),
+            }
+        }
         println!(
-            "  position error: rms {}, max {}; max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
-            fmt(sm.rms_position_error),
-            fmt(sm.max_position_error),
+            "  max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
             sm.max_tilt.to_degrees(),
             sm.total_rotation.x,
             sm.total_rotation.y,
             sm.total_rotation.z
         );
         println!(
-            "  wrote {} ({rows} rows), summary.json, scenario.toml, {replay_note} in {}",
-            log_path
-                .file_name()
-                .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+            "  wrote log.csv ({} rows), summary.json, scenario.toml, {replay_note} in {}",
+            summary.log_rows,
             dir.display()
         );
     }
-    match summary.stop_reason {
+    match &summary.stop_reason {
         None => Ok(ExitCode::SUCCESS),
         Some(reason) => {
             let message = format!(

@@ -1,6 +1,7 @@
-//! The scenarios shipped in `scenarios/`, built into the binary.
+//! The scenarios shipped in `scenarios/`, built into the library.
 
-/// `(name, file text)` of each built-in scenario.
+/// `(name, file text)` of each built-in scenario, in the order
+/// `quatcopter scenarios` lists them.
 pub const SCENARIOS: &[(&str, &str)] = &[
     (
         "paper-circle",
@@ -46,13 +47,27 @@ pub const SCENARIOS: &[(&str, &str)] = &[
 ];
 
 /// The text of built-in scenario `name`.
+///
+/// ```
+/// assert!(quatcopter_files::builtin::get("paper-circle").is_some());
+/// assert!(quatcopter_files::builtin::get("no-such").is_none());
+/// ```
+#[must_use]
 pub fn get(name: &str) -> Option<&'static str> {
     SCENARIOS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
-/// The first comment line of a scenario: its one-line description.
+/// The names of the built-in scenarios, in order.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    SCENARIOS.iter().map(|(n, _)| *n)
+}
+
+/// A scenario's one-line description: the first line of its header comment
+/// (for the built-ins a whole sentence; the lines after it say more).
+#[must_use]
 pub fn description(text: &str) -> &str {
     text.lines()
+        .take_while(|l| l.starts_with('#'))
         .find_map(|l| l.strip_prefix("# "))
         .unwrap_or("")
 }

@@ -5,10 +5,10 @@ use quatcopter_core::sim::{Outcome, Status, Summary};
 use serde::Serialize;
 
 /// The file's content.
-#[derive(Debug, Serialize)]
-pub struct SummaryFile<'a> {
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SummaryFile {
     /// The scenario's name or file.
-    pub scenario: &'a str,
+    pub scenario: String,
     /// `"ok"`, `"nonfinite"`, `"diverged"` or `"crashed"`.
     pub status: &'static str,
     /// Why the run stopped early, in words; absent when it completed.
@@ -26,7 +26,11 @@ pub struct SummaryFile<'a> {
     /// `max_position_estimate_error` (m), `rms_velocity_estimate_error` (m/s),
     /// `rms_attitude_estimate_error`, `max_attitude_estimate_error` (rad).
     #[serde(flatten)]
-    pub summary: &'a Summary,
+    pub summary: Summary,
+    /// The run phase by phase, where its reference changes kind (the loop's
+    /// approach, turn and recovery); absent for a trajectory of one kind.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub phases: Vec<crate::phases::Phase>,
     /// Rows in log.csv.
     pub log_rows: u64,
     /// `sim.seed`.
@@ -35,14 +39,25 @@ pub struct SummaryFile<'a> {
     pub wall_time: f64,
     /// Simulated time over wall time.
     pub real_time_factor: f64,
+    /// Frames in `replay.html` (`null` when it was not written).
+    pub replay_frames: Option<usize>,
+    /// One replay frame for every this many log rows: 1 keeps them all;
+    /// long runs keep at most `quatcopter_files::replay::MAX_REPLAY_FRAMES`.
+    pub replay_every: u64,
+    /// Why `replay.html` was not written; absent when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replay_error: Option<String>,
     /// The quatcopter version that wrote it.
     pub quatcopter_version: &'static str,
 }
 
-impl<'a> SummaryFile<'a> {
+impl SummaryFile {
+    /// The summary of a run of `scenario` (its label) that ended in `outcome`,
+    /// wrote `log_rows` rows, used `seed` and took `wall_time` seconds.
+    #[must_use]
     pub fn new(
-        scenario: &'a str,
-        outcome: &'a Outcome,
+        scenario: &str,
+        outcome: &Outcome,
         log_rows: u64,
         seed: u64,
         wall_time: f64,
@@ -71,11 +86,12 @@ impl<'a> SummaryFile<'a> {
             }),
         };
         Self {
-            scenario,
+            scenario: scenario.to_owned(),
             status: outcome.status.name(),
             stop_reason,
             nonfinite: matches!(outcome.status, Status::NonFinite { .. }),
-            summary: s,
+            summary: s.clone(),
+            phases: Vec::new(),
             log_rows,
             seed,
             wall_time,
@@ -84,7 +100,20 @@ impl<'a> SummaryFile<'a> {
             } else {
                 f64::INFINITY
             },
+            replay_frames: None,
+            replay_every: 1,
+            replay_error: None,
             quatcopter_version: env!("CARGO_PKG_VERSION"),
         }
+    }
+}
+
+impl SummaryFile {
+    /// The file's text: pretty JSON and a final newline.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        let json = serde_json::to_string_pretty(self)
+            .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+        format!("{json}\n")
     }
 }
