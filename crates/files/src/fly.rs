@@ -77,7 +77,7 @@ pub fn fly(
 
     let s = scenario;
     let clock = s.simulation().clock;
-    let names = log::columns(&s.simulation());
+    let names = log::columns(s.simulation());
     let file = File::create(at.join("log.csv")).map_err(FilesError::write(shown("log.csv")))?;
     let mut log = LogWriter::new(file, &names).map_err(FilesError::write(shown("log.csv")))?;
     let mut columns = options.keep_columns.then(|| LogColumns::new(names));
