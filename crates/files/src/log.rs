@@ -184,7 +184,7 @@ fn header_line(header: &[String]) -> io::Result<Vec<u8>> {
 /// let text = quatcopter_files::builtin::get("hover").unwrap();
 /// let text = text.replace("duration = 30.0", "duration = 0.05");
 /// let s = quatcopter_scenario::parse(&text, "hover").unwrap();
-/// let mut log = LogWriter::new(Vec::new(), &columns(&s.simulation())).unwrap();
+/// let mut log = LogWriter::new(Vec::new(), &columns(s.simulation())).unwrap();
 /// s.simulation().run(s.initial(), &mut |sample: &quatcopter_core::sim::Sample<'_>| log.write(sample));
 /// let (bytes, rows) = log.finish().unwrap();
 /// let csv = String::from_utf8(bytes).unwrap();
@@ -368,7 +368,7 @@ impl Drop for LogFile {
 /// let text = quatcopter_files::builtin::get("paper-circle").unwrap();
 /// let text = text.replace("duration = 60.0", "duration = 0.2");
 /// let s = quatcopter_scenario::parse(&text, "paper-circle").unwrap();
-/// let names = columns(&s.simulation());
+/// let names = columns(s.simulation());
 /// let mut kept = LogColumns::new(names.clone());
 /// let mut csv = LogWriter::new(Vec::new(), &names).unwrap();
 /// s.simulation().run(s.initial(), &mut |x: &Sample<'_>| { kept.push(x); csv.write(x); });

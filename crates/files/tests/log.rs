@@ -11,7 +11,7 @@ fn columns_in_memory_equal_the_csv_bit_for_bit() {
         .unwrap()
         .replace("duration = 30.0", "duration = 2.5");
     let s = quatcopter_scenario::parse(&text, "paper-loop").unwrap();
-    let names = columns(&s.simulation());
+    let names = columns(s.simulation());
     let mut kept = LogColumns::new(names.clone());
     let mut csv = LogWriter::new(Vec::new(), &names).unwrap();
     s.simulation().run(s.initial(), &mut |x: &Sample<'_>| {
