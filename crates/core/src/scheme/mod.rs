@@ -19,19 +19,22 @@
 //! - [`library`]: the blocks' laws, by family, each tested;
 //! - [`graph`]: building (validation, order, buffer);
 //! - [`preset`]: the preset cascade as a scheme;
-//! - [`eval`]: one control step.
+//! - [`eval`]: one control step;
+//! - `params`: the tunable numbers, read and set while it flies.
 
 pub mod block;
 mod error;
 mod eval;
 pub mod graph;
 pub mod library;
+mod params;
 pub mod preset;
 pub mod types;
 
 pub use block::{Block, OUTPUT_PORTS, Port, PortKind, SENSOR_PORTS, TRAJECTORY_PORTS};
 pub use error::{Place, SchemeError};
 pub use graph::{BlockSpec, Endpoint, INPUT_BLOCKS, SchemeSpec, Wire};
+pub use params::SchemeParameter;
 pub use types::{PortType, Value};
 
 /// One block in place: its slots in the signal buffer.
