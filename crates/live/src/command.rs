@@ -1,0 +1,363 @@
+//! What a client may ask of a live session, and what it gets back.
+//!
+//! Every [`Command`] is answered exactly once: a [`Reply`] or a
+//! [`CommandError`] naming the field that is wrong and what would be valid.
+//! A refused command changes nothing. The serde form is the JSON API
+//! (`docs/live-api.md`): `{"command": "go_to", "position": [1, 2, 3]}`.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::{ParamValue, Parameter};
+use crate::recording::Recording;
+
+/// Speeds a real-time session may run at: ×0.1 … ×10.
+pub const SPEED_RANGE: (f64, f64) = (0.1, 10.0);
+/// At most this many ticks per `step` command (10⁷: under a minute of
+/// computing even for a scheme with sensors).
+pub const MAX_STEP_TICKS: u64 = 10_000_000;
+/// Coordinates of a go-to target are at most this far from the origin, m.
+pub const MAX_DISTANCE: f64 = 10_000.0;
+/// Cruise speeds of a go-to: (0, 20] m/s.
+pub const MAX_GO_TO_SPEED: f64 = 20.0;
+/// Stick velocities: at most 20 m/s per axis.
+pub const MAX_STICK_SPEED: f64 = 20.0;
+/// Stick yaw rates: at most 2π rad/s.
+pub const MAX_YAW_RATE: f64 = core::f64::consts::TAU;
+/// A stick or setpoint times out after at most this long without a new one,
+/// simulated s.
+pub const MAX_TIMEOUT: f64 = 60.0;
+/// Mean wind, gust amplitude: at most 50 m/s per axis.
+pub const MAX_WIND: f64 = 50.0;
+/// Turbulence intensity `W20` (Dryden): at most 30 m/s.
+pub const MAX_TURBULENCE: f64 = 30.0;
+/// A gust or push lasts (0, 60] s.
+pub const MAX_PULSE: f64 = 60.0;
+/// A push's force at most 1000 N, its torque at most 100 N·m, per axis.
+pub const MAX_PUSH: (f64, f64) = (1000.0, 100.0);
+
+/// How the session's clock advances.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum Pacing {
+    /// Simulated time follows wall time × `speed` (in [`SPEED_RANGE`]).
+    RealTime {
+        /// Simulated seconds per wall second.
+        speed: f64,
+    },
+    /// As fast as the machine computes.
+    Fastest,
+    /// Only when a client asks ([`Command::Step`]): for tests and clients
+    /// that keep their own clock (MAVLink lockstep).
+    Lockstep,
+}
+
+/// The frame a stick's velocity is given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StickFrame {
+    /// x along the vehicle's heading, y to its left, z up (the yaw-rotated
+    /// inertial frame): what a pilot's stick means.
+    #[default]
+    Heading,
+    /// The inertial frame (x, y horizontal, z up).
+    Inertial,
+}
+
+/// What a push pushes with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PushKind {
+    /// A force at the centre of mass, N.
+    Force,
+    /// A torque about the centre of mass, N·m.
+    Torque,
+}
+
+/// The frame a push's vector is fixed in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PushFrame {
+    /// Fixed in the inertial frame.
+    #[default]
+    Inertial,
+    /// Fixed in the body frame.
+    Body,
+}
+
+fn one() -> u64 {
+    1
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A scenario to fly, resolved by the front end (a built-in, a file).
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// Its name, as the front end lists it.
+    pub name: String,
+    /// The validated scenario.
+    pub scenario: quatcopter_scenario::Scenario,
+}
+
+/// A request to the session.
+///
+/// Time: [`Play`](Self::Play), [`Pause`](Self::Pause), [`Step`](Self::Step),
+/// [`Reset`](Self::Reset), [`Speed`](Self::Speed),
+/// [`Fastest`](Self::Fastest), [`Lockstep`](Self::Lockstep). Autopilot
+/// modes ([`crate::Mode`]): [`Hold`](Self::Hold), [`GoTo`](Self::GoTo),
+/// [`Velocity`](Self::Velocity), [`Loop`](Self::Loop),
+/// [`Scenario`](Self::Scenario). Controller:
+/// [`Parameters`](Self::Parameters), [`SetParameter`](Self::SetParameter).
+/// World: [`Wind`](Self::Wind), [`Gust`](Self::Gust), [`Push`](Self::Push),
+/// [`RotorHealth`](Self::RotorHealth). Session: [`Load`](Self::Load),
+/// [`Recording`](Self::Recording) (front-end only, not in JSON).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "command", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Command {
+    /// Let the clock run (real time × speed, or as fast as possible).
+    Play,
+    /// Stop the clock.
+    Pause,
+    /// Pause, then advance `ticks` physics steps (1 to [`MAX_STEP_TICKS`];
+    /// default 1). Answered once they have run ([`Reply::Stepped`]).
+    Step {
+        /// Physics steps to run.
+        #[serde(default = "one")]
+        ticks: u64,
+    },
+    /// Start the scenario again from its initial state (the recording is
+    /// cleared; the pacing and play/pause stay).
+    Reset,
+    /// Real time × `speed` ([`SPEED_RANGE`]).
+    Speed {
+        /// Simulated seconds per wall second.
+        speed: f64,
+    },
+    /// As fast as possible.
+    Fastest,
+    /// Advance only on [`Command::Step`].
+    Lockstep,
+    /// Hold the position and heading the vehicle has now.
+    Hold,
+    /// Fly a minimum-jerk path from here to `position` (inertial, m), at
+    /// up to about `speed` m/s (default 2), turning to `yaw` (rad; default:
+    /// the yaw it flies now), then hold there.
+    GoTo {
+        /// Target, inertial, m.
+        position: [f64; 3],
+        /// Yaw at the target, rad.
+        #[serde(default)]
+        yaw: Option<f64>,
+        /// Peak speed of the path, m/s.
+        #[serde(default)]
+        speed: Option<f64>,
+    },
+    /// Fly a velocity and a yaw rate through the cascade (eq. 9 without its
+    /// position term): a pilot's stick, an offboard velocity. Held until
+    /// `timeout` simulated seconds pass without a new one (default 1 s),
+    /// then the vehicle holds where it is.
+    Velocity {
+        /// m/s, in `frame`.
+        velocity: [f64; 3],
+        /// Frame of `velocity` (default: heading).
+        #[serde(default)]
+        frame: StickFrame,
+        /// `ψ̇_d`, rad/s (default 0).
+        #[serde(default)]
+        yaw_rate: f64,
+        /// Simulated seconds until it lapses.
+        #[serde(default)]
+        timeout: Option<f64>,
+    },
+    /// Fly the paper's loop from where the vehicle is: roll −π/9 for 1 s at
+    /// 1.6 m g, a full turn about body x in 1 s at m g, then hold at the
+    /// paper's recovery offset (14 m ahead-left along body y, 2 m up).
+    Loop,
+    /// Fly the scenario's own trajectory (at the session's time).
+    Scenario,
+    /// List the controller's parameters ([`Reply::Parameters`]).
+    Parameters,
+    /// Set a controller parameter (a name from [`Command::Parameters`];
+    /// `K_pt` sets `K_pt.x`, `K_pt.y`, `K_pt.z` at once). Answered with the
+    /// parameters as they now are.
+    SetParameter {
+        /// Its name.
+        name: String,
+        /// Its new value.
+        value: ParamValue,
+    },
+    /// Wind on or off, with a mean (inertial, m/s) and a Dryden turbulence
+    /// intensity `W20` (m/s at 6 m; 0 for none).
+    Wind {
+        /// Off is calm air.
+        #[serde(default = "yes")]
+        enabled: bool,
+        /// Mean wind, inertial, m/s.
+        #[serde(default)]
+        mean: [f64; 3],
+        /// `W20`, m/s.
+        #[serde(default)]
+        turbulence: f64,
+    },
+    /// A "1 − cos" gust starting now: peak `amplitude` (inertial, m/s) over
+    /// `duration` s, back to calm after.
+    Gust {
+        /// Peak gust velocity, inertial, m/s.
+        amplitude: [f64; 3],
+        /// s.
+        duration: f64,
+    },
+    /// A force or torque pulse starting now.
+    Push {
+        /// Force or torque.
+        kind: PushKind,
+        /// Its frame (default inertial).
+        #[serde(default)]
+        frame: PushFrame,
+        /// N or N·m.
+        value: [f64; 3],
+        /// s.
+        duration: f64,
+    },
+    /// Set one rotor's health (1 healthy, 0 its voltage cut: a motor
+    /// failure).
+    RotorHealth {
+        /// 1 to 4.
+        rotor: u8,
+        /// In [0, 1].
+        health: f64,
+    },
+    /// Fly another scenario from its start (front ends resolve it).
+    #[serde(skip)]
+    Load(Box<Loaded>),
+    /// A copy of what has been flown since the last reset, for downloads.
+    #[serde(skip)]
+    Recording,
+}
+
+impl Command {
+    /// The command's name, as the JSON API spells it.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Play => "play",
+            Self::Pause => "pause",
+            Self::Step { .. } => "step",
+            Self::Reset => "reset",
+            Self::Speed { .. } => "speed",
+            Self::Fastest => "fastest",
+            Self::Lockstep => "lockstep",
+            Self::Hold => "hold",
+            Self::GoTo { .. } => "go_to",
+            Self::Velocity { .. } => "velocity",
+            Self::Loop => "loop",
+            Self::Scenario => "scenario",
+            Self::Parameters => "parameters",
+            Self::SetParameter { .. } => "set_parameter",
+            Self::Wind { .. } => "wind",
+            Self::Gust { .. } => "gust",
+            Self::Push { .. } => "push",
+            Self::RotorHealth { .. } => "rotor_health",
+            Self::Load(_) => "load",
+            Self::Recording => "recording",
+        }
+    }
+}
+
+/// A command's answer.
+#[derive(Debug, Clone, Serialize)]
+#[serde(tag = "reply", rename_all = "snake_case")]
+pub enum Reply {
+    /// Done.
+    Ok,
+    /// The steps of a [`Command::Step`] have run: the session is at `tick`,
+    /// `time` s.
+    Stepped {
+        /// Tick reached.
+        tick: u64,
+        /// Its time, s.
+        time: f64,
+    },
+    /// The controller's parameters (all of them, or those just set).
+    Parameters {
+        /// Name, value, range.
+        parameters: Vec<Parameter>,
+    },
+    /// The recording (front-end only).
+    #[serde(skip)]
+    Recording(Box<Recording>),
+}
+
+/// Why a command was refused: the field (or command) and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, thiserror::Error)]
+pub struct CommandError {
+    /// The command, as the JSON API names it.
+    pub command: String,
+    /// The field that is wrong (`speed`, `position[2]`, ...), or the
+    /// command's name when the command as a whole cannot be done now.
+    pub field: String,
+    /// What is wrong, with the value, and what would be valid.
+    pub message: String,
+}
+
+impl fmt::Display for CommandError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.field == self.command {
+            write!(f, "{}: {}", self.command, self.message)
+        } else {
+            write!(f, "{}: `{}` {}", self.command, self.field, self.message)
+        }
+    }
+}
+
+impl CommandError {
+    /// `command`'s `field` is wrong.
+    pub fn new(command: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            command: command.to_owned(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// `command` cannot be done now.
+    pub fn refused(command: &str, message: impl Into<String>) -> Self {
+        Self::new(command, command, message)
+    }
+}
+
+/// Checks that `value` is finite and within `[lo, hi]`.
+pub(crate) fn check_range(
+    command: &str,
+    field: &str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<f64, CommandError> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        Err(CommandError::new(
+            command,
+            field,
+            format!("must be a number in [{lo}, {hi}], got {value}"),
+        ))
+    }
+}
+
+/// Checks every component of `v` finite and within `±limit`.
+pub(crate) fn check_vector(
+    command: &str,
+    field: &str,
+    v: [f64; 3],
+    limit: f64,
+) -> Result<nalgebra::Vector3<f64>, CommandError> {
+    for (i, c) in v.iter().enumerate() {
+        check_range(command, &format!("{field}[{i}]"), *c, -limit, limit)?;
+    }
+    Ok(nalgebra::Vector3::from(v))
+}

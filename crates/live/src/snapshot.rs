@@ -1,0 +1,182 @@
+//! What a watcher sees: the session's state at one instant, published at
+//! display rate (latest value only: a slow watcher skips frames).
+
+use quatcopter_core::math::EulerZyx;
+use quatcopter_core::math::quaternion::tilt;
+use quatcopter_core::sim::{Run, Status};
+use quatcopter_core::trajectory::Reference;
+use serde::Serialize;
+
+use crate::autopilot::Mode;
+use crate::command::Pacing;
+
+/// The vehicle's state and what its motors get.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleView {
+    /// m, inertial.
+    pub position_i: [f64; 3],
+    /// m/s, inertial.
+    pub velocity_i: [f64; 3],
+    /// `[qw, qx, qy, qz]`, body to inertial.
+    pub attitude_ib: [f64; 4],
+    /// ZYX `[roll φ, pitch θ, yaw ψ]`, rad; `None` at gimbal lock.
+    pub euler: Option<[f64; 3]>,
+    /// Angle between body z and inertial z, rad.
+    pub tilt: f64,
+    /// rad/s, body.
+    pub rates_b: [f64; 3],
+    /// Ω1..Ω4, rad/s.
+    pub rotor_speeds: [f64; 4],
+    /// U1..U4 as applied (after the rotors' health), normalised.
+    pub voltages: [f64; 4],
+    /// Each rotor's health (1 healthy, 0 cut).
+    pub rotor_health: [f64; 4],
+}
+
+/// What the controller was asked at the last control tick.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReferenceView {
+    /// The stage of the cascade it enters at: `path`, `velocity`,
+    /// `attitude`, `rates`.
+    pub stage: &'static str,
+    /// `r_d`, m, inertial: only a path has one.
+    pub position_i: Option<[f64; 3]>,
+    /// `ṙ_d`, m/s, when the reference has one.
+    pub velocity_i: Option<[f64; 3]>,
+    /// `ψ_d`, rad, when it has one.
+    pub yaw: Option<f64>,
+    /// `q_d` as the controller computed it.
+    pub attitude_ib: [f64; 4],
+    /// `‖r − r_d‖`, m, when there is an `r_d`.
+    pub position_error: Option<f64>,
+    /// Whether the mixer saturated.
+    pub saturated: bool,
+}
+
+/// How the run stands.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StatusView {
+    /// `ok`, `diverged`, `crashed`, `nonfinite`.
+    pub name: &'static str,
+    /// Why it stopped, when it did.
+    pub message: Option<String>,
+}
+
+/// The session at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Snapshot {
+    /// Counts publications (1, 2, ...).
+    pub version: u64,
+    /// Counts resets and loads: watchers clear their charts when it changes.
+    pub session: u64,
+    /// The scenario's name.
+    pub scenario: String,
+    /// Physics ticks run since the reset.
+    pub tick: u64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// The physics step, s.
+    pub dt: f64,
+    /// How the clock advances.
+    pub pacing: Pacing,
+    /// Whether the clock runs (always false in lockstep).
+    pub running: bool,
+    /// Simulated seconds per wall second achieved over the last second
+    /// (`None` while stopped).
+    pub real_time_factor: Option<f64>,
+    /// How the run stands; once not `ok` the clock stops (reset to fly on).
+    pub status: StatusView,
+    /// What the autopilot flies.
+    pub mode: Mode,
+    /// `cascade` or `scheme`.
+    pub controller: &'static str,
+    /// The vehicle.
+    pub vehicle: VehicleView,
+    /// What it is asked.
+    pub reference: ReferenceView,
+    /// The wind at the vehicle, m/s, inertial; `None` in calm air.
+    pub wind_i: Option<[f64; 3]>,
+    /// Samples in the recording, and one log sample of `stride` kept.
+    pub recording: RecordingView,
+}
+
+/// The recording's size.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RecordingView {
+    /// Samples held.
+    pub samples: usize,
+    /// At most this many.
+    pub capacity: usize,
+    /// One log sample of `stride` is kept.
+    pub stride: u64,
+}
+
+fn quat(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+fn status_view(status: Status) -> StatusView {
+    let message = match status {
+        Status::Completed => None,
+        Status::NonFinite { time } => Some(format!("the state went non-finite at t = {time:.3} s")),
+        Status::Diverged {
+            time,
+            position_error,
+        } => Some(format!(
+            "diverged at t = {time:.3} s ({position_error:.1} m from the desired position)"
+        )),
+        Status::Crashed { time, speed, tilt } => Some(match speed {
+            Some(v) => format!(
+                "crashed at t = {time:.3} s (touchdown at {v:.2} m/s, tilt {:.1}°)",
+                tilt.to_degrees()
+            ),
+            None => format!(
+                "crashed at t = {time:.3} s (tilt {:.1}°)",
+                tilt.to_degrees()
+            ),
+        }),
+    };
+    StatusView {
+        name: status.name(),
+        message,
+    }
+}
+
+/// The parts of a snapshot the run gives.
+pub(crate) fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>, StatusView) {
+    let s = run.state();
+    let c = run.control();
+    let r = run.reference();
+    let vehicle = VehicleView {
+        position_i: s.position_i.into(),
+        velocity_i: s.velocity_i.into(),
+        attitude_ib: quat(&s.attitude_ib),
+        euler: EulerZyx::from_quaternion(&s.attitude_ib).map(|e| [e.roll, e.pitch, e.yaw]),
+        tilt: tilt(&s.attitude_ib),
+        rates_b: s.rates_b.into(),
+        rotor_speeds: s.rotor_speeds.into(),
+        voltages: c.voltages.into(),
+        rotor_health: (*run.rotor_health()).into(),
+    };
+    let stage = match r {
+        Reference::Path(_) => "path",
+        Reference::Velocity(_) => "velocity",
+        Reference::Attitude(_) => "attitude",
+        Reference::Rates(_) => "rates",
+    };
+    let reference = ReferenceView {
+        stage,
+        position_i: r.position().map(|p| (*p).into()),
+        velocity_i: r.velocity().map(|v| (*v).into()),
+        yaw: r.yaw(),
+        attitude_ib: quat(&c.attitude_d),
+        position_error: r.position().map(|p| (s.position_i - p).norm()),
+        saturated: c.saturated,
+    };
+    (
+        vehicle,
+        reference,
+        run.wind_i().map(Into::into),
+        status_view(run.status()),
+    )
+}
