@@ -109,6 +109,27 @@ pub enum Command {
         #[arg(long)]
         print: Option<String>,
     },
+    /// Fly a scenario live in the browser: a local web server with the 3-D
+    /// view, charts and controls, and a JSON API (docs/live-api.md). Needs
+    /// a build with `--features serve`.
+    Serve {
+        /// A scenario file or built-in name [default: paper-circle]; a folder
+        /// here is one of the SCENARIO_DIRs.
+        scenario: Option<String>,
+        /// Folders whose .toml files the page's scenario picker offers.
+        #[arg(value_name = "SCENARIO_DIR")]
+        folders: Vec<PathBuf>,
+        /// Port to listen on (0: any free one; the URL printed says which).
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Simulated seconds per wall second (0.1 to 10), `fastest` or
+        /// `lockstep`.
+        #[arg(long, default_value = "1")]
+        speed: String,
+        /// Address to listen on [default: 127.0.0.1, this machine only].
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+    },
 }
 
 /// Which engine flies a sweep's runs (`quatcopter sweep --engine`).

@@ -8,7 +8,6 @@ use quatcopter_scenario::{Scenario, SceneObject};
 /// Collects what the replay draws, one entry per log sample.
 pub struct ReplayCollector {
     replay: Replay,
-    last_desired: Option<[f64; 3]>,
     ghosts: Option<Vec<f64>>,
 }
 
@@ -35,23 +34,34 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
     Some(times.into_iter().filter(|&t| t <= duration).collect())
 }
 
+/// What the replay draws of `scenario` besides the flight: the vehicle's
+/// geometry and the scene objects (also the live page's scene).
+pub fn scene(scenario: &Scenario) -> (VehicleGeometry, Vec<quatcopter_replay::SceneObject>) {
+    let rotors = scenario.simulation.vehicle.rotors();
+    let vehicle = VehicleGeometry {
+        arm: [rotors.lx(), rotors.ly()],
+        rotor_radius: 0.4 * rotors.lx().min(rotors.ly()),
+    };
+    let objects = scenario
+        .objects
+        .iter()
+        .map(|o| match o {
+            SceneObject::CircleCenter { position } => quatcopter_replay::SceneObject::Robot {
+                position: (*position).into(),
+                height: 1.0,
+            },
+            SceneObject::Marker { position, label } => quatcopter_replay::SceneObject::Marker {
+                position: (*position).into(),
+                label: label.clone(),
+            },
+        })
+        .collect();
+    (vehicle, objects)
+}
+
 impl ReplayCollector {
     pub fn new(title: &str, scenario: &Scenario, rows: usize) -> Self {
-        let rotors = scenario.simulation.vehicle.rotors();
-        let objects = scenario
-            .objects
-            .iter()
-            .map(|o| match o {
-                SceneObject::CircleCenter { position } => quatcopter_replay::SceneObject::Robot {
-                    position: (*position).into(),
-                    height: 1.0,
-                },
-                SceneObject::Marker { position, label } => quatcopter_replay::SceneObject::Marker {
-                    position: (*position).into(),
-                    label: label.clone(),
-                },
-            })
-            .collect();
+        let (vehicle, objects) = scene(scenario);
         Self {
             replay: Replay {
                 title: title.to_owned(),
@@ -61,14 +71,10 @@ impl ReplayCollector {
                 rotor_speeds: Vec::with_capacity(rows),
                 desired_position: Vec::with_capacity(rows),
                 wind: None,
-                vehicle: VehicleGeometry {
-                    arm: [rotors.lx(), rotors.ly()],
-                    rotor_radius: 0.4 * rotors.lx().min(rotors.ly()),
-                },
+                vehicle,
                 objects,
                 ghost_times: Vec::new(),
             },
-            last_desired: None,
             ghosts: paper_ghost_times(
                 &scenario.simulation.trajectory,
                 scenario.simulation.clock.duration(),
@@ -81,15 +87,9 @@ impl ReplayCollector {
         let st = s.state;
         let q = st.attitude_ib.quaternion();
         let position: [f64; 3] = st.position_i.into();
-        // While an attitude schedule flies there is no desired position: the
-        // desired path holds its last point (or the vehicle's own, before any).
-        let desired = s
-            .reference
-            .position()
-            .map(|p| (*p).into())
-            .or(self.last_desired)
-            .unwrap_or(position);
-        self.last_desired = Some(desired);
+        // While an attitude schedule flies there is no desired position:
+        // none is drawn then (the page's readout says so).
+        let desired = s.reference.position().map(|p| (*p).into());
         r.time.push(s.time);
         r.position.push(position);
         r.attitude.push([q.w, q.i, q.j, q.k]);

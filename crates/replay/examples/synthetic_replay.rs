@@ -130,7 +130,7 @@ fn main() -> ExitCode {
         position: samples.iter().map(|s| s.position).collect(),
         attitude: samples.iter().map(|s| s.attitude).collect(),
         rotor_speeds: samples.iter().map(|s| s.rotors).collect(),
-        desired_position: samples.iter().map(|s| s.desired).collect(),
+        desired_position: samples.iter().map(|s| Some(s.desired)).collect(),
         wind: Some(samples.iter().map(|s| s.wind).collect()),
         vehicle: VehicleGeometry {
             arm: [0.15, 0.15],

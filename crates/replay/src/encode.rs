@@ -6,7 +6,9 @@
 //! * time `t` as **float64**, so long runs keep exact sample times;
 //! * every other column as **float32**, interleaved per frame
 //!   (`x0 y0 z0 x1 y1 z1 …` for positions, `qw qx qy qz …` for attitudes,
-//!   `ω1 ω2 ω3 ω4 …` for rotor speeds).
+//!   `ω1 ω2 ω3 ω4 …` for rotor speeds). A desired position that does
+//!   not exist at a sample (an attitude schedule flies) is NaN in all three
+//!   components.
 //!
 //! Precision: a float32 round trip keeps a relative error of at most 2⁻²⁴
 //! (≈ 6·10⁻⁸) for every value in the normal float32 range, i.e. 0.6 µm at

@@ -25,7 +25,7 @@
 //!     position: vec![[0.0, 0.0, 1.0]; n],
 //!     attitude: vec![[1.0, 0.0, 0.0, 0.0]; n],
 //!     rotor_speeds: vec![[452.0; 4]; n],
-//!     desired_position: vec![[0.0, 0.0, 1.0]; n],
+//!     desired_position: vec![Some([0.0, 0.0, 1.0]); n],
 //!     wind: None,
 //!     vehicle: VehicleGeometry { arm: [0.15, 0.15], rotor_radius: 0.1 },
 //!     objects: vec![SceneObject::Robot { position: [1.0, 0.0, 0.0], height: 0.5 }],
@@ -45,8 +45,11 @@ use serde::{Deserialize, Serialize};
 const TEMPLATE_HTML: &str = include_str!("../web/replay.html");
 /// The stylesheet (`web/replay.css`).
 const REPLAY_CSS: &str = include_str!("../web/replay.css");
-/// The renderer and UI (`web/replay.js`).
+/// The replay page's data, controls and readout (`web/replay.js`).
 const REPLAY_JS: &str = include_str!("../web/replay.js");
+/// The 3-D renderer (`web/renderer.js`), shared with the live page of
+/// `quatcopter serve`: it defines `window.QuatcopterRenderer`.
+pub const RENDERER_JS: &str = include_str!("../web/renderer.js");
 
 const PH_TITLE: &str = "@@QUATCOPTER_TITLE@@";
 const PH_CSS: &str = "/*@@QUATCOPTER_CSS@@*/";
@@ -117,8 +120,10 @@ pub struct Replay {
     pub attitude: Vec<[f64; 4]>,
     /// Rotor speeds Ω1..Ω4, rad/s (log columns `omega1..omega4`).
     pub rotor_speeds: Vec<[f64; 4]>,
-    /// Desired position, inertial, m (log columns `x_d, y_d, z_d`).
-    pub desired_position: Vec<[f64; 3]>,
+    /// Desired position, inertial, m (log columns `x_d, y_d, z_d`); `None`
+    /// where the sample has none (an attitude schedule flies): the page
+    /// then draws no desired path there and its readout says so.
+    pub desired_position: Vec<Option<[f64; 3]>>,
     /// Wind velocity at the vehicle, inertial, m/s, if the run has wind.
     pub wind: Option<Vec<[f64; 3]>>,
     /// Vehicle geometry used for drawing.
@@ -305,12 +310,20 @@ impl Replay {
             &self.rotor_speeds,
             n,
         )?;
-        check_rows(
-            "desired_position",
-            ["x_d", "y_d", "z_d"],
-            &self.desired_position,
-            n,
-        )?;
+        if self.desired_position.len() != n {
+            return Err(ReplayError::LengthMismatch {
+                column: "desired_position",
+                expected: n,
+                found: self.desired_position.len(),
+            });
+        }
+        for (row, d) in self.desired_position.iter().enumerate() {
+            if let Some(values) = d {
+                for (name, &value) in ["x_d", "y_d", "z_d"].iter().zip(values) {
+                    check_value(name, row, value)?;
+                }
+            }
+        }
         if let Some(wind) = &self.wind {
             check_rows("wind", ["wind_x", "wind_y", "wind_z"], wind, n)?;
         }
@@ -432,7 +445,13 @@ fn payload_json(replay: &Replay) -> Result<String, ReplayError> {
             position: encode::encode_rows_f32(&replay.position),
             attitude: encode::encode_rows_f32(&replay.attitude),
             rotor_speeds: encode::encode_rows_f32(&replay.rotor_speeds),
-            desired_position: encode::encode_rows_f32(&replay.desired_position),
+            desired_position: encode::encode_rows_f32(
+                &replay
+                    .desired_position
+                    .iter()
+                    .map(|d| d.unwrap_or([f64::NAN; 3]))
+                    .collect::<Vec<_>>(),
+            ),
             wind: replay.wind.as_deref().map(encode::encode_rows_f32),
         },
         vehicle: &replay.vehicle,
@@ -477,10 +496,13 @@ pub fn render_html(replay: &Replay) -> Result<String, ReplayError> {
     let (before_js, after_js) = rest
         .split_once(PH_JS)
         .expect("template has a script placeholder after the data");
-    let mut html = String::with_capacity(head.len() + data.len() + REPLAY_JS.len() + 1024);
+    let mut html =
+        String::with_capacity(head.len() + data.len() + RENDERER_JS.len() + REPLAY_JS.len() + 1024);
     html.push_str(&head);
     html.push_str(&data);
     html.push_str(before_js);
+    html.push_str(RENDERER_JS);
+    html.push('\n');
     html.push_str(REPLAY_JS);
     html.push_str(after_js);
     Ok(html)

@@ -20,7 +20,8 @@ fn sample(n: usize) -> Replay {
         .collect();
     let desired_position = time
         .iter()
-        .map(|&t| [3.0 * t.cos(), 3.0 * t.sin(), 2.0])
+        .enumerate()
+        .map(|(i, &t)| (i != 3).then(|| [3.0 * t.cos(), 3.0 * t.sin(), 2.0]))
         .collect();
     let ghost_times = time
         .first()
@@ -143,7 +144,20 @@ fn data_round_trips_within_quantisation() {
     check("position", flat3(&replay.position));
     check("attitude", flat4(&replay.attitude));
     check("rotorSpeeds", flat4(&replay.rotor_speeds));
-    check("desiredPosition", flat3(&replay.desired_position));
+    // A sample with no desired position is NaN in the page's column.
+    let desired: Vec<[f64; 3]> = replay
+        .desired_position
+        .iter()
+        .map(|d| d.unwrap_or([f64::NAN; 3]))
+        .collect();
+    assert!(replay.desired_position[3].is_none());
+    let decoded = encode::decode_f32(&column("desiredPosition")).unwrap();
+    assert!(decoded[9..12].iter().all(|v| v.is_nan()));
+    for (i, (a, b)) in flat3(&desired).iter().zip(&decoded).enumerate() {
+        if !(9..12).contains(&i) {
+            assert!((a - b).abs() <= a.abs() * 2f64.powi(-24), "desired {i}");
+        }
+    }
     check("wind", flat3(replay.wind.as_ref().unwrap()));
 
     assert_eq!(payload["vehicle"]["arm"][0], 0.15);
@@ -213,7 +227,7 @@ fn nan_is_rejected_naming_column_and_row() {
     ));
 
     let mut replay = sample(20);
-    replay.desired_position[2][2] = 1e39;
+    replay.desired_position[2] = Some([0.0, 0.0, 1e39]);
     assert!(matches!(
         replay.validate(),
         Err(ReplayError::OutOfRange { ref column, row: 2, .. }) if column == "z_d"

@@ -7,6 +7,7 @@ mod plot;
 mod run;
 mod scenarios;
 mod scheme;
+mod serve;
 mod sweep;
 
 use std::process::ExitCode;
@@ -35,6 +36,13 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        Command::Serve {
+            scenario,
+            folders,
+            port,
+            speed,
+            bind,
+        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind),
     }
 }
 

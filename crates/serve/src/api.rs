@@ -1,0 +1,196 @@
+//! The JSON API shared by the WebSocket and `POST /api/command`
+//! (`docs/live-api.md`): a request is a JSON object with a `command` (and
+//! an optional `id`, echoed back); the answer is `{"type": "reply", "ok":
+//! true, ...}` or `{"type": "reply", "ok": false, "error": {"command",
+//! "field", "message"}}`. Session commands are [`quatcopter_live::Command`];
+//! the server adds `load_scenario`, `scenarios`, `scene` and `state`.
+
+use std::sync::Arc;
+
+use quatcopter_live::{Command, CommandError, Loaded, Reply};
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+use crate::server::{AppState, Scene};
+
+/// Requests larger than this are refused, bytes.
+pub const MAX_REQUEST: usize = 64 * 1024;
+
+/// The answer to one request.
+#[derive(Debug, Serialize)]
+pub struct Answer {
+    #[serde(rename = "type")]
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    id: Option<Value>,
+    ok: bool,
+    #[serde(flatten)]
+    body: Body,
+}
+
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+enum Body {
+    Reply(Reply),
+    Value(Value),
+    Error { error: CommandError },
+}
+
+impl Answer {
+    fn error(id: Option<Value>, error: CommandError) -> Self {
+        Self {
+            kind: "reply",
+            id,
+            ok: false,
+            body: Body::Error { error },
+        }
+    }
+
+    fn value(id: Option<Value>, reply: &'static str, key: &str, value: Value) -> Self {
+        let mut m = Map::new();
+        m.insert("reply".into(), Value::String(reply.into()));
+        m.insert(key.into(), value);
+        Self {
+            kind: "reply",
+            id,
+            ok: true,
+            body: Body::Value(Value::Object(m)),
+        }
+    }
+
+    /// Whether the request was done.
+    #[must_use]
+    pub fn is_ok(&self) -> bool {
+        self.ok
+    }
+
+    /// As JSON text.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| {
+            format!(r#"{{"type":"reply","ok":false,"error":{{"command":"","field":"","message":"{e}"}}}}"#)
+        })
+    }
+}
+
+fn bad(message: impl Into<String>) -> CommandError {
+    CommandError::new("", "request", message)
+}
+
+/// Sends `command` to the session and waits (asynchronously) for its reply.
+pub async fn request(state: &AppState, command: Command) -> Result<Reply, CommandError> {
+    let name = command.name();
+    let (tx, rx) = tokio::sync::oneshot::channel();
+    state.live.submit(
+        command,
+        Box::new(move |r| {
+            let _ = tx.send(r);
+        }),
+    );
+    rx.await
+        .unwrap_or_else(|_| Err(CommandError::refused(name, "the session has stopped")))
+}
+
+/// Answers one request given as JSON text.
+pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
+    if text.len() > MAX_REQUEST {
+        return Answer::error(
+            None,
+            bad(format!(
+                "is {} bytes; requests are at most {MAX_REQUEST}",
+                text.len()
+            )),
+        );
+    }
+    let value: Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(e) => return Answer::error(None, bad(format!("is not JSON: {e}"))),
+    };
+    let Value::Object(mut map) = value else {
+        return Answer::error(
+            None,
+            bad(r#"must be a JSON object such as {"command": "pause"}"#),
+        );
+    };
+    let id = map.remove("id");
+    let Some(Value::String(name)) = map.get("command").cloned() else {
+        return Answer::error(
+            id,
+            bad(r#"has no "command" (a string such as "pause", "go_to", "load_scenario")"#),
+        );
+    };
+    match name.as_str() {
+        "scenarios" => Answer::value(
+            id,
+            "scenarios",
+            "scenarios",
+            serde_json::to_value(state.catalog.entries()).unwrap_or(Value::Null),
+        ),
+        "state" => Answer::value(
+            id,
+            "state",
+            "state",
+            serde_json::to_value(&*state.live.latest()).unwrap_or(Value::Null),
+        ),
+        "scene" => Answer::value(
+            id,
+            "scene",
+            "scene",
+            serde_json::to_value(&*state.scene()).unwrap_or(Value::Null),
+        ),
+        "load_scenario" => load(state, id, &map).await,
+        _ => match serde_json::from_value::<Command>(Value::Object(map)) {
+            Err(e) => Answer::error(id, CommandError::new(&name, "request", e.to_string())),
+            Ok(command) => match request(state, command).await {
+                Ok(reply) => Answer {
+                    kind: "reply",
+                    id,
+                    ok: true,
+                    body: Body::Reply(reply),
+                },
+                Err(e) => Answer::error(id, e),
+            },
+        },
+    }
+}
+
+async fn load(state: &Arc<AppState>, id: Option<Value>, map: &Map<String, Value>) -> Answer {
+    const C: &str = "load_scenario";
+    if let Some(k) = map.keys().find(|k| *k != "command" && *k != "name") {
+        return Answer::error(
+            id,
+            CommandError::new(
+                C,
+                k.as_str(),
+                "is not a field of load_scenario (only `name`)",
+            ),
+        );
+    }
+    let Some(Value::String(name)) = map.get("name") else {
+        return Answer::error(
+            id,
+            CommandError::new(C, "name", "must be a scenario's name (see `scenarios`)"),
+        );
+    };
+    let catalog = state.catalog.clone();
+    let name = name.clone();
+    let loaded = tokio::task::spawn_blocking(move || catalog.load(&name)).await;
+    let (name, scenario) = match loaded {
+        Ok(Ok(s)) => s,
+        Ok(Err(message)) => return Answer::error(id, CommandError::new(C, "name", message)),
+        Err(e) => return Answer::error(id, CommandError::refused(C, e.to_string())),
+    };
+    state.set_scene(Scene::new(&name, &scenario));
+    match request(
+        state,
+        Command::Load(Box::new(Loaded {
+            name: name.clone(),
+            scenario,
+        })),
+    )
+    .await
+    {
+        Ok(_) => Answer::value(id, "loaded", "scenario", Value::String(name)),
+        Err(e) => Answer::error(id, e),
+    }
+}
