@@ -160,7 +160,7 @@ async function runChecks(context, args, base, problems) {
     return s.mode.mode === "go_to" || s.mode.mode === "hold" ? s : null;
   }, 3000);
   const target = sent && sent.mode.mode === "go_to" ? sent.mode.target : null;
-  check("a click on the ground sends go_to there", target && Math.hypot(target[0] - goal[0], target[1] - goal[1]) < 0.05 && Math.abs(target[2] - z0) < 0.2, JSON.stringify(target));
+  check("a click on the ground sends go_to there", target && Math.hypot(target[0] - goal[0], target[1] - goal[1]) < 0.05 && Math.abs(target[2] - z0) < 0.5, JSON.stringify(target)); // z: the altitude when clicked (it climbs)
   const arrived = await until(async () => {
     const s = await state(base);
     const p = s.vehicle.position_i;
