@@ -18,3 +18,6 @@ if [ "$status" -ne 2 ] || ! grep -q -- "--features serve" target/ci/serve-withou
   exit 1
 fi
 echo "PASS quatcopter serve without the feature exits 2 and says how to rebuild"
+# The replay frames every built-in scene (issue 9): vehicle in view at each
+# snapshot, no overlapping labels, no desired position invented.
+bash crates/replay/browser-test/framing.sh target/release/quatcopter target/ci/framing

@@ -214,7 +214,7 @@
   }
 
   /** Margins kept free around a fitted scene, as fractions of the view. */
-  const FIT_MARGIN = { left: 0.06, right: 0.06, top: 0.1, bottom: 0.08 };
+  const FIT_MARGIN = { left: 0.06, right: 0.06, top: 0.1, bottom: 0.11 };
 
   /**
    * The camera that shows `extent`'s box whole in a width × height view:

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use crate::error::CliError;
 
 /// The scenario flown when none is named.
+#[cfg(feature = "serve")]
 pub const DEFAULT_SCENARIO: &str = "paper-circle";
 
 #[cfg(feature = "serve")]
