@@ -16,10 +16,14 @@ Getting started:
 SCENARIO is a path or a built-in name: a path that exists (a file, a folder,
 a link) is always read as the scenario, and an error reading it is reported;
 the built-in of that name is used only when nothing exists at that path.
-Scenario files are read up to 4 MiB.
+Scenario files are read up to 10 MB.
 
-A run writes log.csv, summary.json and replay.html into runs/<scenario>/
-(or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
+A run writes four files into runs/<scenario>/ (or --out DIR): log.csv,
+summary.json, scenario.toml and replay.html (and the figures in plots/ with
+--plots). The folder is replaced whole when the run is complete, so it
+always holds one run; a folder holding other files is refused.
+
+Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
 3 the run went non-finite or diverged, 4 it crashed on the ground (the output
 is still written in both cases).";
 
@@ -36,13 +40,14 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario and write its log, summary and replay.
+    /// Run a scenario and write its folder: log.csv, summary.json,
+    /// scenario.toml and replay.html.
     Run {
         /// A scenario file, or the name of a built-in scenario (see SCENARIO
         /// below).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -77,8 +82,8 @@ pub enum Command {
         /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
         #[arg(long, value_name = "SPEC")]
         vary: Vec<String>,
-        /// Output folder [default: runs/<scenario name>-sweep].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME-sweep`).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>-sweep]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -93,8 +98,8 @@ pub enum Command {
         /// A scenario file or a built-in name (a preset cascade is drawn as
         /// the scheme that computes the same).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
@@ -138,7 +143,10 @@ pub enum Engine {
     /// The batch engine when every run can fly in it, else `simulation`.
     Auto,
     /// All runs together in the batch engine (an error says why when a run
-    /// cannot fly in it: a scheme, [sensors], wind, aero, ground, ...).
+    /// cannot fly in it: a scheme, `[sensors]`, wind, aero, ground, ...).
+    #[value(
+        help = "All runs together in the batch engine (an error says why when a run cannot fly in it: a scheme, [sensors], wind, aero, ground, ...)"
+    )]
     Batch,
     /// Each run by `Simulation::run`, the runs over the cores.
     Simulation,

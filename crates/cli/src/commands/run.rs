@@ -16,6 +16,9 @@ pub fn run(
 ) -> Result<ExitCode, CliError> {
     let source = super::load(scenario)?;
     // Validate everything before anything is written.
+    // HOOK(limits): once the scenario crate's `Limits` lands, parse with the
+    // limits of the `--max-*` flags (`quatcopter_scenario::parse_with`) and
+    // read the file with `source::load_with_limit(scenario, limits.text_bytes)`.
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
 
@@ -37,8 +40,20 @@ pub fn run(
     progress.finish();
     let (outcome, summary) = (&flight.outcome, &flight.summary);
     let replay_note = match &flight.replay {
+        Ok(()) if summary.replay_every > 1 => format!(
+            "replay.html ({} frames: one every {} log rows)",
+            summary.replay_frames.unwrap_or(0),
+            summary.replay_every
+        ),
         Ok(()) => "replay.html".to_owned(),
-        Err(e) => format!("no replay.html ({e})"),
+        Err(e) => {
+            // Said even with --quiet: a file the user expects is missing.
+            eprintln!(
+                "warning: {}: no replay.html: {e}; the log and summary are written",
+                source.label
+            );
+            "no replay.html (see the warning)".to_owned()
+        }
     };
     let replay_note = match flight.figures {
         Some(n) => format!("{replay_note}, {n} figures in plots/"),
@@ -56,10 +71,40 @@ pub fn run(
             summary.wall_time,
             summary.real_time_factor
         );
+        match (sm.rms_position_error, sm.max_position_error) {
+            _ if !summary.phases.is_empty() => println!(
+                "  phase by phase (the reference changes kind; the tracking error ‖r − r_d‖ exists where a desired position does):"
+            ),
+            (Some(rms), Some(max)) => println!(
+                "  tracking error ‖r − r_d‖ over the steps with a desired position: rms {}, max {}, final {}",
+                fmt(Some(rms)),
+                fmt(Some(max)),
+                fmt(sm.final_position_error)
+            ),
+            _ => println!("  no desired position at any step: no tracking error"),
+        }
+        for p in &summary.phases {
+            let span = format!("{} {:.2}–{:.2} s", p.name, p.from, p.to);
+            match (p.initial_position_error, p.rms_position_error) {
+                (Some(first), Some(rms)) => println!(
+                    "    {span}: starts {first:.3} m from its desired position, {}, rms {rms:.4} m, final {}",
+                    p.settle_time.map_or_else(
+                        || format!(
+                            "never within {} m",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        ),
+                        |t| format!(
+                            "within {} m after {t:.2} s",
+                            quatcopter_files::phases::SETTLED_WITHIN
+                        )
+                    ),
+                    fmt(p.final_position_error)
+                ),
+                _ => println!("    {span}: an attitude schedule, no desired position"),
+            }
+        }
         println!(
-            "  position error: rms {}, max {}; max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
-            fmt(sm.rms_position_error),
-            fmt(sm.max_position_error),
+            "  max tilt {:.1} deg; rotation about body x, y, z: {:.3}, {:.3}, {:.3} rad",
             sm.max_tilt.to_degrees(),
             sm.total_rotation.x,
             sm.total_rotation.y,
