@@ -89,7 +89,9 @@ pub fn draw_into(
     _log: &Path,
     _log_shown: &Path,
     _out: &Path,
+    _shown: &Path,
     _scenario: Option<&Scenario>,
+    _summary: Option<&serde_json::Value>,
 ) -> Result<usize, FilesError> {
     Err(FilesError::Plot(
         "this quatcopter was built without the `plots` feature".into(),

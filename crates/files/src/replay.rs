@@ -23,7 +23,7 @@ struct Frame {
     position: [f64; 3],
     attitude: [f64; 4],
     rotor_speeds: [f64; 4],
-    desired: [f64; 3],
+    desired: Option<[f64; 3]>,
     wind: Option<[f64; 3]>,
 }
 
@@ -36,7 +36,6 @@ pub struct ReplayCollector {
     every: u64,
     seen: u64,
     last: Option<Frame>,
-    last_desired: Option<[f64; 3]>,
     ghosts: Option<Vec<f64>>,
 }
 
@@ -63,6 +62,31 @@ pub fn paper_ghost_times(trajectory: &Trajectory, duration: f64) -> Option<Vec<f
     Some(times.into_iter().filter(|&t| t <= duration).collect())
 }
 
+/// What the replay draws of `scenario` besides the flight: the vehicle's
+/// geometry and the scene objects (also the live page's scene).
+pub fn scene(scenario: &Scenario) -> (VehicleGeometry, Vec<quatcopter_replay::SceneObject>) {
+    let rotors = scenario.simulation().vehicle.rotors();
+    let vehicle = VehicleGeometry {
+        arm: [rotors.lx(), rotors.ly()],
+        rotor_radius: 0.4 * rotors.lx().min(rotors.ly()),
+    };
+    let objects = scenario
+        .objects()
+        .iter()
+        .map(|o| match o {
+            SceneObject::CircleCenter { position } => quatcopter_replay::SceneObject::Robot {
+                position: (*position).into(),
+                height: 1.0,
+            },
+            SceneObject::Marker { position, label } => quatcopter_replay::SceneObject::Marker {
+                position: (*position).into(),
+                label: label.clone(),
+            },
+        })
+        .collect();
+    (vehicle, objects)
+}
+
 impl ReplayCollector {
     /// A collector for a run of `scenario` that logs `rows` rows (space for
     /// at most [`MAX_REPLAY_FRAMES`] is reserved), titled `title`.
@@ -80,21 +104,7 @@ impl ReplayCollector {
         max_frames: usize,
     ) -> Self {
         let max_frames = max_frames.max(2);
-        let rotors = scenario.simulation().vehicle.rotors();
-        let objects = scenario
-            .objects()
-            .iter()
-            .map(|o| match o {
-                SceneObject::CircleCenter { position } => quatcopter_replay::SceneObject::Robot {
-                    position: (*position).into(),
-                    height: 1.0,
-                },
-                SceneObject::Marker { position, label } => quatcopter_replay::SceneObject::Marker {
-                    position: (*position).into(),
-                    label: label.clone(),
-                },
-            })
-            .collect();
+        let (vehicle, objects) = scene(scenario);
         Self {
             replay: Replay {
                 title: title.to_owned(),
@@ -104,10 +114,7 @@ impl ReplayCollector {
                 rotor_speeds: Vec::new(),
                 desired_position: Vec::new(),
                 wind: None,
-                vehicle: VehicleGeometry {
-                    arm: [rotors.lx(), rotors.ly()],
-                    rotor_radius: 0.4 * rotors.lx().min(rotors.ly()),
-                },
+                vehicle,
                 objects,
                 ghost_times: Vec::new(),
             },
@@ -116,7 +123,6 @@ impl ReplayCollector {
             every: 1,
             seen: 0,
             last: None,
-            last_desired: None,
             ghosts: paper_ghost_times(
                 &scenario.simulation().trajectory,
                 scenario.simulation().clock.duration(),
@@ -129,15 +135,9 @@ impl ReplayCollector {
         let st = s.state;
         let q = st.attitude_ib.quaternion();
         let position: [f64; 3] = st.position_i.into();
-        // While an attitude schedule flies there is no desired position: the
-        // desired path holds its last point (or the vehicle's own, before any).
-        let desired = s
-            .reference
-            .position()
-            .map(|p| (*p).into())
-            .or(self.last_desired)
-            .unwrap_or(position);
-        self.last_desired = Some(desired);
+        // While an attitude schedule flies there is no desired position:
+        // none is drawn then (the page's readout says so).
+        let desired = s.reference.position().map(|p| (*p).into());
         let frame = Frame {
             time: s.time,
             position,
