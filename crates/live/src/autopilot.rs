@@ -29,6 +29,9 @@ use crate::command::{
     CommandError, MAX_DISTANCE, MAX_GO_TO_SPEED, MAX_STICK_SPEED, MAX_TIMEOUT, MAX_YAW_RATE,
     StickFrame, check_range, check_vector,
 };
+use crate::flight::{Flight, FlightView, LandPhase, MissionPhase, Next, ReturnPhase, Setpoint};
+use crate::mission::MissionItem;
+use crate::settings::FlightSettings;
 
 /// A go-to's cruise speed unless the command gives one, m/s.
 pub const DEFAULT_GO_TO_SPEED: f64 = 2.0;
@@ -93,6 +96,56 @@ pub enum Mode {
         /// m, inertial.
         recovery: [f64; 3],
     },
+    /// On the ground: rotors idling (armed) or stopped (disarmed)
+    /// ([`crate::flight`]).
+    Ground {
+        /// m, inertial.
+        position: [f64; 3],
+        /// rad.
+        yaw: f64,
+    },
+    /// Climbing straight up to `target`, arriving at `arrival` s.
+    Takeoff {
+        /// m, inertial.
+        target: [f64; 3],
+        /// rad.
+        yaw: f64,
+        /// s (simulated).
+        arrival: f64,
+    },
+    /// Landing at `target` (x, y).
+    Land {
+        /// m, inertial.
+        target: [f64; 2],
+        /// Approach or descent.
+        phase: LandPhase,
+        /// When the phase's path arrives, s.
+        until: f64,
+    },
+    /// Returning home to land.
+    Return {
+        /// Climb, cruise or descent.
+        phase: ReturnPhase,
+        /// When the phase's path arrives, s.
+        until: f64,
+    },
+    /// Flying mission item `current`.
+    Mission {
+        /// The item.
+        current: usize,
+        /// How far into it.
+        phase: MissionPhase,
+        /// When the phase's path arrives or its wait ends, s.
+        until: f64,
+    },
+    /// An offboard setpoint entering the cascade at `stage`, until `until`
+    /// s without a new one.
+    Offboard {
+        /// `position`, `velocity`, `attitude` or `rates`.
+        stage: &'static str,
+        /// When it lapses (and the vehicle holds), s.
+        until: f64,
+    },
 }
 
 impl Mode {
@@ -105,6 +158,12 @@ impl Mode {
             Self::GoTo { .. } => "go_to",
             Self::Velocity { .. } => "velocity",
             Self::Loop { .. } => "loop",
+            Self::Ground { .. } => "ground",
+            Self::Takeoff { .. } => "takeoff",
+            Self::Land { .. } => "land",
+            Self::Return { .. } => "return",
+            Self::Mission { .. } => "mission",
+            Self::Offboard { .. } => "offboard",
         }
     }
 }
@@ -162,6 +221,7 @@ pub struct Autopilot {
     mode: Mode,
     scenario: Trajectory,
     stick: Option<Stick>,
+    flight: Flight,
 }
 
 impl Autopilot {
@@ -172,6 +232,7 @@ impl Autopilot {
             mode: Mode::Scenario,
             scenario,
             stick: None,
+            flight: Flight::new(),
         }
     }
 
@@ -197,8 +258,14 @@ impl Autopilot {
         run.set_trajectory(trajectory);
     }
 
-    /// Hold the position and yaw the vehicle has now.
+    /// Hold the position and yaw the vehicle has now (on the ground:
+    /// idle there).
     pub fn hold(&mut self, run: &mut Run) {
+        if self.flight.landed(run) {
+            let (mode, trajectory) = Flight::ground(run);
+            self.set(run, mode, trajectory);
+            return;
+        }
         let p = run.state().position_i;
         let yaw = Self::current_yaw(run);
         self.hold_at(run, p, yaw);
@@ -399,6 +466,12 @@ impl Autopilot {
     /// Before the tick at `run.time()`: moves a finished mode on to hold
     /// and refreshes the stick's setpoint.
     pub fn update(&mut self, run: &mut Run) {
+        match self.flight.update(run, &self.mode) {
+            Next::Stay => {}
+            Next::Go(mode, trajectory) => self.set(run, mode, trajectory),
+            Next::Hold => self.hold(run),
+            Next::Refresh(trajectory) => run.set_trajectory(trajectory),
+        }
         let t = run.time();
         match self.mode {
             Mode::GoTo {
@@ -423,5 +496,141 @@ impl Autopilot {
             }
             _ => {}
         }
+    }
+}
+
+/// The automatic flight ([`crate::flight`]): arming, take-off, landing,
+/// return, missions, offboard setpoints.
+impl Autopilot {
+    /// Whether the rotors get voltage.
+    #[must_use]
+    pub fn armed(&self) -> bool {
+        self.flight.armed
+    }
+
+    /// The automatic flight as watchers see it.
+    #[must_use]
+    pub fn flight_view(&self, run: &Run) -> FlightView {
+        self.flight.view(run, &self.mode)
+    }
+
+    /// The flight settings.
+    #[must_use]
+    pub fn settings(&self) -> &FlightSettings {
+        &self.flight.settings
+    }
+
+    /// The flight settings, to change.
+    pub fn settings_mut(&mut self) -> &mut FlightSettings {
+        &mut self.flight.settings
+    }
+
+    fn enter(&mut self, run: &mut Run, next: Option<(Mode, Trajectory)>) {
+        if let Some((mode, trajectory)) = next {
+            self.set(run, mode, trajectory);
+        }
+    }
+
+    /// Arm (on the ground: idle there, home moves here).
+    ///
+    /// # Errors
+    /// The run has ended.
+    pub fn arm(&mut self, run: &mut Run) -> Result<(), CommandError> {
+        let next = self.flight.arm(run)?;
+        self.enter(run, next);
+        Ok(())
+    }
+
+    /// Disarm.
+    ///
+    /// # Errors
+    /// Not landed, unless `force`.
+    pub fn disarm(&mut self, run: &mut Run, force: bool) -> Result<(), CommandError> {
+        let next = self.flight.disarm(run, force)?;
+        self.enter(run, next);
+        Ok(())
+    }
+
+    /// Take off to `altitude` m above home (default: the setting).
+    ///
+    /// # Errors
+    /// Disarmed, an altitude not above home.
+    pub fn takeoff(&mut self, run: &mut Run, altitude: Option<f64>) -> Result<(), CommandError> {
+        let next = self.flight.takeoff(run, altitude)?;
+        self.enter(run, Some(next));
+        Ok(())
+    }
+
+    /// Land at `at` (x, y; default: here).
+    ///
+    /// # Errors
+    /// Disarmed, a position not finite or too far.
+    pub fn land(&mut self, run: &mut Run, at: Option<[f64; 2]>) -> Result<(), CommandError> {
+        let next = self.flight.land(run, at)?;
+        self.enter(run, Some(next));
+        Ok(())
+    }
+
+    /// Return home and land.
+    ///
+    /// # Errors
+    /// Disarmed, or landed.
+    pub fn return_to_launch(&mut self, run: &mut Run) -> Result<(), CommandError> {
+        let next = self.flight.return_to_launch(run)?;
+        self.enter(run, Some(next));
+        Ok(())
+    }
+
+    /// Replace the mission; one being flown stops (the vehicle holds).
+    ///
+    /// # Errors
+    /// An item that is wrong ([`crate::mission::check`]).
+    pub fn set_mission(
+        &mut self,
+        run: &mut Run,
+        items: Vec<MissionItem>,
+    ) -> Result<(), CommandError> {
+        self.flight.set_mission(run, items)?;
+        if let Mode::Mission { .. } = self.mode {
+            self.hold(run);
+        }
+        Ok(())
+    }
+
+    /// Make item `index` the current one (flown now when the mission is).
+    ///
+    /// # Errors
+    /// An index past the mission's end.
+    pub fn set_mission_current(&mut self, run: &mut Run, index: usize) -> Result<(), CommandError> {
+        self.flight.set_current(index)?;
+        if let Mode::Mission { .. } = self.mode {
+            self.start_mission(run)?;
+        }
+        Ok(())
+    }
+
+    /// Fly the mission from its current item.
+    ///
+    /// # Errors
+    /// Disarmed, or no mission.
+    pub fn start_mission(&mut self, run: &mut Run) -> Result<(), CommandError> {
+        let next = self.flight.start_mission(run)?;
+        self.enter(run, Some(next));
+        Ok(())
+    }
+
+    /// Fly an offboard setpoint until `timeout` s pass without another.
+    ///
+    /// # Errors
+    /// Disarmed, a value not finite or out of range.
+    pub fn setpoint(
+        &mut self,
+        run: &mut Run,
+        setpoint: Setpoint,
+        timeout: Option<f64>,
+    ) -> Result<(), CommandError> {
+        let next = self.flight.setpoint(run, setpoint, timeout)?;
+        self.enter(run, Some(next));
+        Ok(())
     }
 }

@@ -9,6 +9,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::flight::Setpoint;
+use crate::mission::MissionItem;
 use crate::params::{ParamValue, Parameter};
 use crate::recording::Recording;
 
@@ -237,6 +239,54 @@ pub enum Command {
     /// A copy of what has been flown since the last reset, for downloads.
     #[serde(skip)]
     Recording,
+    /// Arm: the rotors get voltage (on the ground they idle; home moves
+    /// there). Automatic flight ([`crate::flight`]).
+    Arm,
+    /// Disarm: the rotors' voltage is cut. Refused unless landed, or
+    /// `force`.
+    Disarm {
+        /// Disarm in the air too (the vehicle falls).
+        #[serde(default)]
+        force: bool,
+    },
+    /// Climb straight up to `altitude` m above home (default: the
+    /// `takeoff_altitude` setting), then hold.
+    Takeoff {
+        /// m above home.
+        #[serde(default)]
+        altitude: Option<f64>,
+    },
+    /// Land at `position` (x, y, m; default: straight down from here).
+    Land {
+        /// m, inertial.
+        #[serde(default)]
+        position: Option<[f64; 2]>,
+    },
+    /// Return home (climbing to the `return_altitude` setting first when
+    /// lower) and land.
+    ReturnToLaunch,
+    /// Replace the mission (not flown until [`Command::StartMission`]).
+    Mission {
+        /// Its items.
+        items: Vec<MissionItem>,
+    },
+    /// Fly the mission from its current item.
+    StartMission,
+    /// Make mission item `index` the current one.
+    SetMissionCurrent {
+        /// 0-based.
+        index: usize,
+    },
+    /// Fly an offboard setpoint at its stage of the cascade until
+    /// `timeout` simulated seconds (default: the `setpoint_timeout`
+    /// setting) pass without another; then hold.
+    Setpoint {
+        /// What to fly.
+        setpoint: Setpoint,
+        /// s.
+        #[serde(default)]
+        timeout: Option<f64>,
+    },
 }
 
 impl Command {
@@ -264,6 +314,15 @@ impl Command {
             Self::RotorHealth { .. } => "rotor_health",
             Self::Load(_) => "load",
             Self::Recording => "recording",
+            Self::Arm => "arm",
+            Self::Disarm { .. } => "disarm",
+            Self::Takeoff { .. } => "takeoff",
+            Self::Land { .. } => "land",
+            Self::ReturnToLaunch => "return_to_launch",
+            Self::Mission { .. } => "mission",
+            Self::StartMission => "start_mission",
+            Self::SetMissionCurrent { .. } => "set_mission_current",
+            Self::Setpoint { .. } => "setpoint",
         }
     }
 }

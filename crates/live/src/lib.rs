@@ -53,15 +53,21 @@
 pub mod autopilot;
 pub mod command;
 pub mod engine;
+pub mod flight;
+pub mod mission;
 pub mod params;
 pub mod recording;
 pub mod session;
+pub mod settings;
 pub mod snapshot;
 
 pub use autopilot::{Autopilot, Mode};
 pub use command::{Command, CommandError, Loaded, Pacing, PushFrame, PushKind, Reply, StickFrame};
 pub use engine::{Answer, Engine, Handle, Options, Subscriber};
+pub use flight::{FlightView, LandedState, Setpoint};
+pub use mission::{MissionItem, MissionView};
 pub use params::{ParamValue, Parameter};
 pub use recording::{RecordedSample, Recording};
 pub use session::Session;
+pub use settings::FlightSettings;
 pub use snapshot::Snapshot;

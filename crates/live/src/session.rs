@@ -21,6 +21,7 @@ use crate::command::{
 };
 use crate::params;
 use crate::recording::{DEFAULT_CAPACITY, Recorder};
+use crate::settings::FlightSettings;
 use crate::snapshot::{RecordingView, Snapshot, views};
 
 /// The wind as a client last set it.
@@ -64,6 +65,12 @@ pub struct Session {
     recorder: Recorder,
     wind: WindSettings,
     generation: u64,
+    /// The rotors' health as clients set it (the run gets it × armed).
+    health: Vector4<f64>,
+    /// Whether the run's rotors get `health` (armed) or nothing.
+    powered: bool,
+    /// Starts (and restarts) disarmed, idle on the ground.
+    start_disarmed: bool,
 }
 
 impl Session {
@@ -88,6 +95,32 @@ impl Session {
             scenario,
             run,
             generation: 1,
+            health: Vector4::repeat(1.0),
+            powered: true,
+            start_disarmed: false,
+        }
+    }
+
+    /// The same session, starting (and starting again after a reset)
+    /// disarmed: a vehicle at rest on the ground waits to be armed
+    /// (MAVLink's default vehicle).
+    #[must_use]
+    pub fn disarmed(mut self) -> Self {
+        self.start_disarmed = true;
+        // Disarming may be refused only in the air, which `force` allows.
+        let _ = self.autopilot.disarm(&mut self.run, true);
+        self.power();
+        self
+    }
+
+    /// Gives the run the rotors' health when armed, nothing when not.
+    fn power(&mut self) {
+        let armed = self.autopilot.armed();
+        if armed != self.powered {
+            let h = if armed { self.health } else { Vector4::zeros() };
+            // Entries in [0, 1]: never refused.
+            let _ = self.run.set_rotor_health(h);
+            self.powered = armed;
         }
     }
 
@@ -95,12 +128,16 @@ impl Session {
     pub fn reset(&mut self) {
         let scenario = Arc::clone(&self.scenario);
         let generation = self.generation + 1;
-        *self = Self::with_capacity(
+        let mut fresh = Self::with_capacity(
             &self.name,
             Arc::unwrap_or_clone(scenario),
             self.recorder.capacity(),
         );
-        self.generation = generation;
+        if self.start_disarmed {
+            fresh = fresh.disarmed();
+        }
+        fresh.generation = generation;
+        *self = fresh;
     }
 
     /// The scenario's name.
@@ -140,6 +177,7 @@ impl Session {
             return false;
         }
         self.autopilot.update(&mut self.run);
+        self.power();
         let recorder = &mut self.recorder;
         self.run
             .step(&mut |s: &quatcopter_core::sim::Sample<'_>| recorder.push(s));
@@ -185,13 +223,66 @@ impl Session {
             Command::Recording => Ok(Reply::Recording(Box::new(
                 self.recorder.recording().clone(),
             ))),
-            Command::Parameters => Ok(Reply::Parameters {
-                parameters: params::parameters(&self.run),
-            }),
+            Command::Parameters => {
+                let mut parameters = params::parameters(&self.run);
+                parameters.extend(self.autopilot.settings().parameters());
+                Ok(Reply::Parameters { parameters })
+            }
+            Command::SetParameter { name, value } if FlightSettings::has(&name) => {
+                Ok(Reply::Parameters {
+                    parameters: vec![self.autopilot.settings_mut().set(&name, &value)?],
+                })
+            }
             Command::SetParameter { name, value } => Ok(Reply::Parameters {
                 parameters: params::set_parameter(&mut self.run, &name, &value)?,
             }),
+            Command::Mission { items } => {
+                self.autopilot.set_mission(&mut self.run, items)?;
+                Ok(Reply::Ok)
+            }
+            Command::SetMissionCurrent { index } => {
+                self.autopilot.set_mission_current(&mut self.run, index)?;
+                Ok(Reply::Ok)
+            }
             _ if !flying => Err(ended()),
+            Command::GoTo { .. } | Command::Velocity { .. } | Command::Loop | Command::Scenario
+                if !self.autopilot.armed() =>
+            {
+                Err(CommandError::refused(
+                    name,
+                    "the vehicle is disarmed: arm it first",
+                ))
+            }
+            Command::Arm => {
+                self.autopilot.arm(&mut self.run)?;
+                self.power();
+                Ok(Reply::Ok)
+            }
+            Command::Disarm { force } => {
+                self.autopilot.disarm(&mut self.run, force)?;
+                self.power();
+                Ok(Reply::Ok)
+            }
+            Command::Takeoff { altitude } => {
+                self.autopilot.takeoff(&mut self.run, altitude)?;
+                Ok(Reply::Ok)
+            }
+            Command::Land { position } => {
+                self.autopilot.land(&mut self.run, position)?;
+                Ok(Reply::Ok)
+            }
+            Command::ReturnToLaunch => {
+                self.autopilot.return_to_launch(&mut self.run)?;
+                Ok(Reply::Ok)
+            }
+            Command::StartMission => {
+                self.autopilot.start_mission(&mut self.run)?;
+                Ok(Reply::Ok)
+            }
+            Command::Setpoint { setpoint, timeout } => {
+                self.autopilot.setpoint(&mut self.run, setpoint, timeout)?;
+                Ok(Reply::Ok)
+            }
             Command::Hold => {
                 self.autopilot.hold(&mut self.run);
                 Ok(Reply::Ok)
@@ -281,11 +372,14 @@ impl Session {
                     ));
                 }
                 let health = check_range(name, "health", health, 0.0, 1.0)?;
-                let mut h: Vector4<f64> = *self.run.rotor_health();
+                let mut h = self.health;
                 h[usize::from(rotor - 1)] = health;
-                self.run
-                    .set_rotor_health(h)
-                    .map_err(|e| CommandError::new(name, "health", e.reason))?;
+                if self.powered {
+                    self.run
+                        .set_rotor_health(h)
+                        .map_err(|e| CommandError::new(name, "health", e.reason))?;
+                }
+                self.health = h;
                 Ok(Reply::Ok)
             }
         }
@@ -371,6 +465,7 @@ impl Session {
                 quatcopter_core::control::Controller::Preset(_) => "cascade",
                 quatcopter_core::control::Controller::Scheme(_) => "scheme",
             },
+            flight: self.autopilot.flight_view(&self.run),
             vehicle,
             reference,
             wind_i,

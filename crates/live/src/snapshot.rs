@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::autopilot::Mode;
 use crate::command::Pacing;
+use crate::flight::FlightView;
 
 /// The vehicle's state and what its motors get.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -90,6 +91,8 @@ pub struct Snapshot {
     pub mode: Mode,
     /// `cascade` or `scheme`.
     pub controller: &'static str,
+    /// Arming, landed state, home, mission progress ([`crate::flight`]).
+    pub flight: FlightView,
     /// The vehicle.
     pub vehicle: VehicleView,
     /// What it is asked.
