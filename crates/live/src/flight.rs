@@ -221,6 +221,8 @@ pub struct FlightView {
     pub mission: MissionView,
     /// Offboard setpoints that lapsed (the vehicle then held), counted.
     pub setpoint_failsafes: u64,
+    /// Whether the scenario has a ground (the plane z = 0).
+    pub ground: bool,
     /// The collective thrust at full voltage, × m g.
     pub max_thrust_to_weight: f64,
     /// The collective thrust now, × m g.
@@ -883,6 +885,7 @@ impl Flight {
             home_i: arr(self.home(run)),
             mission: self.mission.view(),
             setpoint_failsafes: self.failsafes,
+            ground: run.simulation().environment.ground().is_some(),
             max_thrust_to_weight: max / weight,
             thrust_to_weight: now / weight,
             settings: self.settings,

@@ -91,11 +91,11 @@ impl Protocol {
     }
 
     fn deny(&mut self, to: From, command: MavCmd, why: &str) {
+        self.ack(to, command, MavResult::MAV_RESULT_DENIED);
         self.say(
             MavSeverity::MAV_SEVERITY_WARNING,
             &format!("{command:?} denied: {why}"),
         );
-        self.ack(to, command, MavResult::MAV_RESULT_DENIED);
     }
 
     fn run(&self, to: From, command: MavCmd, live: Command, then: Then) {

@@ -308,12 +308,21 @@ impl Protocol {
     /// client.
     pub(crate) fn say(&mut self, severity: MavSeverity, text: &str) {
         self.text_id = self.text_id.wrapping_add(1).max(1);
-        let bytes = text.as_bytes();
-        let chunks: Vec<&[u8]> = if bytes.is_empty() {
-            vec![&[]]
-        } else {
-            bytes.chunks(50).collect()
-        };
+        // Chunks of at most 50 bytes, cut between characters.
+        let mut chunks: Vec<&[u8]> = Vec::new();
+        let mut rest = text;
+        while !rest.is_empty() {
+            let mut cut = rest.len().min(50);
+            while !rest.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            let (c, r) = rest.split_at(cut);
+            chunks.push(c.as_bytes());
+            rest = r;
+        }
+        if chunks.is_empty() {
+            chunks.push(&[]);
+        }
         let single = chunks.len() == 1;
         for (i, c) in chunks.iter().enumerate() {
             let mut t = [0u8; 50];
@@ -326,7 +335,7 @@ impl Protocol {
             }));
         }
         // A text of whole chunks ends with an empty one.
-        if !single && bytes.len().is_multiple_of(50) {
+        if !single && chunks.last().is_some_and(|c| c.len() == 50) {
             self.broadcast(&MavMessage::STATUSTEXT(STATUSTEXT_DATA {
                 severity,
                 text: [0u8; 50].into(),
