@@ -25,6 +25,7 @@ use quatcopter_mavlink::telemetry::id;
 const S: Duration = Duration::from_secs(5);
 
 fn heartbeat_mode(c: &Client) -> (Option<Px4Mode>, bool) {
+    c.flush();
     c.wait(S, |m| match m {
         MavMessage::HEARTBEAT(h) => Some((
             Px4Mode::from_custom_mode(h.custom_mode),
@@ -321,7 +322,8 @@ fn heartbeat_arm_take_off_fly_a_mission_land_in_lockstep() {
         ),
         MavResult::MAV_RESULT_ACCEPTED
     );
-    c.step(15.0);
+    // 5.1 m down at up to 0.7 m/s: 13.7 s, and 0.5 s to detect the landing.
+    c.step(16.0);
     assert_eq!(landed(&mut c), MavLandedState::MAV_LANDED_STATE_ON_GROUND);
     assert_eq!(
         c.command(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [0.0; 7]),
