@@ -103,6 +103,10 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
+    /// scripts written for PX4 connect to (see docs/mavlink.md).
+    #[cfg(feature = "mavlink")]
+    Mavlink(crate::commands::mavlink::Args),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.

@@ -29,6 +29,9 @@ pub enum CliError {
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),
+    /// `quatcopter mavlink`'s arguments or endpoints are wrong.
+    #[error("{0}")]
+    Mavlink(String),
     /// The run ended in a crash on the ground; its output was written.
     #[error("{0}")]
     Crashed(String),

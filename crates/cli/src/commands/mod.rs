@@ -3,6 +3,8 @@
 mod bench;
 mod bench_batch;
 mod check;
+#[cfg(feature = "mavlink")]
+pub mod mavlink;
 mod plot;
 mod run;
 mod scenarios;
@@ -35,6 +37,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        #[cfg(feature = "mavlink")]
+        Command::Mavlink(args) => mavlink::mavlink(args),
     }
 }
 
