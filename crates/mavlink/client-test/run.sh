@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The MAVLink vehicle against real clients: pymavlink and MAVSDK-Python
+# (4.x: the native binding, libcmavsdk.so in the wheel) in a venv under
+# target/, plus the crate's own tests (it is not a default member, so
+# `cargo test` at the root does not run them) and lints of the CLI with the
+# `mavlink` feature. Runs on a clean clone: Rust, CPython 3.11 + pip.
+set -euo pipefail
+cd "$(dirname "$0")/../../.."
+
+cargo clippy -q -p quatcopter --features mavlink --all-targets -- -D warnings
+cargo test --release -q -p quatcopter-mavlink
+cargo build --release -q -p quatcopter --features mavlink
+
+venv=target/mavlink-venv
+if [ ! -x "$venv/bin/python" ]; then
+  python3 -m venv "$venv"
+fi
+"$venv/bin/pip" install -q --disable-pip-version-check pymavlink==2.4.50 mavsdk==4.1.0
+
+here=crates/mavlink/client-test
+"$venv/bin/python" "$here/test_pymavlink.py" target/release/quatcopter
+"$venv/bin/python" "$here/test_mavsdk.py" target/release/quatcopter 2> target/mavlink-mavsdk.log \
+  || { cat target/mavlink-mavsdk.log; exit 1; }
