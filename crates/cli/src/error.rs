@@ -29,7 +29,9 @@ pub enum CliError {
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),
-    /// `quatcopter mavlink`'s arguments or endpoints are wrong.
+    /// `quatcopter mavlink`'s (or `serve --mavlink`'s) arguments or
+    /// endpoints are wrong.
+    #[cfg(any(feature = "mavlink", feature = "serve"))]
     #[error("{0}")]
     Mavlink(String),
     /// The run ended in a crash on the ground; its output was written.

@@ -7,9 +7,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 
-cargo clippy -q -p quatcopter --features mavlink --all-targets -- -D warnings
+cargo clippy -q -p quatcopter --features serve,mavlink --all-targets -- -D warnings
 cargo test --release -q -p quatcopter-mavlink
-cargo build --release -q -p quatcopter --features mavlink
+cargo build --release -q -p quatcopter --features serve,mavlink
 
 venv=target/mavlink-venv
 if [ ! -x "$venv/bin/python" ]; then

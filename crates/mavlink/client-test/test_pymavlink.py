@@ -205,6 +205,58 @@ def frames(binary):
             v.stop()
 
 
+def shared(binary):
+    """`quatcopter serve --mavlink`: the page's JSON API and a MAVLink
+    client fly the same vehicle, each seeing what the other asked."""
+    import json
+    import re
+    import urllib.request
+
+    port = free_udp_port()
+    v = Vehicle(binary, "hover", "--port", 0, "--speed", SPEED, "--mavlink", f"udpout://127.0.0.1:{port}",
+                command="serve")
+    try:
+        url = re.search(r"open (http://[^ ]+/)", "".join(v.banner)).group(1)
+
+        def state():
+            with urllib.request.urlopen(url + "api/state", timeout=5) as r:
+                return json.load(r)["state"]
+
+        def post(body):
+            req = urllib.request.Request(url + "api/command", data=json.dumps(body).encode(),
+                                         headers={"Content-Type": "application/json"})
+            with urllib.request.urlopen(req, timeout=5) as r:
+                return json.load(r)
+
+        c = connect(port)
+        Beating(c)
+        hb = recv(c, "HEARTBEAT", cond=lambda m: m.get_srcSystem() == 1)
+        check(hb.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED, "serve --mavlink: the served vehicle is armed, flying")
+        # MAVLink asks; the page's API sees it: east 3, north 2, up 4.
+        c.mav.command_long_send(1, 1, M.MAV_CMD_REQUEST_MESSAGE, 0, M.MAVLINK_MSG_ID_GPS_GLOBAL_ORIGIN, 0, 0, 0, 0, 0, 0)
+        o = recv(c, "GPS_GLOBAL_ORIGIN")
+        lat0, lon0, alt0 = o.latitude * 1e-7, o.longitude * 1e-7, o.altitude / 1000.0
+        r = 6371000.0
+        lat = lat0 + math.degrees(2.0 / r)
+        lon = lon0 + math.degrees(3.0 / (r * math.cos(math.radians(lat0))))
+        # COMMAND_INT: a float latitude (COMMAND_LONG) carries only ~0.4 m.
+        c.mav.command_int_send(1, 1, M.MAV_FRAME_GLOBAL, M.MAV_CMD_DO_REPOSITION, 0, 0, -1, 1, 0, float("nan"),
+                               int(round(lat * 1e7)), int(round(lon * 1e7)), alt0 + 4.0)
+        ack = recv(c, "COMMAND_ACK", cond=lambda m: m.command == M.MAV_CMD_DO_REPOSITION)
+        check(ack.result == M.MAV_RESULT_ACCEPTED, "DO_REPOSITION (COMMAND_INT) accepted")
+        p = until("the API sees the vehicle at (3, 2, 4)", 30,
+                  lambda: (lambda s: s if math.dist(s["vehicle"]["position_i"], [3, 2, 4]) < 0.1 else None)(state()))
+        print(f"ok: the page's API sees MAVLink's go-to: {[round(x, 3) for x in p['vehicle']['position_i']]}")
+        # The page asks; MAVLink sees it.
+        check(post({"command": "go_to", "position": [-2.0, 1.0, 3.0]})["reply"] == "ok", "the API's go_to accepted")
+        lp = recv(c, "LOCAL_POSITION_NED", timeout=30,
+                  cond=lambda m: math.dist([m.x, m.y, m.z], [1.0, -2.0, -3.0]) < 0.1)
+        check(lp is not None, f"MAVLink sees the API's go-to: NED ({lp.x:.2f}, {lp.y:.2f}, {lp.z:.2f})")
+    finally:
+        v.stop()
+
+
 flight(BINARY)
 frames(BINARY)
+shared(BINARY)
 print("pymavlink: all checks passed")

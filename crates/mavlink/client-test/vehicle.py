@@ -15,8 +15,9 @@ def free_udp_port():
 class Vehicle:
     """`quatcopter mavlink ARGS...` as a child process."""
 
-    def __init__(self, binary, *args):
-        self.args = [binary, "mavlink", *map(str, args)]
+    def __init__(self, binary, *args, command="mavlink"):
+        self.args = [binary, command, *map(str, args)]
+        self.banner = []
         self.proc = subprocess.Popen(
             self.args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
         )
@@ -28,6 +29,7 @@ class Vehicle:
             if not line:
                 break
             lines.append(line)
+            self.banner.append(line)
             if "Ctrl-C" in line:
                 return
         self.stop()

@@ -75,8 +75,12 @@ fn home(arg: Option<&str>) -> Result<Origin, CliError> {
         s.parse::<f64>()
             .map_err(|_| bad(format!("--home `{arg}`: {what} `{s}` is not a number")))
     };
-    Origin::new(num("latitude", lat)?, num("longitude", lon)?, num("altitude", alt)?)
-        .map_err(|e| bad(format!("--home `{arg}`: {e}")))
+    Origin::new(
+        num("latitude", lat)?,
+        num("longitude", lon)?,
+        num("altitude", alt)?,
+    )
+    .map_err(|e| bad(format!("--home `{arg}`: {e}")))
 }
 
 pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
@@ -86,7 +90,8 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
     };
     if endpoints.is_empty() {
         return Err(bad(
-            "give at least one MAVLink endpoint after the scenario, e.g. udpout://127.0.0.1:14540".into(),
+            "give at least one MAVLink endpoint after the scenario, e.g. udpout://127.0.0.1:14540"
+                .into(),
         ));
     }
     let endpoints: Vec<Endpoint> = endpoints
@@ -94,7 +99,9 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
         .map(|e| e.parse::<Endpoint>().map_err(bad))
         .collect::<Result<_, _>>()?;
     if args.system_id == 0 {
-        return Err(bad("--system-id must be in 1..=255 (0 is broadcast), got 0".into()));
+        return Err(bad(
+            "--system-id must be in 1..=255 (0 is broadcast), got 0".into(),
+        ));
     }
     let origin = home(args.home.as_deref())?;
     let session = match scenario {
@@ -138,7 +145,9 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
         "quatcopter MAVLink vehicle: system {}, component {}, {}; home {:.7}, {:.7}, {} m; {clock}",
         args.system_id,
         args.component_id,
-        scenario.map_or("on the ground, disarmed".to_owned(), |s| format!("flying {s}")),
+        scenario.map_or("on the ground, disarmed".to_owned(), |s| format!(
+            "flying {s}"
+        )),
         g.latitude,
         g.longitude,
         g.altitude
@@ -152,6 +161,36 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
     }
 }
 
+/// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what
+/// starts the vehicle (system 1, component 1, PX4 SITL's home) on the served
+/// session once it runs. No endpoints: nothing.
+#[cfg(feature = "serve")]
+pub fn for_serve(endpoints: &[String]) -> Result<super::Start, CliError> {
+    let endpoints: Vec<Endpoint> = endpoints
+        .iter()
+        .map(|e| e.parse::<Endpoint>().map_err(bad))
+        .collect::<Result<_, _>>()?;
+    let origin = home(None)?;
+    Ok(Box::new(move |live: &quatcopter_live::Handle| {
+        if endpoints.is_empty() {
+            return Ok(None);
+        }
+        let vehicle = Vehicle::start(
+            live.clone(),
+            Config {
+                endpoints: endpoints.clone(),
+                system_id: 1,
+                component_id: 1,
+                origin,
+            },
+        )?;
+        for (e, a) in endpoints.iter().zip(vehicle.local_addrs()) {
+            println!("  MAVLink vehicle (system 1) on {e} (bound {a})");
+        }
+        Ok(Some(Box::new(vehicle) as Box<dyn std::any::Any>))
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,7 +199,11 @@ mod tests {
     fn home_parses_and_names_what_is_wrong() {
         let o = home(Some("10.5, -20.25, 100")).unwrap().point();
         assert_eq!((o.latitude, o.longitude, o.altitude), (10.5, -20.25, 100.0));
-        for (bad, says) in [("1,2", "LAT,LON,ALT"), ("x,2,3", "latitude `x`"), ("95,0,0", "latitude must")] {
+        for (bad, says) in [
+            ("1,2", "LAT,LON,ALT"),
+            ("x,2,3", "latitude `x`"),
+            ("95,0,0", "latitude must"),
+        ] {
             let e = home(Some(bad)).unwrap_err().to_string();
             assert!(e.contains(says) && e.contains(bad), "{e}");
         }

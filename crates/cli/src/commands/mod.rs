@@ -9,6 +9,7 @@ mod plot;
 mod run;
 mod scenarios;
 mod scheme;
+mod serve;
 mod sweep;
 
 use std::process::ExitCode;
@@ -37,8 +38,42 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        Command::Serve {
+            scenario,
+            folders,
+            port,
+            speed,
+            bind,
+            mavlink,
+        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),
+    }
+}
+
+/// What `serve --mavlink` starts on the served session once it runs: the
+/// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
+#[cfg(feature = "serve")]
+pub type Start =
+    Box<dyn FnOnce(&quatcopter_live::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
+
+/// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
+/// the vehicle on the served session.
+#[cfg(feature = "serve")]
+pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
+    #[cfg(feature = "mavlink")]
+    {
+        mavlink::for_serve(endpoints)
+    }
+    #[cfg(not(feature = "mavlink"))]
+    {
+        if endpoints.is_empty() {
+            Ok(Box::new(|_: &quatcopter_live::Handle| Ok(None)))
+        } else {
+            Err(CliError::Mavlink(
+                "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),
+            ))
+        }
     }
 }
 
