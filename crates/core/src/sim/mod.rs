@@ -16,7 +16,7 @@ mod summary;
 pub use clock::Clock;
 pub(crate) use clock::{steps_per_sample, whole as whole_ticks};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
-pub use sensing::{EstimationSummary, Sensing, SensingRun};
+pub use sensing::{EstimationSummary, Readings, Sensing, SensingRun};
 pub use stepper::Run;
 pub(crate) use summary::Accumulator;
 pub use summary::Summary;

@@ -102,6 +102,7 @@ impl Sensing {
             config: self.clone(),
             gravity,
             stats: EstimationAccumulator::default(),
+            readings: Readings::default(),
         }
     }
 }
@@ -128,6 +129,23 @@ pub struct SensingRun {
     ekf: Ekf,
     estimate: State,
     stats: EstimationAccumulator,
+    readings: Readings,
+}
+
+/// The sensors' latest readings (for front ends that show them: MAVLink's
+/// HIGHRES_IMU); `None` until a sensor has sampled.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Readings {
+    /// Gyroscope `ω_m`, rad/s, body frame.
+    pub gyro_b: Option<Vector3<f64>>,
+    /// Accelerometer specific force `f_m`, m/s², body frame.
+    pub specific_force_b: Option<Vector3<f64>>,
+    /// Barometric altitude, m (inertial z).
+    pub barometer_z: Option<f64>,
+    /// Magnetometer heading, rad.
+    pub heading: Option<f64>,
+    /// The tick of the last IMU sample.
+    pub imu_tick: u64,
 }
 
 impl SensingRun {
@@ -157,6 +175,9 @@ impl SensingRun {
                 .accelerometer
                 .measure(&state.attitude_ib, &a_i, self.gravity);
             self.ekf.predict(&w, &f, t.imu_every as f64 * dt);
+            self.readings.gyro_b = Some(w);
+            self.readings.specific_force_b = Some(f);
+            self.readings.imu_tick = tick;
         }
         if let (Some(sensor), Some(p)) = (self.position.as_mut(), self.config.sensors.position) {
             if tick.is_multiple_of(t.position_every)
@@ -182,6 +203,7 @@ impl SensingRun {
             && tick.is_multiple_of(t.barometer_every)
         {
             let z = sensor.measure(state.position_i.z);
+            self.readings.barometer_z = Some(z);
             let dp = self.ekf.fuse_altitude(z, b.noise_std);
             self.shift_in_flight(&dp);
         }
@@ -190,6 +212,7 @@ impl SensingRun {
             && tick.is_multiple_of(t.magnetometer_every)
         {
             let psi = sensor.measure(&state.attitude_ib);
+            self.readings.heading = Some(psi);
             let dp = self.ekf.fuse_heading(psi, m.heading_std);
             self.shift_in_flight(&dp);
         }
@@ -203,6 +226,12 @@ impl SensingRun {
         for f in &mut self.in_flight {
             f.estimate_then += dp;
         }
+    }
+
+    /// The sensors' latest readings.
+    #[must_use]
+    pub fn readings(&self) -> &Readings {
+        &self.readings
     }
 
     /// The estimated state the controller reads.

@@ -249,6 +249,12 @@ impl Run {
         self.sensing.as_ref().map(SensingRun::estimate)
     }
 
+    /// The sensors and filter, when the run has them.
+    #[must_use]
+    pub fn sensing(&self) -> Option<&SensingRun> {
+        self.sensing.as_ref()
+    }
+
     /// The reference of the last control tick.
     #[must_use]
     pub fn reference(&self) -> &Reference {
