@@ -230,6 +230,10 @@ pub struct FlightView {
     /// The settings.
     #[serde(skip)]
     pub settings: FlightSettings,
+    /// The virtual sensors' latest readings, when the scenario has
+    /// `[sensors]`.
+    #[serde(skip)]
+    pub readings: Option<quatcopter_core::sim::Readings>,
 }
 
 /// What [`update`] asks of the autopilot.
@@ -889,6 +893,7 @@ impl Flight {
             max_thrust_to_weight: max / weight,
             thrust_to_weight: now / weight,
             settings: self.settings,
+            readings: run.sensing().map(|s| *s.readings()),
         }
     }
 

@@ -7,8 +7,9 @@
 //! the vehicle alive), SYS_STATUS 1, EXTENDED_SYS_STATE 1, ATTITUDE 15,
 //! ATTITUDE_QUATERNION 10, LOCAL_POSITION_NED 1, GLOBAL_POSITION_INT 5,
 //! GPS_RAW_INT 1, GPS_GLOBAL_ORIGIN 1, HOME_POSITION 0.5, VFR_HUD 4,
-//! ALTITUDE 1, BATTERY_STATUS 0.5, and (as PX4's onboard link) SYSTEM_TIME 1
-//! and MISSION_CURRENT 1 (and on every change). `SET_MESSAGE_INTERVAL` and
+//! ALTITUDE 1, BATTERY_STATUS 0.5, and (as PX4's onboard link) SYSTEM_TIME 1,
+//! MISSION_CURRENT 1 (and on every change) and, when the scenario has
+//! `[sensors]`, HIGHRES_IMU 50 from the virtual sensors. `SET_MESSAGE_INTERVAL` and
 //! `REQUEST_MESSAGE` change or ask for any of them, and AUTOPILOT_VERSION.
 //!
 //! Times: `time_boot_ms` and `time_usec` are the simulated clock;
@@ -22,11 +23,12 @@
 use mavlink::dialects::common::{
     ALTITUDE_DATA, ATTITUDE_DATA, ATTITUDE_QUATERNION_DATA, AUTOPILOT_VERSION_DATA,
     BATTERY_STATUS_DATA, EXTENDED_SYS_STATE_DATA, GLOBAL_POSITION_INT_DATA, GPS_GLOBAL_ORIGIN_DATA,
-    GPS_RAW_INT_DATA, GpsFixType, HEARTBEAT_DATA, HOME_POSITION_DATA, LOCAL_POSITION_NED_DATA,
-    MISSION_CURRENT_DATA, MavAutopilot, MavBatteryChargeState, MavBatteryFault, MavBatteryFunction,
-    MavBatteryMode, MavBatteryType, MavLandedState, MavMessage, MavModeFlag, MavProtocolCapability,
-    MavState, MavSysStatusSensor, MavSysStatusSensorExtended, MavType, MavVtolState, MissionState,
-    SYS_STATUS_DATA, SYSTEM_TIME_DATA, VFR_HUD_DATA,
+    GPS_RAW_INT_DATA, GpsFixType, HEARTBEAT_DATA, HIGHRES_IMU_DATA, HOME_POSITION_DATA,
+    HighresImuUpdatedFlags, LOCAL_POSITION_NED_DATA, MISSION_CURRENT_DATA, MavAutopilot,
+    MavBatteryChargeState, MavBatteryFault, MavBatteryFunction, MavBatteryMode, MavBatteryType,
+    MavLandedState, MavMessage, MavModeFlag, MavProtocolCapability, MavState, MavSysStatusSensor,
+    MavSysStatusSensorExtended, MavType, MavVtolState, MissionState, SYS_STATUS_DATA,
+    SYSTEM_TIME_DATA, VFR_HUD_DATA,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 use quatcopter_live::{LandedState, Mode, Snapshot};
@@ -84,6 +86,8 @@ pub mod id {
     pub const BATTERY_STATUS: u32 = 147;
     /// ALTITUDE.
     pub const ALTITUDE: u32 = 141;
+    /// HIGHRES_IMU.
+    pub const HIGHRES_IMU: u32 = 105;
     /// HOME_POSITION.
     pub const HOME_POSITION: u32 = 242;
     /// EXTENDED_SYS_STATE.
@@ -106,6 +110,7 @@ pub const STREAMS: &[(u32, f64)] = &[
     (id::BATTERY_STATUS, 0.5),
     (id::SYSTEM_TIME, 1.0),
     (id::MISSION_CURRENT, 1.0),
+    (id::HIGHRES_IMU, 50.0),
 ];
 
 /// The messages this vehicle can send (streamed or on request).
@@ -494,8 +499,53 @@ pub fn message(message_id: u32, s: &Snapshot, ctx: &Context) -> Option<MavMessag
             })
         }
         id::MISSION_CURRENT => mission_current(s),
+        id::HIGHRES_IMU => return highres_imu(s, ctx),
         _ => return None,
     })
+}
+
+/// HIGHRES_IMU from the virtual sensors (FRD), when the scenario has them:
+/// the gyroscope and accelerometer, the barometer as `pressure_alt` (above
+/// mean sea level, and the ISA pressure at it as `abs_pressure`).
+fn highres_imu(s: &Snapshot, ctx: &Context) -> Option<MavMessage> {
+    let r = s.flight.readings?;
+    let (w, f) = (r.gyro_b?, r.specific_force_b?);
+    let w = frames::flu_to_frd(&w);
+    let f = frames::flu_to_frd(&f);
+    let mut fields = HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_XACC
+        | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_YACC
+        | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_ZACC
+        | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_XGYRO
+        | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_YGYRO
+        | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_ZGYRO;
+    let (pressure_alt, abs_pressure) = match r.barometer_z {
+        Some(z) => {
+            fields |= HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_PRESSURE_ALT
+                | HighresImuUpdatedFlags::HIGHRES_IMU_UPDATED_ABS_PRESSURE;
+            let h = ctx.origin.point().altitude + z;
+            // ISA troposphere: p = 1013.25 hPa (1 − 2.25577e-5 h)^5.25588.
+            (h, 1013.25 * (1.0 - 2.255_77e-5 * h).powf(5.255_88))
+        }
+        None => (0.0, 0.0),
+    };
+    Some(MavMessage::HIGHRES_IMU(HIGHRES_IMU_DATA {
+        time_usec: us(s.time),
+        xacc: f.x as f32,
+        yacc: f.y as f32,
+        zacc: f.z as f32,
+        xgyro: w.x as f32,
+        ygyro: w.y as f32,
+        zgyro: w.z as f32,
+        xmag: 0.0,
+        ymag: 0.0,
+        zmag: 0.0,
+        abs_pressure: abs_pressure as f32,
+        diff_pressure: 0.0,
+        pressure_alt: pressure_alt as f32,
+        temperature: 15.0,
+        fields_updated: fields,
+        id: 0,
+    }))
 }
 
 /// MISSION_CURRENT.

@@ -593,3 +593,34 @@ fn two_udp_clients_and_a_tcp_one_all_get_telemetry() {
     }
     assert!(got, "the TCP client gets ATTITUDE");
 }
+
+#[test]
+fn highres_imu_comes_from_the_virtual_sensors_when_there_are_some() {
+    // No [sensors]: not sent, and a request is unsupported.
+    let r = rig(ground_session(), Pacing::Lockstep);
+    let mut c = Client::new(r.addr);
+    assert_eq!(
+        c.command(
+            MavCmd::MAV_CMD_REQUEST_MESSAGE,
+            [105.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        ),
+        MavResult::MAV_RESULT_UNSUPPORTED
+    );
+    // The paper's circle with noisy sensors: the accelerometer feels the
+    // thrust, about m g up along body z, which in FRD is z ≈ −9.81 m/s².
+    let text = include_str!("../../../scenarios/paper-circle-noisy.toml");
+    let scenario = quatcopter_scenario::parse(text, "noisy.toml").unwrap();
+    let r = rig(Session::new("noisy", scenario), Pacing::Lockstep);
+    let mut c = Client::new(r.addr);
+    c.step(1.0);
+    let MavMessage::HIGHRES_IMU(imu) = c.request(id::HIGHRES_IMU) else {
+        unreachable!()
+    };
+    assert!((imu.zacc + 9.81).abs() < 1.0, "{imu:?}");
+    assert!(imu.xacc.abs() < 1.0 && imu.yacc.abs() < 1.0, "{imu:?}");
+    assert!(
+        imu.xgyro.abs() < 0.2 && imu.ygyro.abs() < 0.2 && imu.zgyro.abs() < 0.3,
+        "{imu:?}"
+    );
+    assert_eq!(imu.time_usec, 1_000_000);
+}
