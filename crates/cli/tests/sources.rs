@@ -112,7 +112,7 @@ fn reading_a_scenario_is_bounded() {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("/dev/zero") && err.contains("larger than") && err.contains("MiB"),
+        err.contains("/dev/zero") && err.contains("larger than 10000000 bytes"),
         "{err}"
     );
     // A regular file over the limit names its size and the limit.
@@ -143,8 +143,62 @@ fn help_says_how_paths_and_builtin_names_are_told_apart() {
         "{help}"
     );
     let limit = format!(
-        "read up to {} MiB",
-        quatcopter_files::source::MAX_SCENARIO_BYTES >> 20
+        "read up to {} MB",
+        quatcopter_files::source::MAX_SCENARIO_BYTES / 1_000_000
     );
     assert!(help.contains(&limit), "{limit} missing from {help}");
+}
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // `quatcopter check FILE | head` with head already gone: the reading end
+    // of the pipe is closed before quatcopter writes.
+    use std::os::unix::process::ExitStatusExt;
+    for args in [
+        vec!["check", "paper-circle"],
+        vec!["scenarios"],
+        vec!["scenarios", "--print", "hover"],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_quatcopter"))
+            .args(&args)
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            out.status.success() || out.status.signal() == Some(13),
+            "{args:?}: {:?} {err}",
+            out.status
+        );
+    }
+}
+
+#[test]
+fn help_names_the_four_files_a_run_writes() {
+    let out = common::quatcopter(&["--help"]);
+    let help = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        help.contains("writes four files")
+            && help.contains("log.csv, summary.json, scenario.toml and replay.html"),
+        "{help}"
+    );
+    let dir = common::scratch("sources", "four");
+    common::run_ok("hover", &dir);
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["log.csv", "replay.html", "scenario.toml", "summary.json"]
+    );
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -27,6 +27,10 @@ pub struct SummaryFile {
     /// `rms_attitude_estimate_error`, `max_attitude_estimate_error` (rad).
     #[serde(flatten)]
     pub summary: Summary,
+    /// The run phase by phase, where its reference changes kind (the loop's
+    /// approach, turn and recovery); absent for a trajectory of one kind.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub phases: Vec<crate::phases::Phase>,
     /// Rows in log.csv.
     pub log_rows: u64,
     /// `sim.seed`.
@@ -35,6 +39,14 @@ pub struct SummaryFile {
     pub wall_time: f64,
     /// Simulated time over wall time.
     pub real_time_factor: f64,
+    /// Frames in `replay.html` (`null` when it was not written).
+    pub replay_frames: Option<usize>,
+    /// One replay frame for every this many log rows: 1 keeps them all;
+    /// long runs keep at most `quatcopter_files::replay::MAX_REPLAY_FRAMES`.
+    pub replay_every: u64,
+    /// Why `replay.html` was not written; absent when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replay_error: Option<String>,
     /// The quatcopter version that wrote it.
     pub quatcopter_version: &'static str,
 }
@@ -79,6 +91,7 @@ impl SummaryFile {
             stop_reason,
             nonfinite: matches!(outcome.status, Status::NonFinite { .. }),
             summary: s.clone(),
+            phases: Vec::new(),
             log_rows,
             seed,
             wall_time,
@@ -87,6 +100,9 @@ impl SummaryFile {
             } else {
                 f64::INFINITY
             },
+            replay_frames: None,
+            replay_every: 1,
+            replay_error: None,
             quatcopter_version: env!("CARGO_PKG_VERSION"),
         }
     }

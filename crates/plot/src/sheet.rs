@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::series::{Segment, decimate};
-use crate::style;
+use crate::style::{self, Scale};
 
 /// The error drawing functions return; converted to `PlotError::Draw`.
 pub(crate) type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -48,6 +48,15 @@ pub(crate) struct HLine {
     pub y: f64,
     pub label: Option<String>,
     pub color: RGBColor,
+    /// Whether the panel's range is widened to show it (else it is drawn
+    /// only when the data reach it, and its label says it is off scale).
+    pub fit: bool,
+}
+
+/// A vertical marker at a time (the run's stop, a quaternion sign flip).
+pub(crate) struct VLine {
+    pub t: f64,
+    pub color: RGBColor,
 }
 
 /// One panel of a sheet.
@@ -62,6 +71,9 @@ pub(crate) struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Shown in the middle of an empty panel.
     pub empty_note: String,
+    /// Vertical markers, and the legend's words for them.
+    pub vlines: Vec<VLine>,
+    pub notes: Vec<(RGBColor, String)>,
 }
 
 /// A whole figure.
@@ -69,11 +81,14 @@ pub(crate) struct Sheet {
     pub title: String,
     pub t_range: (f64, f64),
     pub panels: Vec<Panel>,
+    /// When a run that stopped early stopped (a red line on every panel).
+    pub stop: Option<f64>,
 }
 
-fn y_range(p: &Panel) -> (f64, f64) {
+/// The panel's y scale and its axis range (in axis numbers).
+fn y_range(p: &Panel) -> (Scale, (f64, f64)) {
     if let Some(r) = p.y_range {
-        return r;
+        return (Scale::ONE, r);
     }
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -85,11 +100,19 @@ fn y_range(p: &Panel) -> (f64, f64) {
             }
         }
     }
-    for h in &p.hlines {
+    for h in p.hlines.iter().filter(|h| h.fit) {
         lo = lo.min(h.y);
         hi = hi.max(h.y);
     }
-    style::padded(lo, hi)
+    let scale = Scale::fit(lo, hi);
+    (scale, style::padded(scale.apply(lo), scale.apply(hi)))
+}
+
+/// A polyline in axis numbers.
+fn scaled(seg: &[(f64, f64)], ts: Scale, ys: Scale) -> Vec<(f64, f64)> {
+    seg.iter()
+        .map(|&(t, y)| (ts.apply(t), ys.apply(y)))
+        .collect()
 }
 
 pub(crate) fn draw_sheet<DB: DrawingBackend>(
@@ -108,7 +131,7 @@ where
     for (i, (panel, area)) in sheet.panels.iter().zip(&areas).enumerate() {
         let last = i + 1 == n;
         let (chart_area, legend_area) = area.split_horizontally(w - style::LEGEND_W);
-        draw_panel(&chart_area, panel, sheet.t_range, last)?;
+        draw_panel(&chart_area, panel, sheet.t_range, sheet.stop, last)?;
         draw_legend(&legend_area, panel)?;
     }
     Ok(())
@@ -118,13 +141,20 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     (t0, t1): (f64, f64),
+    stop: Option<f64>,
     last: bool,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    let (y0, y1) = y_range(p);
-    let (t0, t1) = if t1 > t0 { (t0, t1) } else { (t0, t0 + 1.0) };
+    let (ys, (y0, y1)) = y_range(p);
+    let ts = Scale::fit(t0, t1);
+    let (t0, t1) = (ts.apply(t0), ts.apply(t1));
+    let (t0, t1) = if t1 > t0 {
+        (t0, t1)
+    } else {
+        style::padded(t0, t0)
+    };
     let mut chart = ChartBuilder::on(area)
         .margin_top(8)
         .margin_right(16)
@@ -142,41 +172,57 @@ where
         .y_label_formatter(&tick_fmt_y)
         .label_style(style::font(style::TICK_PX))
         .axis_desc_style(style::font(style::AXIS_PX))
-        .y_desc(p.y_label.as_str())
+        .y_desc(ys.label(&p.y_label))
         .bold_line_style(style::GRID)
         .light_line_style(style::GRID_LIGHT);
     if last {
-        mesh.x_desc("t (s)");
+        mesh.x_desc(ts.label("t (s)"));
     }
     mesh.draw()?;
 
     if let Some((_, bands)) = &p.bands {
-        chart.draw_series(
-            bands
-                .iter()
-                .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], style::BAND.filled())),
-        )?;
+        chart.draw_series(bands.iter().map(|&(a, b)| {
+            Rectangle::new([(ts.apply(a), y0), (ts.apply(b), y1)], style::BAND.filled())
+        }))?;
     }
-    for h in &p.hlines {
+    for h in p
+        .hlines
+        .iter()
+        .filter(|h| (y0..=y1).contains(&ys.apply(h.y)))
+    {
         chart.draw_series(std::iter::once(DashedPathElement::new(
-            vec![(t0, h.y), (t1, h.y)],
+            vec![(t0, ys.apply(h.y)), (t1, ys.apply(h.y))],
             style::DASH,
             style::GAP,
             h.color.stroke_width(2),
         )))?;
     }
-    // Desired (dashed) first, actual (solid) on top.
-    for dashed in [true, false] {
+    let vlines = p.vlines.iter().map(|v| (v.t, v.color, 1));
+    let stop = stop.map(|t| (t, style::X, 3));
+    for (t, color, width) in vlines.chain(stop) {
+        let t = ts.apply(t);
+        chart.draw_series(std::iter::once(DashedPathElement::new(
+            vec![(t, y0), (t, y1)],
+            4,
+            4,
+            color.stroke_width(width),
+        )))?;
+    }
+    // Actual (solid) first, desired (dashed) on top, so that a desired
+    // curve the run follows closely stays visible through the dashes.
+    for dashed in [false, true] {
         for l in p.lines.iter().filter(|l| l.dashed == dashed) {
             let st = l.color.stroke_width(style::LINE_W);
             if dashed {
+                chart.draw_series(l.segments.iter().map(|s| {
+                    DashedPathElement::new(scaled(s, ts, ys), style::DASH, style::GAP, st)
+                }))?;
+            } else {
                 chart.draw_series(
                     l.segments
                         .iter()
-                        .map(|s| DashedPathElement::new(s.clone(), style::DASH, style::GAP, st)),
+                        .map(|s| PathElement::new(scaled(s, ts, ys), st)),
                 )?;
-            } else {
-                chart.draw_series(l.segments.iter().map(|s| PathElement::new(s.clone(), st)))?;
             }
         }
     }
@@ -224,6 +270,11 @@ where
     for l in p.lines.iter().filter(|l| !l.is_empty()) {
         legend_sample(area, (4, y), l.color, l.dashed)?;
         area.draw(&Text::new(l.label.clone(), (48, y), text.clone()))?;
+        y += style::LEGEND_ROW;
+    }
+    for (color, note) in &p.notes {
+        area.draw(&Rectangle::new([(4, y - 1), (40, y + 1)], color.filled()))?;
+        area.draw(&Text::new(note.clone(), (48, y), text.clone()))?;
         y += style::LEGEND_ROW;
     }
     for h in &p.hlines {

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use quatcopter_files::Source;
 use quatcopter_files::builtin;
+use quatcopter_files::source::MAX_SCENARIO_BYTES;
 use serde::Serialize;
 
 /// At most this many files are listed from one folder.
@@ -69,9 +70,10 @@ impl Catalog {
             files.sort();
             files.truncate(MAX_FILES);
             for path in files {
-                let description = Source::file(&path, &path.display().to_string())
-                    .map(|s| builtin::description(&s.text).to_owned())
-                    .unwrap_or_else(|e| format!("(unreadable: {e})"));
+                let description =
+                    Source::file(&path, &path.display().to_string(), MAX_SCENARIO_BYTES)
+                        .map(|s| builtin::description(&s.text).to_owned())
+                        .unwrap_or_else(|e| format!("(unreadable: {e})"));
                 entries.push(Entry {
                     name: path.display().to_string(),
                     origin: "file",
@@ -107,7 +109,7 @@ impl Catalog {
         };
         let source = match &entry.path {
             None => Source::builtin(name).ok_or_else(|| format!("no built-in `{name}`"))?,
-            Some(p) => Source::file(p, name).map_err(|e| e.to_string())?,
+            Some(p) => Source::file(p, name, MAX_SCENARIO_BYTES).map_err(|e| e.to_string())?,
         };
         parse(&source)
     }
