@@ -93,6 +93,10 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
+    /// scripts written for PX4 connect to (see docs/mavlink.md).
+    #[cfg(feature = "mavlink")]
+    Mavlink(crate::commands::mavlink::Args),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.
@@ -119,6 +123,11 @@ pub enum Command {
         /// Address to listen on [default: 127.0.0.1, this machine only].
         #[arg(long, default_value = "127.0.0.1")]
         bind: std::net::IpAddr,
+        /// Also a MAVLink vehicle on this endpoint (udpout://, udpin://,
+        /// tcpin://; repeatable): ground stations and the page fly the same
+        /// vehicle. Needs a build with `--features serve,mavlink`.
+        #[arg(long, value_name = "ENDPOINT")]
+        mavlink: Vec<String>,
     },
 }
 

@@ -32,6 +32,11 @@ pub enum CliError {
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),
+    /// `quatcopter mavlink`'s (or `serve --mavlink`'s) arguments or
+    /// endpoints are wrong.
+    #[cfg(any(feature = "mavlink", feature = "serve"))]
+    #[error("{0}")]
+    Mavlink(String),
     /// The run ended in a crash on the ground; its output was written.
     #[error("{0}")]
     Crashed(String),

@@ -23,7 +23,7 @@ mod routes;
 pub mod server;
 pub mod ws;
 
-pub use server::{Config, ServeError, Server, serve};
+pub use server::{Config, ServeError, Server, serve, serve_with};
 
 /// Reads a `--speed`: a number in [0.1, 10] (real time × it), `fastest` or
 /// `lockstep`.

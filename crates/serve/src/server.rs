@@ -218,6 +218,19 @@ impl Server {
 /// # Errors
 /// What [`Server::bind`] reports.
 pub fn serve(config: Config) -> Result<(), ServeError> {
+    serve_with(config, |_| Ok(()))
+}
+
+/// [`serve`], with `start` called on the session once it runs (another
+/// front end on the same session, as `--mavlink` starts a MAVLink vehicle);
+/// what it returns is kept while the server serves.
+///
+/// # Errors
+/// What [`Server::bind`] reports, or `start`'s error.
+pub fn serve_with<T>(
+    config: Config,
+    start: impl FnOnce(&Handle) -> Result<T, String>,
+) -> Result<(), ServeError> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -226,6 +239,7 @@ pub fn serve(config: Config) -> Result<(), ServeError> {
         let label = config.scenario.0.clone();
         let loopback = config.bind.is_loopback();
         let server = Server::bind(config).await?;
+        let _started = start(&server.state.live).map_err(ServeError::Session)?;
         let addr = server.addr;
         let host = if addr.ip().is_unspecified() {
             "127.0.0.1".to_owned()

@@ -3,6 +3,8 @@
 mod bench;
 mod bench_batch;
 mod check;
+#[cfg(feature = "mavlink")]
+pub mod mavlink;
 mod plot;
 mod run;
 mod scenarios;
@@ -38,7 +40,36 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             port,
             speed,
             bind,
-        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind),
+            mavlink,
+        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
+        #[cfg(feature = "mavlink")]
+        Command::Mavlink(args) => mavlink::mavlink(args),
+    }
+}
+
+/// What `serve --mavlink` starts on the served session once it runs: the
+/// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
+#[cfg(feature = "serve")]
+pub type Start =
+    Box<dyn FnOnce(&quatcopter_live::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
+
+/// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
+/// the vehicle on the served session.
+#[cfg(feature = "serve")]
+pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
+    #[cfg(feature = "mavlink")]
+    {
+        mavlink::for_serve(endpoints)
+    }
+    #[cfg(not(feature = "mavlink"))]
+    {
+        if endpoints.is_empty() {
+            Ok(Box::new(|_: &quatcopter_live::Handle| Ok(None)))
+        } else {
+            Err(CliError::Mavlink(
+                "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),
+            ))
+        }
     }
 }
 

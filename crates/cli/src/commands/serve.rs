@@ -18,7 +18,9 @@ pub fn serve(
     port: u16,
     speed: &str,
     bind: IpAddr,
+    mavlink: &[String],
 ) -> Result<ExitCode, CliError> {
+    let start = super::mavlink_for_serve(mavlink)?;
     let pacing = match quatcopter_serve::pacing(speed) {
         Ok(p) => p,
         Err(message) => {
@@ -45,7 +47,7 @@ pub fn serve(
         port,
         pacing,
     };
-    match quatcopter_serve::serve(config) {
+    match quatcopter_serve::serve_with(config, start) {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(e) => {
             eprintln!("error: {e}");
@@ -61,6 +63,7 @@ pub fn serve(
     _port: u16,
     _speed: &str,
     _bind: IpAddr,
+    _mavlink: &[String],
 ) -> Result<ExitCode, CliError> {
     eprintln!(
         "error: this quatcopter was built without the `serve` feature (the web server is optional, to keep the default build quick).\n\
