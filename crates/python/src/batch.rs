@@ -1,0 +1,441 @@
+//! `quatcopter.Batch`: the batch engine with numpy in and out.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use quatcopter_core::batch::{Batch, VehicleSpec, VehicleStatus};
+use quatcopter_core::dynamics::State;
+use quatcopter_core::trajectory::{Reference, Trajectory};
+
+use crate::arrays::{indices, matrix};
+use crate::scenario::PyScenario;
+
+/// The columns of a state row, in order: position `r` (m, inertial), velocity
+/// `v` (m/s, inertial), attitude `q = (qw, qx, qy, qz)` (body to inertial),
+/// body rates `ω` (rad/s, body), rotor speeds `Ω1..Ω4` (rad/s). The names
+/// are log.csv's.
+pub const STATE_COLUMNS: [&str; 17] = [
+    "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "omega1", "omega2",
+    "omega3", "omega4",
+];
+
+/// The columns of [`PyBatch::references`] (log.csv's names).
+pub const REFERENCE_COLUMNS: [&str; 10] = [
+    "x_d", "y_d", "z_d", "vx_d", "vy_d", "vz_d", "ax_d", "ay_d", "az_d", "yaw_d",
+];
+
+/// Number of [`STATE_COLUMNS`].
+pub const STATE_DIM: usize = STATE_COLUMNS.len();
+
+/// The names of the status codes [`PyBatch::statuses`] returns.
+pub const STATUS_NAMES: [&str; 3] = ["ok", "nonfinite", "diverged"];
+
+/// Writes `s` as a row of [`STATE_COLUMNS`].
+pub fn write_row(s: &State, row: &mut [f64]) {
+    let q = s.attitude_ib.quaternion();
+    row[0..3].copy_from_slice(s.position_i.as_slice());
+    row[3..6].copy_from_slice(s.velocity_i.as_slice());
+    row[6..10].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    row[10..13].copy_from_slice(s.rates_b.as_slice());
+    row[13..17].copy_from_slice(s.rotor_speeds.as_slice());
+}
+
+/// A row of [`STATE_COLUMNS`] as a state (`row` finite; the quaternion is
+/// normalised).
+///
+/// # Errors
+/// A zero quaternion, or a negative rotor speed.
+pub fn read_row(row: &[f64], name: &str, index: usize) -> PyResult<State> {
+    let q = Quaternion::new(row[6], row[7], row[8], row[9]);
+    if q.norm() < 1e-9 {
+        return Err(PyValueError::new_err(format!(
+            "`{name}`[{index}]: the attitude (qw, qx, qy, qz) = ({}, {}, {}, {}) is not a rotation (norm 0)",
+            row[6], row[7], row[8], row[9]
+        )));
+    }
+    if let Some(r) = (13..17).find(|&c| row[c] < 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "`{name}`[{index}]: rotor speed {} = {} must be >= 0 rad/s",
+            STATE_COLUMNS[r], row[r]
+        )));
+    }
+    Ok(State {
+        position_i: Vector3::new(row[0], row[1], row[2]),
+        velocity_i: Vector3::new(row[3], row[4], row[5]),
+        attitude_ib: UnitQuaternion::from_quaternion(q),
+        rates_b: Vector3::new(row[10], row[11], row[12]),
+        rotor_speeds: Vector4::new(row[13], row[14], row[15], row[16]),
+    })
+}
+
+/// The status code of [`STATUS_NAMES`].
+fn code(s: VehicleStatus) -> u8 {
+    match s {
+        VehicleStatus::Flying => 0,
+        VehicleStatus::NonFinite { .. } => 1,
+        VehicleStatus::Diverged { .. } => 2,
+    }
+}
+
+/// Steps per GIL-free slice of a long `run` (signals are checked between).
+const SLICE_STEPS: u64 = 1000;
+
+/// `N` vehicles flown together by the batch engine (`quatcopter_core::batch`):
+/// the paper's plant and preset cascade in SIMD lanes over every core.
+///
+/// States are one ``(N, 17)`` float64 array, columns :data:`STATE_COLUMNS`.
+/// Stepping releases the GIL. No Python object is made per vehicle per
+/// step.
+#[pyclass(name = "Batch", module = "quatcopter")]
+pub struct PyBatch {
+    inner: Batch,
+    /// Each vehicle's trajectory (the batch's own, for [`PyBatch::references`]).
+    trajectories: Vec<Trajectory>,
+    /// The scenarios' labels, for messages.
+    label: String,
+}
+
+impl PyBatch {
+    fn from_specs(specs: &[VehicleSpec], dt: f64, label: String) -> PyResult<Self> {
+        let inner =
+            Batch::new(dt, specs).map_err(|e| PyValueError::new_err(format!("{label}: {e}")))?;
+        let trajectories = specs.iter().map(|s| s.trajectory.clone()).collect();
+        Ok(Self {
+            inner,
+            trajectories,
+            label,
+        })
+    }
+
+    fn spec(s: &PyScenario, initial: State, seed: u64) -> PyResult<VehicleSpec> {
+        VehicleSpec::from_simulation(&s.scenario.simulation, initial, seed).map_err(|e| {
+            PyValueError::new_err(format!(
+                "{}: {e} (the batch engine flies the paper's plant and preset cascade)",
+                s.label
+            ))
+        })
+    }
+
+    /// The batch itself, for the other front-end modules.
+    pub fn batch_mut(&mut self) -> &mut Batch {
+        &mut self.inner
+    }
+
+    /// The batch itself.
+    pub fn batch(&self) -> &Batch {
+        &self.inner
+    }
+}
+
+#[pymethods]
+impl PyBatch {
+    /// ``n`` copies of ``scenario``'s vehicle, all starting at the
+    /// scenario's initial state (or at the rows of ``states``), vehicle
+    /// ``i`` with seed ``scenario.seed + i``.
+    ///
+    /// Raises ValueError when the scenario uses something the batch engine
+    /// does not fly (a scheme, sensors, wind, aerodynamics, ground,
+    /// disturbances, the `paper` attitude error, the prioritised mixer, a
+    /// control rate below the step rate), naming it.
+    #[new]
+    #[pyo3(signature = (scenario, n = 1, *, states = None))]
+    fn new(
+        scenario: PyRef<'_, PyScenario>,
+        n: usize,
+        states: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        if n == 0 {
+            return Err(PyValueError::new_err("a batch needs n >= 1 vehicles"));
+        }
+        let s = &*scenario;
+        let initial: Vec<State> = match states {
+            None => vec![s.scenario.initial; n],
+            Some(obj) => {
+                let a = matrix(obj, "states", n, STATE_DIM)?;
+                let a = a.as_array();
+                (0..n)
+                    .map(|i| {
+                        read_row(
+                            a.row(i).as_slice().unwrap_or(&a.row(i).to_vec()),
+                            "states",
+                            i,
+                        )
+                    })
+                    .collect::<PyResult<_>>()?
+            }
+        };
+        let specs = initial
+            .into_iter()
+            .enumerate()
+            .map(|(i, st)| Self::spec(s, st, s.scenario.seed.wrapping_add(i as u64)))
+            .collect::<PyResult<Vec<_>>>()?;
+        Self::from_specs(&specs, s.scenario.simulation.clock.dt(), s.label.clone())
+    }
+
+    /// One vehicle per scenario, each with its own parameters (domain
+    /// randomisation), initial state and seed ``sim.seed``. Every scenario
+    /// must have the same ``sim.dt``.
+    #[staticmethod]
+    fn from_scenarios(scenarios: Vec<PyRef<'_, PyScenario>>) -> PyResult<Self> {
+        let Some(first) = scenarios.first() else {
+            return Err(PyValueError::new_err(
+                "from_scenarios needs at least one scenario",
+            ));
+        };
+        let dt = first.scenario.simulation.clock.dt();
+        let mut specs = Vec::with_capacity(scenarios.len());
+        for (i, s) in scenarios.iter().enumerate() {
+            let d = s.scenario.simulation.clock.dt();
+            if d.to_bits() != dt.to_bits() {
+                return Err(PyValueError::new_err(format!(
+                    "scenarios[{i}] ({}) has sim.dt = {d}, scenarios[0] ({}) {dt}: a batch has one step",
+                    s.label, first.label
+                )));
+            }
+            specs.push(Self::spec(s, s.scenario.initial, s.scenario.seed)?);
+        }
+        Self::from_specs(&specs, dt, first.label.clone())
+    }
+
+    /// Number of vehicles.
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// The step, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    /// Columns of a state row (17).
+    #[getter]
+    fn state_dim(&self) -> usize {
+        STATE_DIM
+    }
+
+    /// The kernel build the CPU runs: ``"avx512f"``, ``"avx2"`` or
+    /// ``"baseline"`` (all compute the same bits).
+    #[staticmethod]
+    fn kernel() -> &'static str {
+        Batch::kernel()
+    }
+
+    /// Threads the batch shares its vehicles over.
+    #[staticmethod]
+    fn threads() -> usize {
+        Batch::threads()
+    }
+
+    /// One step of every flying vehicle (the cascade flies the scenario's
+    /// trajectory).
+    fn step(&mut self, py: Python<'_>) {
+        let b = &mut self.inner;
+        py.detach(|| b.step());
+    }
+
+    /// ``steps`` steps of every flying vehicle; the same bits as ``steps``
+    /// calls of :meth:`step`. Ctrl-C is honoured between slices of 1000
+    /// steps.
+    fn run(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+        let mut left = steps;
+        while left > 0 {
+            let k = left.min(SLICE_STEPS);
+            let b = &mut self.inner;
+            py.detach(|| b.run(k));
+            left -= k;
+            py.check_signals()?;
+        }
+        Ok(())
+    }
+
+    /// ``steps`` steps of every flying vehicle with the motor voltages
+    /// ``u[i] = (U1, U2, U3, U4)`` (normalised, each in [0, 1], eq. 6)
+    /// held, in place of the cascade. ``u`` is an ``(N, 4)`` float64 array.
+    #[pyo3(signature = (u, steps = 1))]
+    fn step_with_voltages(
+        &mut self,
+        py: Python<'_>,
+        u: &Bound<'_, PyAny>,
+        steps: u64,
+    ) -> PyResult<()> {
+        let n = self.inner.len();
+        let a = matrix(u, "u", n, 4)?;
+        let a = a.as_array();
+        let mut volts = Vec::with_capacity(n);
+        for (i, r) in a.rows().into_iter().enumerate() {
+            if let Some(c) = (0..4).find(|&c| !(0.0..=1.0).contains(&r[c])) {
+                return Err(PyValueError::new_err(format!(
+                    "`u`[{i}, {c}] = {}: normalised voltages must be in [0, 1]",
+                    r[c]
+                )));
+            }
+            volts.push(Vector4::new(r[0], r[1], r[2], r[3]));
+        }
+        let b = &mut self.inner;
+        py.detach(|| {
+            for _ in 0..steps {
+                b.step_with_voltages(&volts);
+            }
+        });
+        Ok(())
+    }
+
+    /// Puts vehicles ``ids`` (all when None) back at their initial state,
+    /// time 0, flying, their statistics cleared.
+    #[pyo3(signature = (ids = None))]
+    fn reset(&mut self, ids: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let ids = match ids {
+            None => (0..self.inner.len()).collect(),
+            Some(ids) => indices(ids, "ids", self.inner.len())?,
+        };
+        self.inner.reset(&ids);
+        Ok(())
+    }
+
+    /// Puts vehicle ``ids[k]`` at state row ``states[k]`` (a
+    /// ``(len(ids), 17)`` float64 array, columns :data:`STATE_COLUMNS`; the
+    /// quaternion is normalised), time 0, flying, its statistics cleared.
+    fn reset_to(&mut self, ids: &Bound<'_, PyAny>, states: &Bound<'_, PyAny>) -> PyResult<()> {
+        let ids = indices(ids, "ids", self.inner.len())?;
+        let a = matrix(states, "states", ids.len(), STATE_DIM)?;
+        let a = a.as_array();
+        let rows = (0..ids.len())
+            .map(|k| {
+                let row = a.row(k).to_vec();
+                read_row(&row, "states", k)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        for (&i, s) in ids.iter().zip(&rows) {
+            self.inner.reset_to(i, s);
+        }
+        Ok(())
+    }
+
+    /// Every vehicle's state: a new ``(N, 17)`` float64 array, columns
+    /// :data:`STATE_COLUMNS`.
+    fn states<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let n = self.inner.len();
+        let mut flat = vec![0.0; n * STATE_DIM];
+        for (i, row) in flat.chunks_exact_mut(STATE_DIM).enumerate() {
+            write_row(&self.inner.state(i), row);
+        }
+        PyArray1::from_vec(py, flat)
+            .reshape([n, STATE_DIM])
+            .expect("n * 17 elements")
+    }
+
+    /// Each vehicle's reference at its current time: a new ``(N, 10)``
+    /// float64 array, columns :data:`REFERENCE_COLUMNS` (``x_d, y_d, z_d``
+    /// m, ``vx_d, vy_d, vz_d`` m/s, ``ax_d, ay_d, az_d`` m/s², ``yaw_d``
+    /// rad), as log.csv names them.
+    ///
+    /// Raises ValueError when a vehicle's trajectory gives no path point
+    /// at its time (an attitude schedule, such as the loop's turn).
+    fn references<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = self.inner.len();
+        let mut flat = vec![0.0; n * REFERENCE_COLUMNS.len()];
+        for (i, row) in flat.chunks_exact_mut(REFERENCE_COLUMNS.len()).enumerate() {
+            let t = self.inner.time(i);
+            let Reference::Path(p) = self.trajectories[i].reference(t) else {
+                return Err(PyValueError::new_err(format!(
+                    "vehicle {i}: its trajectory gives no path point at t = {t} s (an attitude schedule)"
+                )));
+            };
+            row[0..3].copy_from_slice(p.position.as_slice());
+            row[3..6].copy_from_slice(p.velocity.as_slice());
+            row[6..9].copy_from_slice(p.acceleration.as_slice());
+            row[9] = p.yaw;
+        }
+        Ok(PyArray1::from_vec(py, flat)
+            .reshape([n, REFERENCE_COLUMNS.len()])
+            .expect("n * 10 elements"))
+    }
+
+    /// The columns of :meth:`references`.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn REFERENCE_COLUMNS() -> Vec<&'static str> {
+        REFERENCE_COLUMNS.to_vec()
+    }
+
+    /// Every vehicle's time since its last reset, s: a new ``(N,)`` array.
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let v: Vec<f64> = (0..self.inner.len()).map(|i| self.inner.time(i)).collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// The voltages ``U1..U4`` applied over each vehicle's last step: a new
+    /// ``(N, 4)`` array.
+    fn voltages<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let n = self.inner.len();
+        let v: Vec<f64> = (0..n)
+            .flat_map(|i| self.inner.voltages(i).data.0[0])
+            .collect();
+        PyArray1::from_vec(py, v)
+            .reshape([n, 4])
+            .expect("n * 4 elements")
+    }
+
+    /// Every vehicle's status as a code: a new ``(N,)`` uint8 array,
+    /// indices into :attr:`STATUS_NAMES` (0 ``ok``, 1 ``nonfinite``, 2
+    /// ``diverged``).
+    fn statuses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
+        let v: Vec<u8> = (0..self.inner.len())
+            .map(|i| code(self.inner.status(i)))
+            .collect();
+        PyArray1::from_vec(py, v)
+    }
+
+    /// The names of the status codes.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn STATUS_NAMES() -> Vec<&'static str> {
+        STATUS_NAMES.to_vec()
+    }
+
+    /// The columns of a state row.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn STATE_COLUMNS() -> Vec<&'static str> {
+        STATE_COLUMNS.to_vec()
+    }
+
+    /// Vehicle ``i``'s run statistics so far, as ``Simulation::run``
+    /// reports them (summary.json's ``summary`` keys; what the batch does
+    /// not track is left at its default): a dict.
+    fn summary<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.inner.len();
+        if i >= n {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "vehicle {i} is out of range for a batch of {n} (valid: 0 to {})",
+                n - 1
+            )));
+        }
+        let o = self.inner.outcome(i);
+        let s = &o.summary;
+        let d = PyDict::new(py);
+        d.set_item("status", o.status.name())?;
+        d.set_item("steps", s.steps)?;
+        d.set_item("simulated_time", s.simulated_time)?;
+        d.set_item("rms_position_error", s.rms_position_error)?;
+        d.set_item("max_position_error", s.max_position_error)?;
+        d.set_item("final_position_error", s.final_position_error)?;
+        d.set_item("max_tilt", s.max_tilt)?;
+        d.set_item("final_tilt", s.final_tilt)?;
+        d.set_item("min_altitude", s.min_altitude)?;
+        d.set_item("final_speed", s.final_speed)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<quatcopter.Batch of {} vehicles of {}, dt = {} s>",
+            self.inner.len(),
+            self.label,
+            self.inner.dt()
+        )
+    }
+}

@@ -1,0 +1,32 @@
+//! # quatcopter-python
+//!
+//! The native half of the `quatcopter` Python package (`quatcopter._native`):
+//! a thin PyO3 layer over the library calls the CLI makes. Nothing here
+//! computes physics, control or file formats of its own: scenarios are
+//! parsed and validated by `quatcopter-scenario`, flown by
+//! `quatcopter-core`, and the batch engine is `quatcopter_core::batch`.
+//! numpy arrays go in and out; the GIL is released while the simulator
+//! steps.
+//!
+//! The pure-Python half (`python/quatcopter/`: the Gymnasium environments,
+//! the Ray sweep, the typed stubs) is documented in `docs/python.md`.
+
+use pyo3::prelude::*;
+
+mod arrays;
+mod batch;
+mod error;
+mod scenario;
+
+/// The extension module `quatcopter._native`.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ScenarioError", m.py().get_type::<error::ScenarioError>())?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::load, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::parse, m)?)?;
+    m.add_class::<batch::PyBatch>()?;
+    m.add("STATE_COLUMNS", batch::STATE_COLUMNS)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,127 @@
+//! `quatcopter.load` / `quatcopter.parse` and the `Scenario` class.
+
+use pyo3::prelude::*;
+
+use crate::error::scenario_error;
+
+/// A validated scenario: what `quatcopter check` accepts.
+///
+/// Made by :func:`quatcopter.load` (a file or a built-in name) or
+/// :func:`quatcopter.parse` (TOML text). Immutable once made except through
+/// :meth:`set`, which validates the new value as the file would be.
+#[pyclass(name = "Scenario", module = "quatcopter", frozen)]
+#[derive(Clone)]
+pub struct PyScenario {
+    /// The parsed, validated scenario.
+    pub scenario: quatcopter_scenario::Scenario,
+    /// Shown in messages: the path as given, or `NAME (built-in)`.
+    pub label: String,
+    /// The file's stem or the built-in's name (names `runs/<name>`).
+    pub name: String,
+}
+
+#[pymethods]
+impl PyScenario {
+    /// The name a run folder gets (`runs/<name>`): the file's stem or the
+    /// built-in scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The source as messages name it: the path as given, or
+    /// `NAME (built-in)`.
+    #[getter]
+    fn label(&self) -> &str {
+        &self.label
+    }
+
+    /// The step `sim.dt`, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.scenario.simulation.clock.dt()
+    }
+
+    /// `sim.duration`, s.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.scenario.simulation.clock.duration()
+    }
+
+    /// `sim.seed`.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.scenario.seed
+    }
+
+    /// The vehicle's mass `m`, kg.
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.scenario.simulation.vehicle.mass()
+    }
+
+    /// `g`, m/s².
+    #[getter]
+    fn gravity(&self) -> f64 {
+        self.scenario.simulation.environment.gravity()
+    }
+
+    /// The rotor speed that holds the weight, `√(m g / 4k)`, rad/s.
+    #[getter]
+    fn hover_rotor_speed(&self) -> f64 {
+        let sim = &self.scenario.simulation;
+        sim.vehicle.hover_speed(sim.environment.gravity())
+    }
+
+    /// The largest rotor speed, rad/s (the speed at full voltage unless
+    /// the scenario caps it).
+    #[getter]
+    fn max_rotor_speed(&self) -> f64 {
+        self.scenario.simulation.vehicle.motor().max_speed()
+    }
+
+    /// The state at `t = 0` as a row of :data:`STATE_COLUMNS` (a new
+    /// ``(17,)`` float64 array).
+    fn initial_state<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let mut row = vec![0.0; crate::batch::STATE_DIM];
+        crate::batch::write_row(&self.scenario.initial, &mut row);
+        numpy::PyArray1::from_vec(py, row)
+    }
+
+    /// The scenario as TOML with every default filled in (what
+    /// `quatcopter check` prints and a run's `scenario.toml` holds).
+    fn to_toml(&self) -> String {
+        self.scenario.raw.to_toml()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<quatcopter.Scenario {}>", self.label)
+    }
+}
+
+/// Parses and validates TOML `text`; `file` names it in errors.
+#[pyfunction]
+#[pyo3(signature = (text, file = "<string>"))]
+pub fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<PyScenario> {
+    let scenario = quatcopter_scenario::parse(text, file).map_err(|e| scenario_error(py, &e))?;
+    let name = std::path::Path::new(file)
+        .file_stem()
+        .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
+    Ok(PyScenario {
+        scenario,
+        label: file.to_owned(),
+        name,
+    })
+}
+
+/// Reads and validates the scenario file at `source`.
+#[pyfunction]
+pub fn load(py: Python<'_>, source: std::path::PathBuf) -> PyResult<PyScenario> {
+    let label = source.to_string_lossy().into_owned();
+    let text = std::fs::read_to_string(&source).map_err(|e| {
+        pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+            "cannot read scenario `{label}`: {e}"
+        ))
+    })?;
+    parse(py, &text, &label)
+}
