@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod batch;
 mod error;
+mod run;
 mod scenario;
 
 /// The extension module `quatcopter._native`.
@@ -25,6 +26,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::load, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::parse, m)?)?;
+    m.add_class::<run::PyRunResult>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
     m.add("STATE_COLUMNS", batch::STATE_COLUMNS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use crate::error::scenario_error;
+use crate::error::{scenario_error, source_error};
 
 /// A validated scenario: what `quatcopter check` accepts.
 ///
@@ -114,14 +114,18 @@ pub fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<PyScenario> {
     })
 }
 
-/// Reads and validates the scenario file at `source`.
+/// The scenario `source` names: the file at that path, or else the
+/// built-in scenario of that name (``quatcopter scenarios`` lists them),
+/// validated.
 #[pyfunction]
 pub fn load(py: Python<'_>, source: std::path::PathBuf) -> PyResult<PyScenario> {
-    let label = source.to_string_lossy().into_owned();
-    let text = std::fs::read_to_string(&source).map_err(|e| {
-        pyo3::exceptions::PyFileNotFoundError::new_err(format!(
-            "cannot read scenario `{label}`: {e}"
-        ))
-    })?;
-    parse(py, &text, &label)
+    let arg = source.to_string_lossy().into_owned();
+    let src = quatcopter_files::source::load(&arg).map_err(|e| source_error(py, &arg, &e))?;
+    let scenario =
+        quatcopter_scenario::parse(&src.text, &src.label).map_err(|e| scenario_error(py, &e))?;
+    Ok(PyScenario {
+        scenario,
+        label: src.label,
+        name: src.name,
+    })
 }

@@ -18,19 +18,23 @@ See docs/python.md in the repository.
 from ._native import (
     STATE_COLUMNS,
     Batch,
+    RunResult,
     Scenario,
     ScenarioError,
     __version__,
     load,
     parse,
+    run,
 )
 
 __all__ = [
     "STATE_COLUMNS",
     "Batch",
+    "RunResult",
     "Scenario",
     "ScenarioError",
     "__version__",
     "load",
     "parse",
+    "run",
 ]

@@ -75,6 +75,12 @@ def check(actions: np.ndarray, low: np.ndarray, high: np.ndarray, name: str = "a
     return np.clip(a, low, high)
 
 
+def flown(mode: str) -> bool:
+    """Whether this build flies ``mode`` (the cascade modes need the batch
+    engine's references)."""
+    return mode == "voltages"
+
+
 def fly(batch, mode: str, actions: np.ndarray, steps: int, scale: ActionScale) -> None:
     """Flies ``steps`` physics steps of ``batch`` with the checked, clipped
     ``actions`` (one row per vehicle) held."""

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# CI for the Python package: a fresh venv under target/, the package
+# installed by the README's one command (maturin from the package index
+# builds the abi3 wheel into the workspace's target/), its optional extras,
+# pytest; then the one-line smoke test of a fresh install.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+root=$PWD
+
+python=${PYTHON:-python3}
+venv=target/python-ci/venv
+rm -rf "$venv"
+"$python" -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest
+
+# The CLI the tests compare with (already built by `cargo test --release`).
+cargo build --release --quiet -p quatcopter
+export QUATCOPTER_BIN="$root/target/release/quatcopter"
+
+# Run from outside the source tree so the installed package is the one tested.
+cd target/python-ci
+"$root/$venv/bin/python" -c \
+  "import quatcopter; print(quatcopter.run(quatcopter.load('paper-circle')).summary)"
+"$root/$venv/bin/python" -m pytest -q -p no:cacheprovider "$root/crates/python/tests"

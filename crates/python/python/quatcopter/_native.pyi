@@ -1,0 +1,169 @@
+"""Typed stubs of the native module ``quatcopter._native`` (PyO3)."""
+
+from os import PathLike
+from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+#: The columns of a state row, in order (log.csv's names): position
+#: ``x, y, z`` (m, inertial), velocity ``vx, vy, vz`` (m/s, inertial),
+#: attitude ``qw, qx, qy, qz`` (body to inertial), body rates
+#: ``wx, wy, wz`` (rad/s), rotor speeds ``omega1..omega4`` (rad/s).
+STATE_COLUMNS: Tuple[str, ...]
+
+_Ids = Union[Sequence[int], npt.NDArray[np.integer]]
+_Source = Union[str, "PathLike[str]"]
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be read or does not validate.
+
+    ``str(e)`` is the message the ``quatcopter`` command prints after
+    ``error: ``.
+    """
+
+    #: The file (as given), or the argument that named no file.
+    file: str
+    #: 1-based line, when known.
+    line: Optional[int]
+    #: 1-based column, when known.
+    column: Optional[int]
+    #: The dotted key path (``vehicle.mass``), when known.
+    key: Optional[str]
+    #: What is wrong.
+    message: str
+
+class Scenario:
+    """A validated scenario (what ``quatcopter check`` accepts)."""
+
+    @property
+    def name(self) -> str:
+        """The run folder's name: the file's stem or the built-in's name."""
+    @property
+    def label(self) -> str:
+        """The path as given, or ``NAME (built-in)``."""
+    @property
+    def dt(self) -> float:
+        """``sim.dt``, s."""
+    @property
+    def duration(self) -> float:
+        """``sim.duration``, s."""
+    @property
+    def seed(self) -> int:
+        """``sim.seed``."""
+    @property
+    def mass(self) -> float:
+        """The vehicle's mass, kg."""
+    @property
+    def gravity(self) -> float:
+        """g, m/s²."""
+    @property
+    def hover_rotor_speed(self) -> float:
+        """√(m g / 4k), rad/s."""
+    @property
+    def max_rotor_speed(self) -> float:
+        """The largest rotor speed, rad/s."""
+    def initial_state(self) -> npt.NDArray[np.float64]:
+        """The state at t = 0: a (17,) row of STATE_COLUMNS."""
+    def to_toml(self) -> str:
+        """The scenario as TOML with every default filled in."""
+
+def load(source: _Source) -> Scenario:
+    """The scenario at path ``source``, or else the built-in of that name,
+    validated. Raises ScenarioError."""
+
+def parse(text: str, file: str = "<string>") -> Scenario:
+    """Parses and validates TOML ``text`` (``file`` names it in errors).
+    Raises ScenarioError."""
+
+class RunResult:
+    """A flown scenario: its log, summary and status."""
+
+    @property
+    def log(self) -> Dict[str, npt.NDArray[np.float64]]:
+        """One float64 array per log.csv column, log.csv's names and order,
+        the same values bit for bit (an empty cell is NaN)."""
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """summary.json's keys and values."""
+    @property
+    def status(self) -> str:
+        """``ok``, ``nonfinite``, ``diverged`` or ``crashed``."""
+    @property
+    def stop_reason(self) -> Optional[str]:
+        """Why the run stopped early, or None."""
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario flown."""
+    def to_pandas(self) -> Any:
+        """The log as a pandas.DataFrame (needs pandas)."""
+    def write(self, dir: _Source) -> Any:
+        """Writes what ``quatcopter run`` writes (log.csv, summary.json,
+        scenario.toml, replay.html) into ``dir``; returns the folder."""
+
+def run(scenario: Union[Scenario, _Source], *, out: Optional[_Source] = None) -> RunResult:
+    """Flies ``scenario`` as ``quatcopter run`` does, the log kept in memory;
+    with ``out``, also writes that run folder."""
+
+class Batch:
+    """N vehicles flown together by the batch engine; states as one
+    (N, 17) float64 array (STATE_COLUMNS). Stepping releases the GIL."""
+
+    STATE_COLUMNS: ClassVar[List[str]]
+    #: The columns of references(): x_d, y_d, z_d (m), vx_d, vy_d, vz_d
+    #: (m/s), ax_d, ay_d, az_d (m/s²), yaw_d (rad).
+    REFERENCE_COLUMNS: ClassVar[List[str]]
+    #: Names of the status codes: ``ok``, ``nonfinite``, ``diverged``.
+    STATUS_NAMES: ClassVar[List[str]]
+
+    def __init__(
+        self, scenario: Scenario, n: int = 1, *, states: Optional[npt.NDArray[np.float64]] = None
+    ) -> None:
+        """``n`` copies of ``scenario``'s vehicle (seed ``sim.seed + i``),
+        at its initial state or the rows of ``states`` (n, 17). Raises
+        ValueError for what the batch engine does not fly."""
+    @staticmethod
+    def from_scenarios(scenarios: Sequence[Scenario]) -> "Batch":
+        """One vehicle per scenario (same ``sim.dt``), each its own
+        parameters, initial state and seed."""
+    def __len__(self) -> int: ...
+    @property
+    def dt(self) -> float:
+        """The step, s."""
+    @property
+    def state_dim(self) -> int:
+        """17."""
+    @staticmethod
+    def kernel() -> str:
+        """``avx512f``, ``avx2`` or ``baseline``."""
+    @staticmethod
+    def threads() -> int:
+        """Threads the vehicles are shared over."""
+    def step(self) -> None:
+        """One step of every flying vehicle (the cascade on its trajectory)."""
+    def run(self, steps: int) -> None:
+        """``steps`` steps of every flying vehicle."""
+    def step_with_voltages(self, u: npt.NDArray[np.float64], steps: int = 1) -> None:
+        """``steps`` steps with the voltages ``u`` (N, 4), each in [0, 1],
+        held in place of the cascade."""
+    def reset(self, ids: Optional[_Ids] = None) -> None:
+        """Vehicles ``ids`` (all when None) back to their initial state,
+        time 0, flying."""
+    def reset_to(self, ids: _Ids, states: npt.NDArray[np.float64]) -> None:
+        """Vehicle ``ids[k]`` to state row ``states[k]`` (len(ids), 17),
+        time 0, flying."""
+    def states(self) -> npt.NDArray[np.float64]:
+        """Every state: a new (N, 17) array."""
+    def references(self) -> npt.NDArray[np.float64]:
+        """Every vehicle's path reference at its time: a new (N, 10) array
+        (REFERENCE_COLUMNS)."""
+    def times(self) -> npt.NDArray[np.float64]:
+        """Each vehicle's time since its last reset, s: (N,)."""
+    def voltages(self) -> npt.NDArray[np.float64]:
+        """The voltages of each vehicle's last step: (N, 4)."""
+    def statuses(self) -> npt.NDArray[np.uint8]:
+        """Each vehicle's status code (STATUS_NAMES): (N,)."""
+    def summary(self, i: int) -> Dict[str, Any]:
+        """Vehicle ``i``'s run statistics so far."""

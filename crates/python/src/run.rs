@@ -1,0 +1,171 @@
+//! `quatcopter.run`: one scenario flown by `Simulation::run`, its log kept
+//! in memory as log.csv's columns.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use quatcopter_core::sim::Sample;
+use quatcopter_files::log::{self, LogColumns};
+use quatcopter_files::{FlyOptions, SummaryFile, fly};
+
+use crate::scenario::PyScenario;
+
+/// `summary.json`'s content as a Python dict (through `json.loads` of the
+/// file's own text, so the keys and values are the file's).
+fn summary_dict<'py>(py: Python<'py>, s: &SummaryFile) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (s.to_json(),))
+}
+
+/// What [`run`] returns: the log's columns, the summary, the status.
+#[pyclass(name = "RunResult", module = "quatcopter", frozen)]
+pub struct PyRunResult {
+    /// `{column: array}` in log.csv's order.
+    log: Py<PyDict>,
+    /// summary.json as a dict.
+    summary: Py<PyAny>,
+    /// `ok`, `nonfinite`, `diverged` or `crashed`.
+    status: &'static str,
+    /// Why the run stopped early, when it did.
+    stop_reason: Option<String>,
+    /// The scenario, to write the run folder.
+    scenario: Py<PyScenario>,
+}
+
+#[pymethods]
+impl PyRunResult {
+    /// The log: one float64 array per log.csv column, in log.csv's order
+    /// and with its names; the same values, bit for bit, as the CLI's
+    /// log.csv of the scenario (an empty cell is NaN).
+    #[getter]
+    fn log(&self, py: Python<'_>) -> Py<PyDict> {
+        self.log.clone_ref(py)
+    }
+
+    /// summary.json's keys and values, as a dict.
+    #[getter]
+    fn summary(&self, py: Python<'_>) -> Py<PyAny> {
+        self.summary.clone_ref(py)
+    }
+
+    /// ``"ok"``, ``"nonfinite"``, ``"diverged"`` or ``"crashed"``.
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.status
+    }
+
+    /// Why the run stopped early (summary.json's ``stop_reason``), or None.
+    #[getter]
+    fn stop_reason(&self) -> Option<&str> {
+        self.stop_reason.as_deref()
+    }
+
+    /// The scenario flown.
+    #[getter]
+    fn scenario(&self, py: Python<'_>) -> Py<PyScenario> {
+        self.scenario.clone_ref(py)
+    }
+
+    /// The log as a ``pandas.DataFrame`` (needs pandas), columns in
+    /// log.csv's order.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py.import("pandas").map_err(|_| {
+            pyo3::exceptions::PyImportError::new_err(
+                "RunResult.to_pandas needs pandas: pip install 'quatcopter[pandas]'",
+            )
+        })?;
+        pandas.call_method1("DataFrame", (self.log.bind(py),))
+    }
+
+    /// Writes the files ``quatcopter run`` writes into ``dir`` (created if
+    /// needed): log.csv, summary.json, scenario.toml, replay.html, by
+    /// flying the scenario again (runs are deterministic: the same log,
+    /// bit for bit). Returns the folder.
+    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<PathBuf> {
+        let s = self.scenario.get();
+        write_folder(py, s, &dir)?;
+        Ok(dir)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<quatcopter.RunResult of {}: {}>",
+            self.scenario.get().label,
+            self.status
+        )
+    }
+}
+
+/// Flies `s` into `dir` as `quatcopter run` does.
+fn write_folder(py: Python<'_>, s: &PyScenario, dir: &std::path::Path) -> PyResult<()> {
+    let options = FlyOptions::default();
+    py.detach(|| fly(&s.scenario, &s.label, &s.name, dir, &options, &mut |_| {}))
+        .map(|_| ())
+        .map_err(|e| PyOSError::new_err(e.to_string()))
+}
+
+/// Flies ``scenario`` (a :class:`Scenario`, or a path or built-in name for
+/// :func:`load`) from its initial state to its end, as ``quatcopter run``
+/// does, keeping the log in memory. With ``out``, also writes that run
+/// folder (the same flight). A run that stops early (non-finite, diverged,
+/// crashed) returns what it computed; its ``status`` says so.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, out = None))]
+pub fn run(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    out: Option<PathBuf>,
+) -> PyResult<PyRunResult> {
+    let scenario: Bound<'_, PyScenario> = match scenario.cast::<PyScenario>() {
+        Ok(s) => s.clone(),
+        Err(_) => {
+            let path: PathBuf = scenario.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(
+                    "run() takes a quatcopter.Scenario, or a path or built-in name to load",
+                )
+            })?;
+            Bound::new(py, crate::scenario::load(py, path)?)?
+        }
+    };
+    let s = scenario.get();
+    let (outcome, columns, rows, wall_time) = match &out {
+        Some(dir) => {
+            let options = FlyOptions {
+                plots: false,
+                keep_columns: true,
+            };
+            let flight = py
+                .detach(|| fly(&s.scenario, &s.label, &s.name, dir, &options, &mut |_| {}))
+                .map_err(|e| PyOSError::new_err(e.to_string()))?;
+            let columns = flight
+                .columns
+                .unwrap_or_else(|| LogColumns::new(Vec::new()));
+            let rows = flight.summary.log_rows;
+            (flight.outcome, columns, rows, flight.summary.wall_time)
+        }
+        None => py.detach(|| {
+            let sim = &s.scenario.simulation;
+            let mut columns = LogColumns::new(log::columns(sim));
+            let start = Instant::now();
+            let outcome = sim.run(s.scenario.initial, &mut |x: &Sample<'_>| columns.push(x));
+            let wall = start.elapsed().as_secs_f64();
+            let rows = columns.rows() as u64;
+            (outcome, columns, rows, wall)
+        }),
+    };
+    let summary = SummaryFile::new(&s.label, &outcome, rows, s.scenario.seed, wall_time);
+    let log = PyDict::new(py);
+    for (name, values) in columns.into_columns() {
+        log.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(PyRunResult {
+        log: log.unbind(),
+        summary: summary_dict(py, &summary)?.unbind(),
+        status: outcome.status.name(),
+        stop_reason: summary.stop_reason.clone(),
+        scenario: scenario.unbind(),
+    })
+}

@@ -1,0 +1,149 @@
+"""quatcopter.gym: Gymnasium's own checker, and the native vector env against
+SyncVectorEnv over the single env."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+import quatcopter.gym as qgym  # noqa: E402
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+# The action modes this build flies (every mode of quatcopter.gym.MODES once
+# the batch engine takes references).
+MODES = [m for m in qgym.MODES if qgym.actions.flown(m)]
+
+
+def test_ids_are_registered_with_their_vector_entry_point():
+    assert set(qgym.IDS) == {"quatcopter/Hover-v0", "quatcopter/Circle-v0", "quatcopter/Waypoints-v0"}
+    for env_id in qgym.IDS:
+        spec = gym.spec(env_id)
+        assert spec.vector_entry_point == "quatcopter.gym.vector:QuatcopterVectorEnv"
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("env_id", qgym.IDS)
+def test_check_env_is_clean(env_id, mode):
+    env = gym.make(env_id, action_mode=mode)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    env.close()
+
+
+def test_reset_with_a_seed_repeats_the_episode():
+    env = gym.make("quatcopter/Hover-v0")
+    rng = np.random.default_rng(3)
+    actions = rng.uniform(0.6, 0.8, (50, 4)).astype(np.float32)
+
+    def episode(seed):
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        for a in actions:
+            obs, r, term, trunc, _ = env.step(a)
+            out.append(np.append(obs, [r, term, trunc]))
+        return np.concatenate(out)
+
+    a, b, c = episode(11), episode(11), episode(12)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def run_both(env_id, n, steps, seed, make_actions, **kwargs):
+    """Steps the native vector env and SyncVectorEnv with the same seeds and
+    actions; returns the largest difference and the counts of
+    terminations and truncations."""
+    native = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kwargs)
+    sync = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync", **kwargs)
+    assert isinstance(native, qgym.QuatcopterVectorEnv)
+    assert isinstance(sync, gym.vector.SyncVectorEnv)
+    o1, _ = native.reset(seed=seed)
+    o2, _ = sync.reset(seed=seed)
+    worst = float(np.max(np.abs(o1 - o2)))
+    terminated = truncated = 0
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        a = make_actions(rng, n)
+        r1, r2 = native.step(a), sync.step(a)
+        for x, y in zip(r1[:4], r2[:4]):
+            assert np.asarray(x).shape == np.asarray(y).shape
+            worst = max(worst, float(np.max(np.abs(np.asarray(x, float) - np.asarray(y, float)))))
+        assert np.array_equal(r1[2], r2[2]) and np.array_equal(r1[3], r2[3])
+        terminated += int(r1[2].sum())
+        truncated += int(r1[3].sum())
+    native.close()
+    sync.close()
+    return worst, terminated, truncated
+
+
+def test_vector_env_equals_sync_vector_env_over_1000_steps_with_resets():
+    # Voltages near the hover voltage for half the copies (most last the
+    # 1 s episode: truncated), anything in [0, 1] for the others (they leave
+    # the box or crash: terminated).
+    def actions(rng, n):
+        a = rng.uniform(0.62, 0.78, (n, 4))
+        a[n // 2 :] = rng.uniform(0.0, 1.0, (n - n // 2, 4))
+        return a.astype(np.float32)
+
+    worst, terminated, truncated = run_both(
+        "quatcopter/Hover-v0", 8, 1000, 42, actions, episode_seconds=1.0
+    )
+    assert worst <= 1e-9
+    assert terminated > 0 and truncated > 0
+
+
+@pytest.mark.parametrize("env_id", ["quatcopter/Circle-v0", "quatcopter/Waypoints-v0"])
+def test_vector_env_equals_sync_on_the_tracking_tasks(env_id):
+    def actions(rng, n):
+        return rng.uniform(0.0, 1.0, (n, 4)).astype(np.float32)
+
+    worst, terminated, _ = run_both(env_id, 4, 300, 5, actions)
+    assert worst <= 1e-9
+    assert terminated > 0
+
+
+def test_bad_actions_raise_clear_errors():
+    env = gym.make("quatcopter/Hover-v0").unwrapped
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(4, np.float32))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan, 0, 0, 0], np.float32))
+    with pytest.raises(ValueError, match=r"shape \(4,\)"):
+        env.step(np.zeros(3, np.float32))
+    # Outside the box: clipped, not an error.
+    env.step(np.full(4, 7.0, np.float32))
+    env.close()
+    env.close()  # closing twice is allowed
+    with pytest.raises(RuntimeError, match="closed"):
+        env.step(np.zeros(4, np.float32))
+    with pytest.raises(RuntimeError, match="closed"):
+        env.reset()
+
+
+def test_vector_env_bad_input():
+    envs = gym.make_vec("quatcopter/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    envs.reset(seed=1)
+    with pytest.raises(ValueError, match=r"shape \(3, 4\)"):
+        envs.step(np.zeros((2, 4), np.float32))
+    bad = np.zeros((3, 4), np.float32)
+    bad[1, 2] = np.inf
+    with pytest.raises(ValueError, match="finite"):
+        envs.step(bad)
+    with pytest.raises(ValueError, match="num_envs = 3"):
+        envs.reset(seed=[1, 2])
+    envs.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        envs.step(np.zeros((3, 4), np.float32))
+
+
+def test_bad_make_arguments():
+    with pytest.raises(ValueError, match="action_mode must be one of"):
+        gym.make("quatcopter/Hover-v0", action_mode="thrust")
+    with pytest.raises(ValueError, match="physics_steps"):
+        gym.make("quatcopter/Hover-v0", physics_steps=0)
+    with pytest.raises(ValueError, match="episode_seconds"):
+        gym.make("quatcopter/Hover-v0", episode_seconds=float("nan"))

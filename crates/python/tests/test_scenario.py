@@ -1,0 +1,74 @@
+"""quatcopter.load / parse: ScenarioError with the CLI's message and where."""
+
+from __future__ import annotations
+
+import pytest
+
+import quatcopter
+from conftest import REPO, run_cli
+
+
+def cli_message(cli, path) -> str:
+    """What `quatcopter check` prints for `path`, without `error: `."""
+    p = run_cli(cli, "check", str(path), check=False)
+    assert p.returncode == 1, p.stderr
+    line = p.stderr.strip().splitlines()[0]
+    assert line.startswith("error: ")
+    return line[len("error: ") :]
+
+
+BAD = [
+    # (edit of the paper-circle file, key, line) — one of each kind.
+    ("mass = 1.0", "mass = -2.0", "vehicle.mass"),
+    ("mass = 1.0", "mass = \"heavy\"", "vehicle.mass"),
+    ("mass = 1.0", "mass = 1.0\nmas = 2.0", "vehicle.mas"),
+    ("[sim]", "[sim\n", None),
+]
+
+
+@pytest.mark.parametrize("old,new,key", BAD)
+def test_bad_file_raises_scenario_error_as_the_cli_says(cli, tmp_path, old, new, key):
+    text = (REPO / "scenarios" / "paper-circle.toml").read_text()
+    assert old in text
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(quatcopter.ScenarioError) as info:
+        quatcopter.load(str(path))
+    e = info.value
+    assert str(e) == cli_message(cli, path)
+    assert isinstance(e, ValueError)
+    assert e.file == str(path)
+    assert e.key == key
+    assert isinstance(e.line, int) and e.line >= 1
+    assert isinstance(e.column, int) and e.column >= 1
+    assert e.message in str(e)
+    # The same text through parse() says the same, with its own file name.
+    with pytest.raises(quatcopter.ScenarioError) as again:
+        quatcopter.parse(path.read_text(), str(path))
+    assert str(again.value) == str(e)
+
+
+def test_missing_file_and_unknown_name(cli, tmp_path):
+    for arg in (str(tmp_path / "none.toml"), "no-such-builtin"):
+        with pytest.raises(quatcopter.ScenarioError) as info:
+            quatcopter.load(arg)
+        assert str(info.value) == cli_message(cli, arg)
+        assert info.value.file == arg
+        assert info.value.line is None and info.value.key is None
+
+
+def test_builtin_and_file_load_the_same_scenario():
+    a = quatcopter.load("paper-circle")
+    b = quatcopter.load(str(REPO / "scenarios" / "paper-circle.toml"))
+    assert a.to_toml() == b.to_toml()
+    assert a.name == b.name == "paper-circle"
+    assert a.label == "paper-circle (built-in)"
+    assert a.dt == 0.001 and a.duration == 60.0 and a.seed == 1
+    assert a.mass == 1.0
+    assert abs(a.hover_rotor_speed - (1.0 * a.gravity / 4 / 5e-6) ** 0.5) < 1e-9
+
+
+def test_parse_round_trips_the_resolved_text():
+    s = quatcopter.load("paper-loop")
+    again = quatcopter.parse(s.to_toml(), "resolved.toml")
+    assert again.to_toml() == s.to_toml()
