@@ -93,6 +93,8 @@ pub struct PyBatch {
     inner: Batch,
     /// Each vehicle's trajectory (the batch's own, for [`PyBatch::references`]).
     trajectories: Vec<Trajectory>,
+    /// Each vehicle's largest rotor speed, rad/s.
+    max_rotor_speeds: Vec<f64>,
     /// The scenarios' labels, for messages.
     label: String,
 }
@@ -102,9 +104,14 @@ impl PyBatch {
         let inner =
             Batch::new(dt, specs).map_err(|e| PyValueError::new_err(format!("{label}: {e}")))?;
         let trajectories = specs.iter().map(|s| s.trajectory.clone()).collect();
+        let max_rotor_speeds = specs
+            .iter()
+            .map(|s| s.vehicle.motor().max_speed())
+            .collect();
         Ok(Self {
             inner,
             trajectories,
+            max_rotor_speeds,
             label,
         })
     }
@@ -126,6 +133,16 @@ impl PyBatch {
     /// The batch itself.
     pub fn batch(&self) -> &Batch {
         &self.inner
+    }
+
+    /// Vehicle `i`'s trajectory.
+    pub fn trajectory(&self, i: usize) -> &Trajectory {
+        &self.trajectories[i]
+    }
+
+    /// Vehicle `i`'s largest rotor speed, rad/s.
+    pub fn max_rotor_speed(&self, i: usize) -> f64 {
+        self.max_rotor_speeds[i]
     }
 }
 

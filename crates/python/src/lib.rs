@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod batch;
 mod error;
+mod observe;
 mod run;
 mod scenario;
 
@@ -30,6 +31,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
     m.add("STATE_COLUMNS", batch::STATE_COLUMNS)?;
+    m.add_function(wrap_pyfunction!(observe::observe, m)?)?;
+    m.add("OBS_COLUMNS", observe::OBS_COLUMNS)?;
+    m.add("OBS_LOW", observe::OBS_LOW.to_vec())?;
+    m.add("OBS_HIGH", observe::OBS_HIGH.to_vec())?;
+    m.add("TERMINATION_REASONS", observe::REASONS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -32,24 +32,19 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .. import Batch, Scenario, load
+from .. import Batch, Scenario, _native, load
 from . import actions
-from .tasks import Task, draw_start
-
-OBS_DIM = 24
+from .tasks import Task, draw_starts
 
 #: The observation's entries, in order.
-OBS_COLUMNS = (
-    ("ex", "ey", "ez", "evx", "evy", "evz")
-    + tuple(f"r{i}{j}" for i in range(3) for j in range(3))
-    + ("wx", "wy", "wz", "omega1", "omega2", "omega3", "omega4", "cos_yaw_d", "sin_yaw_d")
-)
+OBS_COLUMNS = tuple(_native.OBS_COLUMNS)
+OBS_DIM = len(OBS_COLUMNS)
+#: Each entry's bounds (the observation is clipped to them).
+OBS_LOW = np.array(_native.OBS_LOW)
+OBS_HIGH = np.array(_native.OBS_HIGH)
 
-OBS_HIGH = np.array([10.0] * 3 + [50.0] * 3 + [1.0] * 9 + [100.0] * 3 + [1.5] * 4 + [1.0] * 2)
-OBS_LOW = np.array([-10.0] * 3 + [-50.0] * 3 + [-1.0] * 9 + [-100.0] * 3 + [0.0] * 4 + [-1.0] * 2)
-
-#: Why an episode ended (``info["termination"]``).
-REASONS = ("", "crashed", "left_box", "diverged")
+#: Why an episode ended (``info["termination"]``), by code.
+REASONS = tuple(_native.TERMINATION_REASONS)
 
 
 class Engine:
@@ -95,9 +90,7 @@ class Engine:
 
     def reset(self, ids: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
         """Puts vehicles ``ids`` at starts drawn from ``rngs`` (one per id)."""
-        rows = np.stack(
-            [draw_start(rng, self.task, self.reference0, self.hover_speed) for rng in rngs]
-        )
+        rows = draw_starts(rngs, self.task, self.reference0, self.hover_speed)
         self.batch.reset_to(np.asarray(ids, dtype=np.int64), rows)
         self.steps[np.asarray(ids, dtype=np.int64)] = 0
 
@@ -107,44 +100,9 @@ class Engine:
         self.steps += 1
 
     def observe(self):
-        """(observations, rewards, termination codes, truncated) of all N."""
-        s = self.batch.states()
-        ref = self.batch.references()
-        e_p = s[:, 0:3] - ref[:, 0:3]
-        e_v = s[:, 3:6] - ref[:, 3:6]
-        w, x, y, z = s[:, 6], s[:, 7], s[:, 8], s[:, 9]
-        obs = np.empty((self.num, OBS_DIM))
-        obs[:, 0:3] = e_p
-        obs[:, 3:6] = e_v
-        obs[:, 6] = 1 - 2 * (y * y + z * z)
-        obs[:, 7] = 2 * (x * y - w * z)
-        obs[:, 8] = 2 * (x * z + w * y)
-        obs[:, 9] = 2 * (x * y + w * z)
-        obs[:, 10] = 1 - 2 * (x * x + z * z)
-        obs[:, 11] = 2 * (y * z - w * x)
-        obs[:, 12] = 2 * (x * z - w * y)
-        obs[:, 13] = 2 * (y * z + w * x)
-        obs[:, 14] = 1 - 2 * (x * x + y * y)
-        obs[:, 15:18] = s[:, 10:13]
-        obs[:, 18:22] = s[:, 13:17] / self.max_speed
-        cy, sy = np.cos(ref[:, 9]), np.sin(ref[:, 9])
-        obs[:, 22] = cy
-        obs[:, 23] = sy
-        # Heading of body x in the horizontal plane, against ψ_d.
-        hx, hy = obs[:, 6], obs[:, 9]
-        h = np.sqrt(hx * hx + hy * hy) + 1e-12
-        cos_e = (hx * cy + hy * sy) / h
-        cost = (
-            np.sqrt(np.sum(e_p * e_p, axis=1))
-            + 0.1 * np.sqrt(np.sum(e_v * e_v, axis=1))
-            + 0.05 * np.sqrt(np.sum(s[:, 10:13] ** 2, axis=1))
-            + 0.1 * (1 - cos_e)
-        )
-        reward = np.exp(-cost)
-        reason = np.zeros(self.num, dtype=np.int8)
-        reason[np.any(np.abs(e_p) > self.box, axis=1)] = 2
-        reason[s[:, 2] < 0] = 1
-        reason[self.batch.statuses() != 0] = 3
+        """(observations, rewards, termination codes, truncated) of all N:
+        new arrays, computed natively in one pass over the vehicles
+        (``quatcopter._native.observe``)."""
+        obs, reward, reason = _native.observe(self.batch, self.box)
         truncated = (self.steps >= self.max_steps) & (reason == 0)
-        np.clip(obs, OBS_LOW, OBS_HIGH, out=obs)
         return obs, reward, reason, truncated

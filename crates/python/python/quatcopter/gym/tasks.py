@@ -9,6 +9,7 @@ the vehicle must stay in, and the default episode length.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -91,37 +92,40 @@ WAYPOINTS = Task(
 TASKS = {t.name: t for t in (HOVER, CIRCLE, WAYPOINTS)}
 
 
-def draw_start(
-    rng: np.random.Generator,
+def draw_starts(
+    rngs: Sequence[np.random.Generator],
     task: Task,
     reference: np.ndarray,
     rotor_speed: float,
 ) -> np.ndarray:
-    """A start state (a row of ``quatcopter.STATE_COLUMNS``) drawn from ``rng``.
+    """Start states (rows of ``quatcopter.STATE_COLUMNS``), one drawn from
+    each generator of ``rngs``.
 
     ``reference`` is the reference at t = 0 (a row of
-    ``Batch.REFERENCE_COLUMNS``). The draws, in this order: position offset
-    (3), velocity offset (3), tilt axis angle, tilt, yaw offset, body rates
-    (3), each uniform; the rotors start at ``rotor_speed``. The same
-    generator state gives the same start, whatever the environment (single
-    or vector) that draws it.
+    ``Batch.REFERENCE_COLUMNS``). Each generator gives 12 uniform numbers
+    in [0, 1) (``rng.random(12)``): the position offset (3), the velocity
+    offset (3), the tilt axis's angle, the tilt, the yaw offset, the body
+    rates (3), each scaled to its range; the rotors start at
+    ``rotor_speed``. The same generator state gives the same start, whatever
+    the environment (single or vector) that draws it.
     """
-    position = reference[0:3] + rng.uniform(-task.start_position, task.start_position, 3)
-    velocity = reference[3:6] + rng.uniform(-task.start_velocity, task.start_velocity, 3)
-    axis_angle = rng.uniform(-np.pi, np.pi)
-    tilt = rng.uniform(0.0, task.start_tilt)
-    yaw = reference[9] + rng.uniform(-task.start_yaw, task.start_yaw)
-    rates = rng.uniform(-task.start_rates, task.start_rates, 3)
+    u = np.stack([rng.random(12) for rng in rngs]) if len(rngs) else np.empty((0, 12))
+    k = len(u)
+    sym = 2.0 * u - 1.0
+    axis_angle = np.pi * sym[:, 6]
+    tilt = task.start_tilt * u[:, 7]
+    yaw = reference[9] + task.start_yaw * sym[:, 8]
     # q = q_z(yaw) ⊗ q_tilt(axis in the horizontal plane, tilt).
     cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
     ct, st = np.cos(tilt / 2), np.sin(tilt / 2)
-    ax, ay = np.cos(axis_angle), np.sin(axis_angle)
-    tw, tx, ty = ct, st * ax, st * ay
-    q = np.array([cy * tw, cy * tx - sy * ty, cy * ty + sy * tx, sy * tw])
-    row = np.empty(17)
-    row[0:3] = position
-    row[3:6] = velocity
-    row[6:10] = q
-    row[10:13] = rates
-    row[13:17] = rotor_speed
-    return row
+    tx, ty = st * np.cos(axis_angle), st * np.sin(axis_angle)
+    rows = np.empty((k, 17))
+    rows[:, 0:3] = reference[0:3] + task.start_position * sym[:, 0:3]
+    rows[:, 3:6] = reference[3:6] + task.start_velocity * sym[:, 3:6]
+    rows[:, 6] = cy * ct
+    rows[:, 7] = cy * tx - sy * ty
+    rows[:, 8] = cy * ty + sy * tx
+    rows[:, 9] = sy * ct
+    rows[:, 10:13] = task.start_rates * sym[:, 9:12]
+    rows[:, 13:17] = rotor_speed
+    return rows
