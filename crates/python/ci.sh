@@ -11,7 +11,7 @@ python=${PYTHON:-python3}
 venv=target/python-ci/venv
 rm -rf "$venv"
 "$python" -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest
+"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest mypy
 
 # The CLI the tests compare with (already built by `cargo test --release`).
 cargo build --release --quiet -p quatcopter
@@ -21,4 +21,6 @@ export QUATCOPTER_BIN="$root/target/release/quatcopter"
 cd target/python-ci
 "$root/$venv/bin/python" -c \
   "import quatcopter; print(quatcopter.run(quatcopter.load('paper-circle')).summary)"
+# The typed stubs say what the native module has, and no more.
+"$root/$venv/bin/python" -m mypy.stubtest quatcopter._native
 "$root/$venv/bin/python" -m pytest -q -p no:cacheprovider "$root/crates/python/tests"

@@ -12,6 +12,7 @@
 //! the Ray sweep, the typed stubs) is documented in `docs/python.md`.
 
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 mod arrays;
 mod batch;
@@ -30,12 +31,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::PyRunResult>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
-    m.add("STATE_COLUMNS", batch::STATE_COLUMNS)?;
+    let py = m.py();
+    m.add("STATE_COLUMNS", PyTuple::new(py, batch::STATE_COLUMNS)?)?;
     m.add_function(wrap_pyfunction!(observe::observe, m)?)?;
-    m.add("OBS_COLUMNS", observe::OBS_COLUMNS)?;
-    m.add("OBS_LOW", observe::OBS_LOW.to_vec())?;
-    m.add("OBS_HIGH", observe::OBS_HIGH.to_vec())?;
-    m.add("TERMINATION_REASONS", observe::REASONS)?;
+    m.add("OBS_COLUMNS", PyTuple::new(py, observe::OBS_COLUMNS)?)?;
+    m.add("OBS_LOW", PyTuple::new(py, observe::OBS_LOW)?)?;
+    m.add("OBS_HIGH", PyTuple::new(py, observe::OBS_HIGH)?)?;
+    m.add("TERMINATION_REASONS", PyTuple::new(py, observe::REASONS)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

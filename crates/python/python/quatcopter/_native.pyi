@@ -1,18 +1,30 @@
 """Typed stubs of the native module ``quatcopter._native`` (PyO3)."""
 
 from os import PathLike
-from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, ClassVar, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
 
+__all__ = [
+    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "STATE_COLUMNS",
+    "observe", "OBS_COLUMNS", "OBS_LOW", "OBS_HIGH", "TERMINATION_REASONS", "__version__",
+]
+
 #: The columns of a state row, in order (log.csv's names): position
 #: ``x, y, z`` (m, inertial), velocity ``vx, vy, vz`` (m/s, inertial),
 #: attitude ``qw, qx, qy, qz`` (body to inertial), body rates
 #: ``wx, wy, wz`` (rad/s), rotor speeds ``omega1..omega4`` (rad/s).
 STATE_COLUMNS: Tuple[str, ...]
+
+#: The environments' observation entries, their bounds, and the names of
+#: the termination codes (``quatcopter.gym.engine``).
+OBS_COLUMNS: Tuple[str, ...]
+OBS_LOW: Tuple[float, ...]
+OBS_HIGH: Tuple[float, ...]
+TERMINATION_REASONS: Tuple[str, ...]
 
 _Ids = Union[Sequence[int], npt.NDArray[np.integer]]
 _Source = Union[str, "PathLike[str]"]
@@ -35,6 +47,7 @@ class ScenarioError(ValueError):
     #: What is wrong.
     message: str
 
+@final
 class Scenario:
     """A validated scenario (what ``quatcopter check`` accepts)."""
 
@@ -78,6 +91,7 @@ def parse(text: str, file: str = "<string>") -> Scenario:
     """Parses and validates TOML ``text`` (``file`` names it in errors).
     Raises ScenarioError."""
 
+@final
 class RunResult:
     """A flown scenario: its log, summary and status."""
 
@@ -107,6 +121,7 @@ def run(scenario: Union[Scenario, _Source], *, out: Optional[_Source] = None) ->
     """Flies ``scenario`` as ``quatcopter run`` does, the log kept in memory;
     with ``out``, also writes that run folder."""
 
+@final
 class Batch:
     """N vehicles flown together by the batch engine; states as one
     (N, 17) float64 array (STATE_COLUMNS). Stepping releases the GIL."""
@@ -118,9 +133,9 @@ class Batch:
     #: Names of the status codes: ``ok``, ``nonfinite``, ``diverged``.
     STATUS_NAMES: ClassVar[List[str]]
 
-    def __init__(
-        self, scenario: Scenario, n: int = 1, *, states: Optional[npt.NDArray[np.float64]] = None
-    ) -> None:
+    def __new__(
+        cls, scenario: Scenario, n: int = 1, *, states: Optional[npt.NDArray[np.float64]] = None
+    ) -> "Batch":
         """``n`` copies of ``scenario``'s vehicle (seed ``sim.seed + i``),
         at its initial state or the rows of ``states`` (n, 17). Raises
         ValueError for what the batch engine does not fly."""
@@ -167,3 +182,9 @@ class Batch:
         """Each vehicle's status code (STATUS_NAMES): (N,)."""
     def summary(self, i: int) -> Dict[str, Any]:
         """Vehicle ``i``'s run statistics so far."""
+
+def observe(
+    batch: Batch, box: float
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int8]]:
+    """The environments' (observations (N, 24), rewards (N,), termination
+    codes (N,)) of every vehicle (``quatcopter.gym.engine``)."""
