@@ -17,6 +17,7 @@ use pyo3::types::PyTuple;
 mod arrays;
 mod batch;
 mod error;
+mod fleet;
 mod observe;
 mod run;
 mod scenario;
@@ -31,6 +32,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::PyRunResult>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
+    m.add_class::<fleet::PyRunSet>()?;
     let py = m.py();
     m.add("STATE_COLUMNS", PyTuple::new(py, batch::STATE_COLUMNS)?)?;
     m.add_function(wrap_pyfunction!(observe::observe, m)?)?;

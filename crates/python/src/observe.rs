@@ -9,6 +9,7 @@ use quatcopter_core::trajectory::Reference;
 use rayon::prelude::*;
 
 use crate::batch::PyBatch;
+use crate::fleet::{Fleet, PyRunSet};
 
 /// The observation's entries, in order.
 pub const OBS_COLUMNS: [&str; 24] = [
@@ -72,18 +73,40 @@ pub const REASONS: [&str; 4] = ["", "crashed", "left_box", "diverged"];
 #[allow(clippy::type_complexity)]
 pub fn observe<'py>(
     py: Python<'py>,
-    batch: PyRef<'_, PyBatch>,
+    fleet: &Bound<'_, PyAny>,
     r#box: f64,
 ) -> PyResult<(
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<i8>>,
 )> {
-    let n = batch.batch().len();
+    if let Ok(b) = fleet.cast::<PyBatch>() {
+        observe_fleet(py, &*b.borrow(), r#box)
+    } else if let Ok(r) = fleet.cast::<PyRunSet>() {
+        observe_fleet(py, &*r.borrow(), r#box)
+    } else {
+        Err(pyo3::exceptions::PyTypeError::new_err(
+            "observe() takes a quatcopter.Batch or a quatcopter.RunSet",
+        ))
+    }
+}
+
+/// [`observe`] of any [`Fleet`].
+#[allow(clippy::type_complexity)]
+fn observe_fleet<'py, F: Fleet>(
+    py: Python<'py>,
+    fleet: &F,
+    r#box: f64,
+) -> PyResult<(
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<i8>>,
+)> {
+    let n = fleet.len();
     let mut obs = vec![0.0; n * OBS_COLUMNS.len()];
     let mut reward = vec![0.0; n];
     let mut reason = vec![0i8; n];
-    let b = &*batch;
+    let b = fleet;
     py.detach(|| {
         obs.par_chunks_mut(OBS_COLUMNS.len() * CHUNK)
             .zip(reward.par_chunks_mut(CHUNK))
@@ -118,18 +141,17 @@ const CHUNK: usize = 256;
 /// Vehicle `i`'s observation into `row`; returns its reward and
 /// termination code, or `(i, t)` when its trajectory has no path point at
 /// its time `t`.
-fn observe_one(
-    batch: &PyBatch,
+fn observe_one<F: Fleet>(
+    fleet: &F,
     i: usize,
     r#box: f64,
     row: &mut [f64],
 ) -> Result<(f64, i8), (usize, f64)> {
-    let b = batch.batch();
-    let t = b.time(i);
-    let Reference::Path(p) = batch.trajectory(i).reference(t) else {
+    let t = fleet.time(i);
+    let Reference::Path(p) = fleet.trajectory(i).reference(t) else {
         return Err((i, t));
     };
-    let s = b.state(i);
+    let s = fleet.state(i);
     let e_p = s.position_i - p.position;
     let e_v = s.velocity_i - p.velocity;
     let m = *s.attitude_ib.to_rotation_matrix().matrix();
@@ -141,7 +163,7 @@ fn observe_one(
         }
     }
     row[15..18].copy_from_slice(s.rates_b.as_slice());
-    let max = batch.max_rotor_speed(i);
+    let max = fleet.max_rotor_speed(i);
     for k in 0..4 {
         row[18 + k] = s.rotor_speeds[k] / max;
     }
@@ -151,7 +173,7 @@ fn observe_one(
     let (hx, hy) = (m[(0, 0)], m[(1, 0)]);
     let cos_e = (hx * cy + hy * sy) / (hx.hypot(hy) + 1e-12);
     let cost = e_p.norm() + 0.1 * e_v.norm() + 0.05 * s.rates_b.norm() + 0.1 * (1.0 - cos_e);
-    let reason = if !b.status(i).is_flying() {
+    let reason = if !fleet.flying(i) {
         3
     } else if s.position_i.z < 0.0 {
         1

@@ -147,3 +147,60 @@ def test_bad_make_arguments():
         gym.make("quatcopter/Hover-v0", physics_steps=0)
     with pytest.raises(ValueError, match="episode_seconds"):
         gym.make("quatcopter/Hover-v0", episode_seconds=float("nan"))
+
+
+@pytest.mark.parametrize("mode", ["rates", "position", "velocity"])
+def test_vector_env_equals_sync_in_the_cascade_modes(mode):
+    def actions(rng, n):
+        a = rng.uniform(-0.3, 0.3, (n, 4))
+        a[n // 2 :] = rng.uniform(-1.0, 1.0, (n - n // 2, 4))
+        return a.astype(np.float32)
+
+    worst, terminated, truncated = run_both(
+        "quatcopter/Hover-v0", 6, 1000, 9, actions, action_mode=mode, episode_seconds=1.0
+    )
+    assert worst <= 1e-9
+    assert terminated + truncated > 0
+
+
+def at_rest(engine):
+    """The engine's vehicle 0 level and still at the task's point, rotors at
+    the hover speed."""
+    row = engine.scenario.initial_state().copy()
+    row[0:3] = engine.reference0[0:3]
+    row[3:6] = 0.0
+    row[6:10] = [1.0, 0.0, 0.0, 0.0]
+    row[10:13] = 0.0
+    row[13:17] = engine.hover_speed
+    engine.batch.reset_to([0], row[None, :])
+    engine.steps[:] = 0
+
+
+def test_velocity_mode_follows_eq_9s_velocity_loop():
+    # ṙ_d = (1, 0, 0) m/s from rest: eq. (9)'s velocity term alone gives
+    # v(t) = 1 - exp(-K_vt t) with K_vt = 0.75 1/s (the hover scenario's
+    # paper gains), lagged a little by the attitude loop.
+    e = qgym.Engine(qgym.TASKS["Hover"], 1, action_mode="velocity", episode_seconds=10.0, box=50.0)
+    at_rest(e)
+    a = np.array([[0.5, 0.0, 0.0, 0.0]])  # max_speed 2 m/s · 0.5
+    for _ in range(300):
+        e.fly(a)
+    vx = e.batch.states()[0, 3]
+    assert abs(vx - (1 - np.exp(-0.75 * 3.0))) < 0.03
+
+
+def test_rates_mode_flies_the_commanded_body_rate():
+    # ω_d = 3 rad/s about body x, then about body z, at hover thrust:
+    # eq. (8) with e = 0 drives ω to ω_d (K_vr = 20 1/s; the motors lag
+    # with t_c = 0.05 s). Roll settles within 0.3 s; yaw, whose torque is
+    # the rotors' drag (b = 1e-7), ramps at the mixer's limit and settles
+    # within 1 s.
+    for axis, steps, action in ((10, 30, [0.0, 0.5, 0.0, 0.0]), (12, 100, [0.0, 0.0, 0.0, 0.5])):
+        e = qgym.Engine(qgym.TASKS["Hover"], 1, action_mode="rates")
+        at_rest(e)
+        for _ in range(steps):
+            e.fly(np.array([action]))  # max_rate 6 rad/s · 0.5
+        s = e.batch.states()[0]
+        assert abs(s[axis] - 3.0) < 0.01
+        others = [a for a in (10, 11, 12) if a != axis]
+        assert np.all(np.abs(s[others]) < 0.01)

@@ -9,7 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 __all__ = [
-    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "STATE_COLUMNS",
+    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "RunSet", "STATE_COLUMNS",
     "observe", "OBS_COLUMNS", "OBS_LOW", "OBS_HIGH", "TERMINATION_REASONS", "__version__",
 ]
 
@@ -183,8 +183,44 @@ class Batch:
     def summary(self, i: int) -> Dict[str, Any]:
         """Vehicle ``i``'s run statistics so far."""
 
+@final
+class RunSet:
+    """N caller-stepped runs (``Simulation::run``'s loop, one per vehicle)
+    flying setpoints through the preset cascade, the scenario's whole world
+    included: what the environments' rates, position and velocity modes
+    fly. Stepping releases the GIL and uses every core."""
+
+    def __new__(cls, scenario: Scenario, n: int = 1) -> "RunSet":
+        """``n`` copies of ``scenario`` at its initial state (a scheme
+        controller is refused)."""
+    def __len__(self) -> int: ...
+    @property
+    def dt(self) -> float:
+        """The step, s."""
+    def step_setpoints(
+        self,
+        mode: str,
+        actions: npt.NDArray[np.float64],
+        steps: int,
+        max_rate: float,
+        max_offset: float,
+        max_speed: float,
+    ) -> None:
+        """``steps`` physics steps with each row of ``actions`` (N, 4), in
+        [-1, 1], as a ``rates``, ``position`` or ``velocity`` setpoint."""
+    def reset_to(self, ids: _Ids, states: npt.NDArray[np.float64]) -> None:
+        """Vehicle ``ids[k]`` to state row ``states[k]``, time 0."""
+    def states(self) -> npt.NDArray[np.float64]:
+        """Every true state: a new (N, 17) array."""
+    def times(self) -> npt.NDArray[np.float64]:
+        """Each vehicle's time since its last reset, s."""
+    def voltages(self) -> npt.NDArray[np.float64]:
+        """The voltages of each vehicle's last control step: (N, 4)."""
+    def status_names(self) -> List[str]:
+        """Each vehicle's status (``ok`` while it flies)."""
+
 def observe(
-    batch: Batch, box: float
+    fleet: Union[Batch, RunSet], box: float
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int8]]:
     """The environments' (observations (N, 24), rewards (N,), termination
     codes (N,)) of every vehicle (``quatcopter.gym.engine``)."""

@@ -76,18 +76,15 @@ def check(actions: np.ndarray, low: np.ndarray, high: np.ndarray, name: str = "a
 
 
 def flown(mode: str) -> bool:
-    """Whether this build flies ``mode`` (the cascade modes need the batch
-    engine's references)."""
-    return mode == "voltages"
+    """Whether this build flies ``mode`` (all of :data:`MODES`)."""
+    return mode in MODES
 
 
-def fly(batch, mode: str, actions: np.ndarray, steps: int, scale: ActionScale) -> None:
-    """Flies ``steps`` physics steps of ``batch`` with the checked, clipped
-    ``actions`` (one row per vehicle) held."""
+def fly(fleet, mode: str, actions: np.ndarray, steps: int, scale: ActionScale) -> None:
+    """Flies ``steps`` physics steps of ``fleet`` (a ``Batch`` for
+    ``voltages``, a ``RunSet`` for the setpoint modes) with the checked,
+    clipped ``actions`` (one row per vehicle) held."""
     if mode == "voltages":
-        batch.step_with_voltages(actions, steps)
-        return
-    raise NotImplementedError(
-        f"action_mode {mode!r} needs the batch engine's references "
-        "(Batch.step_with_references), which this build does not have yet"
-    )
+        fleet.step_with_voltages(actions, steps)
+    else:
+        fleet.step_setpoints(mode, actions, steps, scale.max_rate, scale.max_offset, scale.max_speed)

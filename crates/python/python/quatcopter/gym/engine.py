@@ -32,7 +32,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .. import Batch, Scenario, _native, load
+from .. import Batch, RunSet, Scenario, _native, load
 from . import actions
 from .tasks import Task, draw_starts
 
@@ -72,7 +72,10 @@ class Engine:
         if scenario is None:
             scenario = task.scenario
         self.scenario = scenario if isinstance(scenario, Scenario) else load(scenario)
-        self.batch = Batch(self.scenario, num)
+        # Voltages fly the batch engine; the setpoint modes enter the cascade
+        # through caller-stepped runs (quatcopter.RunSet), the batch engine
+        # taking no setpoints from outside yet.
+        self.batch = Batch(self.scenario, num) if action_mode == "voltages" else RunSet(self.scenario, num)
         self.num = num
         self.env_dt = self.scenario.dt * self.physics_steps
         seconds = task.episode_seconds if episode_seconds is None else float(episode_seconds)
@@ -82,7 +85,7 @@ class Engine:
         self.box = task.box if box is None else float(box)
         if not np.isfinite(self.box) or self.box <= 0:
             raise ValueError(f"box must be a finite number > 0 m, got {box!r}")
-        self.reference0 = self.batch.references()[0].copy()
+        self.reference0 = Batch(self.scenario, 1).references()[0].copy()
         self.hover_speed = self.scenario.hover_rotor_speed
         self.max_speed = self.scenario.max_rotor_speed
         self.steps = np.zeros(num, dtype=np.int64)
