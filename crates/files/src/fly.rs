@@ -61,13 +61,13 @@ pub fn fly(
 ) -> Result<Flight, FilesError> {
     std::fs::create_dir_all(dir).map_err(FilesError::write(dir))?;
     let s = scenario;
-    let clock = s.simulation.clock;
-    let names = log::columns(&s.simulation);
+    let clock = s.simulation().clock;
+    let names = log::columns(s.simulation());
     let mut log = LogFile::create(dir, &names)?;
     let mut columns = options.keep_columns.then(|| LogColumns::new(names));
     let mut replay = ReplayCollector::new(name, s, clock.log_rows() as usize);
     let start = Instant::now();
-    let outcome = s.simulation.run(s.initial, &mut |sample: &Sample<'_>| {
+    let outcome = s.simulation().run(s.initial(), &mut |sample: &Sample<'_>| {
         log.write(sample);
         if let Some(c) = &mut columns {
             c.push(sample);
@@ -78,9 +78,9 @@ pub fn fly(
     let wall_time = start.elapsed().as_secs_f64();
 
     let (log_path, rows) = log.finish()?;
-    let summary = SummaryFile::new(label, &outcome, rows, s.seed, wall_time);
+    let summary = SummaryFile::new(label, &outcome, rows, s.seed(), wall_time);
     write_atomic(dir, "summary.json", summary.to_json().as_bytes())?;
-    write_atomic(dir, "scenario.toml", s.raw.to_toml().as_bytes())?;
+    write_atomic(dir, "scenario.toml", s.to_toml().as_bytes())?;
     let replay = match replay.render() {
         Ok(html) => {
             write_atomic(dir, "replay.html", html.as_bytes())?;

@@ -15,11 +15,11 @@ use crate::error::FilesError;
 #[cfg(feature = "plots")]
 pub fn draw(log: &Path, out: &Path, scenario: Option<&Scenario>) -> Result<usize, FilesError> {
     let limits = quatcopter_plot::Limits {
-        max_rotor_speed: scenario.map(|s| s.simulation.vehicle.motor().max_speed()),
+        max_rotor_speed: scenario.map(|s| s.simulation().vehicle.motor().max_speed()),
         snapshot_times: scenario.and_then(|s| {
             crate::replay::paper_ghost_times(
-                &s.simulation.trajectory,
-                s.simulation.clock.duration(),
+                &s.simulation().trajectory,
+                s.simulation().clock.duration(),
             )
         }),
     };

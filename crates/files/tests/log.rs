@@ -11,10 +11,10 @@ fn columns_in_memory_equal_the_csv_bit_for_bit() {
         .unwrap()
         .replace("duration = 30.0", "duration = 2.5");
     let s = quatcopter_scenario::parse(&text, "paper-loop").unwrap();
-    let names = columns(&s.simulation);
+    let names = columns(s.simulation());
     let mut kept = LogColumns::new(names.clone());
     let mut csv = LogWriter::new(Vec::new(), &names).unwrap();
-    s.simulation.run(s.initial, &mut |x: &Sample<'_>| {
+    s.simulation().run(s.initial(), &mut |x: &Sample<'_>| {
         kept.push(x);
         csv.write(x);
     });

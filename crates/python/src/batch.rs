@@ -117,7 +117,7 @@ impl PyBatch {
     }
 
     fn spec(s: &PyScenario, initial: State, seed: u64) -> PyResult<VehicleSpec> {
-        VehicleSpec::from_simulation(&s.scenario.simulation, initial, seed).map_err(|e| {
+        VehicleSpec::from_simulation(&s.scenario.simulation(), initial, seed).map_err(|e| {
             PyValueError::new_err(format!(
                 "{}: {e} (the batch engine flies the paper's plant and preset cascade)",
                 s.label
@@ -150,7 +150,7 @@ impl PyBatch {
 impl PyBatch {
     /// ``n`` copies of ``scenario``'s vehicle, all starting at the
     /// scenario's initial state (or at the rows of ``states``), vehicle
-    /// ``i`` with seed ``scenario.seed + i``.
+    /// ``i`` with seed ``scenario.seed() + i``.
     ///
     /// Raises ValueError when the scenario uses something the batch engine
     /// does not fly (a scheme, sensors, wind, aerodynamics, ground,
@@ -168,7 +168,7 @@ impl PyBatch {
         }
         let s = &*scenario;
         let initial: Vec<State> = match states {
-            None => vec![s.scenario.initial; n],
+            None => vec![s.scenario.initial(); n],
             Some(obj) => {
                 let a = matrix(obj, "states", n, STATE_DIM)?;
                 let a = a.as_array();
@@ -186,9 +186,9 @@ impl PyBatch {
         let specs = initial
             .into_iter()
             .enumerate()
-            .map(|(i, st)| Self::spec(s, st, s.scenario.seed.wrapping_add(i as u64)))
+            .map(|(i, st)| Self::spec(s, st, s.scenario.seed().wrapping_add(i as u64)))
             .collect::<PyResult<Vec<_>>>()?;
-        Self::from_specs(&specs, s.scenario.simulation.clock.dt(), s.label.clone())
+        Self::from_specs(&specs, s.scenario.simulation().clock.dt(), s.label.clone())
     }
 
     /// One vehicle per scenario, each with its own parameters (domain
@@ -201,17 +201,17 @@ impl PyBatch {
                 "from_scenarios needs at least one scenario",
             ));
         };
-        let dt = first.scenario.simulation.clock.dt();
+        let dt = first.scenario.simulation().clock.dt();
         let mut specs = Vec::with_capacity(scenarios.len());
         for (i, s) in scenarios.iter().enumerate() {
-            let d = s.scenario.simulation.clock.dt();
+            let d = s.scenario.simulation().clock.dt();
             if d.to_bits() != dt.to_bits() {
                 return Err(PyValueError::new_err(format!(
                     "scenarios[{i}] ({}) has sim.dt = {d}, scenarios[0] ({}) {dt}: a batch has one step",
                     s.label, first.label
                 )));
             }
-            specs.push(Self::spec(s, s.scenario.initial, s.scenario.seed)?);
+            specs.push(Self::spec(s, s.scenario.initial(), s.scenario.seed())?);
         }
         Self::from_specs(&specs, dt, first.label.clone())
     }

@@ -188,7 +188,7 @@ impl PyRunSet {
         }
         let s = &scenario.scenario;
         if !matches!(
-            s.simulation.controller,
+            s.simulation().controller,
             quatcopter_core::control::Controller::Preset(_)
         ) {
             return Err(PyValueError::new_err(format!(
@@ -196,10 +196,10 @@ impl PyRunSet {
                 scenario.label
             )));
         }
-        let member = Member::new(s.simulation.clone(), s.initial);
+        let member = Member::new(s.simulation().clone(), s.initial());
         Ok(Self {
             members: vec![member; n],
-            dt: s.simulation.clock.dt(),
+            dt: s.simulation().clock.dt(),
         })
     }
 

@@ -21,6 +21,7 @@ mod fleet;
 mod observe;
 mod run;
 mod scenario;
+mod sweep;
 
 /// The extension module `quatcopter._native`.
 #[pymodule]
@@ -33,6 +34,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
     m.add_class::<fleet::PyRunSet>()?;
+    m.add_class::<sweep::PySweepPlan>()?;
     let py = m.py();
     m.add("STATE_COLUMNS", PyTuple::new(py, batch::STATE_COLUMNS)?)?;
     m.add_function(wrap_pyfunction!(observe::observe, m)?)?;

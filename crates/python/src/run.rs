@@ -147,16 +147,16 @@ pub fn run(
             (flight.outcome, columns, rows, flight.summary.wall_time)
         }
         None => py.detach(|| {
-            let sim = &s.scenario.simulation;
+            let sim = &s.scenario.simulation();
             let mut columns = LogColumns::new(log::columns(sim));
             let start = Instant::now();
-            let outcome = sim.run(s.scenario.initial, &mut |x: &Sample<'_>| columns.push(x));
+            let outcome = sim.run(s.scenario.initial(), &mut |x: &Sample<'_>| columns.push(x));
             let wall = start.elapsed().as_secs_f64();
             let rows = columns.rows() as u64;
             (outcome, columns, rows, wall)
         }),
     };
-    let summary = SummaryFile::new(&s.label, &outcome, rows, s.scenario.seed, wall_time);
+    let summary = SummaryFile::new(&s.label, &outcome, rows, s.scenario.seed(), wall_time);
     let log = PyDict::new(py);
     for (name, values) in columns.into_columns() {
         log.set_item(name, PyArray1::from_vec(py, values))?;

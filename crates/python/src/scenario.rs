@@ -18,6 +18,9 @@ pub struct PyScenario {
     pub label: String,
     /// The file's stem or the built-in's name (names `runs/<name>`).
     pub name: String,
+    /// The TOML text it was parsed from (what a Ray worker parses again:
+    /// the resolved text would pin defaults that derive from other keys).
+    pub text: String,
 }
 
 #[pymethods]
@@ -39,37 +42,37 @@ impl PyScenario {
     /// The step `sim.dt`, s.
     #[getter]
     fn dt(&self) -> f64 {
-        self.scenario.simulation.clock.dt()
+        self.scenario.simulation().clock.dt()
     }
 
     /// `sim.duration`, s.
     #[getter]
     fn duration(&self) -> f64 {
-        self.scenario.simulation.clock.duration()
+        self.scenario.simulation().clock.duration()
     }
 
     /// `sim.seed`.
     #[getter]
     fn seed(&self) -> u64 {
-        self.scenario.seed
+        self.scenario.seed()
     }
 
     /// The vehicle's mass `m`, kg.
     #[getter]
     fn mass(&self) -> f64 {
-        self.scenario.simulation.vehicle.mass()
+        self.scenario.simulation().vehicle.mass()
     }
 
     /// `g`, m/s².
     #[getter]
     fn gravity(&self) -> f64 {
-        self.scenario.simulation.environment.gravity()
+        self.scenario.simulation().environment.gravity()
     }
 
     /// The rotor speed that holds the weight, `√(m g / 4k)`, rad/s.
     #[getter]
     fn hover_rotor_speed(&self) -> f64 {
-        let sim = &self.scenario.simulation;
+        let sim = &self.scenario.simulation();
         sim.vehicle.hover_speed(sim.environment.gravity())
     }
 
@@ -77,21 +80,21 @@ impl PyScenario {
     /// the scenario caps it).
     #[getter]
     fn max_rotor_speed(&self) -> f64 {
-        self.scenario.simulation.vehicle.motor().max_speed()
+        self.scenario.simulation().vehicle.motor().max_speed()
     }
 
     /// The state at `t = 0` as a row of :data:`STATE_COLUMNS` (a new
     /// ``(17,)`` float64 array).
     fn initial_state<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
         let mut row = vec![0.0; crate::batch::STATE_DIM];
-        crate::batch::write_row(&self.scenario.initial, &mut row);
+        crate::batch::write_row(&self.scenario.initial(), &mut row);
         numpy::PyArray1::from_vec(py, row)
     }
 
     /// The scenario as TOML with every default filled in (what
     /// `quatcopter check` prints and a run's `scenario.toml` holds).
     fn to_toml(&self) -> String {
-        self.scenario.raw.to_toml()
+        self.scenario.to_toml()
     }
 
     fn __repr__(&self) -> String {
@@ -111,6 +114,7 @@ pub fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<PyScenario> {
         scenario,
         label: file.to_owned(),
         name,
+        text: text.to_owned(),
     })
 }
 
@@ -127,5 +131,6 @@ pub fn load(py: Python<'_>, source: std::path::PathBuf) -> PyResult<PyScenario> 
         scenario,
         label: src.label,
         name: src.name,
+        text: src.text,
     })
 }

@@ -19,7 +19,7 @@ pub fn run(
     let s = quatcopter_scenario::parse(&source.text, &source.label)?;
     let dir: PathBuf = out.map_or_else(|| Path::new("runs").join(&source.name), Path::to_path_buf);
 
-    let mut progress = Progress::new(s.simulation.clock.steps(), quiet);
+    let mut progress = Progress::new(s.simulation().clock.steps(), quiet);
     let options = FlyOptions {
         plots,
         keep_columns: false,

@@ -27,6 +27,8 @@ from ._native import (
     parse,
     run,
 )
+from . import sweep as sweep_module
+from .sweep import SweepTable, sweep
 
 __all__ = [
     "STATE_COLUMNS",
@@ -39,4 +41,6 @@ __all__ = [
     "load",
     "parse",
     "run",
+    "sweep",
+    "SweepTable",
 ]
