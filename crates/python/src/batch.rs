@@ -117,7 +117,7 @@ impl PyBatch {
     }
 
     fn spec(s: &PyScenario, initial: State, seed: u64) -> PyResult<VehicleSpec> {
-        VehicleSpec::from_simulation(&s.scenario.simulation(), initial, seed).map_err(|e| {
+        VehicleSpec::from_simulation(s.scenario.simulation(), initial, seed).map_err(|e| {
             PyValueError::new_err(format!(
                 "{}: {e} (the batch engine flies the paper's plant and preset cascade)",
                 s.label

@@ -85,7 +85,8 @@ impl PyRunResult {
     /// flying the scenario again (runs are deterministic: the same log,
     /// bit for bit). Returns the folder.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<PathBuf> {
-        let s = self.scenario.get();
+        let guard = self.scenario.bind(py).borrow();
+        let s: &PyScenario = &guard;
         write_folder(py, s, &dir)?;
         Ok(dir)
     }
@@ -93,7 +94,7 @@ impl PyRunResult {
     fn __repr__(&self) -> String {
         format!(
             "<quatcopter.RunResult of {}: {}>",
-            self.scenario.get().label,
+            Python::attach(|py| self.scenario.bind(py).borrow().label.clone()),
             self.status
         )
     }
@@ -130,7 +131,8 @@ pub fn run(
             Bound::new(py, crate::scenario::load(py, path)?)?
         }
     };
-    let s = scenario.get();
+    let guard = scenario.borrow();
+    let s: &PyScenario = &guard;
     let (outcome, columns, rows, wall_time) = match &out {
         Some(dir) => {
             let options = FlyOptions {
@@ -166,6 +168,9 @@ pub fn run(
         summary: summary_dict(py, &summary)?.unbind(),
         status: outcome.status.name(),
         stop_reason: summary.stop_reason.clone(),
-        scenario: scenario.unbind(),
+        scenario: {
+            drop(guard);
+            scenario.unbind()
+        },
     })
 }

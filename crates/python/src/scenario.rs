@@ -9,7 +9,7 @@ use crate::error::{scenario_error, source_error};
 /// Made by :func:`quatcopter.load` (a file or a built-in name) or
 /// :func:`quatcopter.parse` (TOML text). Immutable once made except through
 /// :meth:`set`, which validates the new value as the file would be.
-#[pyclass(name = "Scenario", module = "quatcopter", frozen)]
+#[pyclass(name = "Scenario", module = "quatcopter")]
 #[derive(Clone)]
 pub struct PyScenario {
     /// The parsed, validated scenario.
@@ -21,6 +21,37 @@ pub struct PyScenario {
     /// The TOML text it was parsed from (what a Ray worker parses again:
     /// the resolved text would pin defaults that derive from other keys).
     pub text: String,
+}
+
+/// A Python value as a scenario setting: a float, an int, a bool, a str,
+/// or a list of numbers.
+fn setting(value: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    use toml::Value;
+    if let Ok(b) = value.cast::<pyo3::types::PyBool>() {
+        return Ok(Value::Boolean(b.is_true()));
+    }
+    if let Ok(i) = value.extract::<i64>()
+        && value.cast::<pyo3::types::PyInt>().is_ok()
+    {
+        return Ok(Value::Integer(i));
+    }
+    if let Ok(x) = value.extract::<f64>() {
+        return Ok(Value::Float(x));
+    }
+    if let Ok(t) = value.extract::<String>() {
+        return Ok(Value::String(t));
+    }
+    if let Ok(items) = value.extract::<Vec<Bound<'_, PyAny>>>() {
+        return items
+            .iter()
+            .map(setting)
+            .collect::<PyResult<Vec<_>>>()
+            .map(Value::Array);
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "a scenario value is a float, an int, a bool, a str or a list of those; got a {}",
+        value.get_type().name()?
+    )))
 }
 
 #[pymethods]
@@ -89,6 +120,19 @@ impl PyScenario {
         let mut row = vec![0.0; crate::batch::STATE_DIM];
         crate::batch::write_row(&self.scenario.initial(), &mut row);
         numpy::PyArray1::from_vec(py, row)
+    }
+
+    /// Sets ``key`` (a dotted key path, e.g. ``"vehicle.mass"``) to
+    /// ``value``, validated as the file would be: a bad key or value raises
+    /// ScenarioError naming the key, and leaves the scenario unchanged.
+    fn set(&mut self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = setting(value)?;
+        self.scenario
+            .set(key, quatcopter_scenario::Setting(v))
+            .map_err(|e| scenario_error(py, &e))?;
+        // What a Ray worker parses is now the resolved text.
+        self.text = self.scenario.to_toml();
+        Ok(())
     }
 
     /// The scenario as TOML with every default filled in (what

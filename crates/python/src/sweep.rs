@@ -37,6 +37,7 @@ fn engine_of(name: &str) -> PyResult<Engine> {
 }
 
 impl PySweepPlan {
+    #[allow(clippy::too_many_arguments)]
     fn build(
         py: Python<'_>,
         scenario: quatcopter_scenario::Scenario,

@@ -72,3 +72,22 @@ def test_parse_round_trips_the_resolved_text():
     s = quatcopter.load("paper-loop")
     again = quatcopter.parse(s.to_toml(), "resolved.toml")
     assert again.to_toml() == s.to_toml()
+
+
+def test_set_validates_as_the_file_would():
+    s = quatcopter.load("paper-circle")
+    s.set("vehicle.mass", 1.2)
+    assert s.mass == 1.2
+    assert abs(s.hover_rotor_speed - (1.2 * s.gravity / 4 / 5e-6) ** 0.5) < 1e-9
+    for key, value, kind in [
+        ("vehicle.mass", -1.0, quatcopter.ScenarioError),
+        ("vehicle.mas", 1.0, quatcopter.ScenarioError),
+        ("vehicle.mass", "heavy", quatcopter.ScenarioError),
+        ("vehicle.mass", object(), TypeError),
+    ]:
+        with pytest.raises(kind) as info:
+            s.set(key, value)
+        if kind is quatcopter.ScenarioError:
+            assert info.value.key is not None and info.value.key.startswith("vehicle.mas")
+    assert s.mass == 1.2, "a rejected value leaves the scenario unchanged"
+    assert quatcopter.run(s).summary["status"] == "ok"

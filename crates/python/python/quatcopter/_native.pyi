@@ -9,7 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 __all__ = [
-    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "RunSet", "STATE_COLUMNS",
+    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "RunSet", "SweepPlan", "STATE_COLUMNS",
     "observe", "OBS_COLUMNS", "OBS_LOW", "OBS_HIGH", "TERMINATION_REASONS", "__version__",
 ]
 
@@ -82,6 +82,9 @@ class Scenario:
         """The state at t = 0: a (17,) row of STATE_COLUMNS."""
     def to_toml(self) -> str:
         """The scenario as TOML with every default filled in."""
+    def set(self, key: str, value: Union[float, int, bool, str, Sequence[Any]]) -> None:
+        """Sets ``key`` (``"vehicle.mass"``) to ``value``, validated as the
+        file would be; raises ScenarioError (the scenario unchanged)."""
 
 def load(source: _Source) -> Scenario:
     """The scenario at path ``source``, or else the built-in of that name,
@@ -224,3 +227,25 @@ def observe(
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int8]]:
     """The environments' (observations (N, 24), rewards (N,), termination
     codes (N,)) of every vehicle (``quatcopter.gym.engine``)."""
+
+@final
+class SweepPlan:
+    """A sweep planned by the sweep library (what ``quatcopter sweep``
+    runs): every run validated, the engine chosen."""
+
+    def __new__(cls, scenario: Scenario, runs: int, vary: List[str], engine: str) -> "SweepPlan": ...
+    @property
+    def engine(self) -> str:
+        """``batch`` or ``simulation``."""
+    @property
+    def chunk(self) -> int:
+        """Runs per chunk of the sweep library."""
+    @property
+    def runs(self) -> int: ...
+    def header(self) -> str:
+        """sweep.csv's header line."""
+    def fly_csv(self, start: int, stop: int) -> str:
+        """Flies runs ``start..stop``; their sweep.csv lines."""
+    def _payload(self) -> Tuple[str, str, int, List[str], str]: ...
+    @staticmethod
+    def _from_payload(payload: Tuple[str, str, int, List[str], str]) -> "SweepPlan": ...
