@@ -139,3 +139,40 @@ pub fn fly(
         columns,
     })
 }
+
+/// What [`fly_in_memory`] keeps.
+#[derive(Debug, Clone)]
+pub struct MemoryFlight {
+    /// How the run ended, and its statistics.
+    pub outcome: Outcome,
+    /// What `summary.json` would hold (no replay is made: its `replay_*`
+    /// keys are empty).
+    pub summary: SummaryFile,
+    /// The log's columns: the names and values log.csv would hold, bit for
+    /// bit.
+    pub columns: LogColumns,
+}
+
+/// Flies `scenario` as [`fly`] does, writing nothing: the log's columns
+/// and the summary (with its phases) kept in memory. `label` names the
+/// scenario in the summary.
+#[must_use]
+pub fn fly_in_memory(scenario: &Scenario, label: &str) -> MemoryFlight {
+    let s = scenario;
+    let mut columns = LogColumns::new(log::columns(s.simulation()));
+    let mut phases = PhaseStats::new(&s.simulation().trajectory);
+    let start = Instant::now();
+    let outcome = s.simulation().run(s.initial(), &mut |sample: &Sample<'_>| {
+        columns.push(sample);
+        phases.push(sample);
+    });
+    let wall_time = start.elapsed().as_secs_f64();
+    let rows = columns.rows() as u64;
+    let mut summary = SummaryFile::new(label, &outcome, rows, s.seed(), wall_time);
+    summary.phases = phases.finish();
+    MemoryFlight {
+        outcome,
+        summary,
+        columns,
+    }
+}

@@ -2,15 +2,13 @@
 //! in memory as log.csv's columns.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use numpy::PyArray1;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use quatcopter_core::sim::Sample;
-use quatcopter_files::log::{self, LogColumns};
-use quatcopter_files::{FlyOptions, SummaryFile, fly};
+use quatcopter_files::log::LogColumns;
+use quatcopter_files::{FlyOptions, SummaryFile, fly, fly_in_memory};
 
 use crate::scenario::PyScenario;
 
@@ -133,7 +131,9 @@ pub fn run(
     };
     let guard = scenario.borrow();
     let s: &PyScenario = &guard;
-    let (outcome, columns, rows, wall_time) = match &out {
+    // The same flight either way: written as `quatcopter run` writes it, or
+    // kept in memory (the summary then has no replay to describe).
+    let (outcome, columns, summary) = match &out {
         Some(dir) => {
             let options = FlyOptions {
                 plots: false,
@@ -145,20 +145,13 @@ pub fn run(
             let columns = flight
                 .columns
                 .unwrap_or_else(|| LogColumns::new(Vec::new()));
-            let rows = flight.summary.log_rows;
-            (flight.outcome, columns, rows, flight.summary.wall_time)
+            (flight.outcome, columns, flight.summary)
         }
-        None => py.detach(|| {
-            let sim = &s.scenario.simulation();
-            let mut columns = LogColumns::new(log::columns(sim));
-            let start = Instant::now();
-            let outcome = sim.run(s.scenario.initial(), &mut |x: &Sample<'_>| columns.push(x));
-            let wall = start.elapsed().as_secs_f64();
-            let rows = columns.rows() as u64;
-            (outcome, columns, rows, wall)
-        }),
+        None => {
+            let f = py.detach(|| fly_in_memory(&s.scenario, &s.label));
+            (f.outcome, f.columns, f.summary)
+        }
     };
-    let summary = SummaryFile::new(&s.label, &outcome, rows, s.scenario.seed(), wall_time);
     let log = PyDict::new(py);
     for (name, values) in columns.into_columns() {
         log.set_item(name, PyArray1::from_vec(py, values))?;

@@ -13,8 +13,10 @@ from conftest import read_csv, run_cli, same_bits
 
 SCENARIOS = ["paper-circle", "paper-loop", "paper-circle-turbulence-noisy"]
 
-# Keys whose values depend on the wall clock.
+# Keys whose values depend on the wall clock, and those that describe the
+# replay.html a run folder holds (an in-memory run makes none).
 TIMING = {"wall_time", "real_time_factor"}
+REPLAY = {"replay_frames", "replay_every", "replay_error"}
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
@@ -30,8 +32,9 @@ def test_log_equals_cli_log_csv_bit_for_bit(cli, tmp_path, name):
     summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
     assert set(result.summary) == set(summary)
     for k, v in summary.items():
-        if k not in TIMING:
+        if k not in TIMING | REPLAY:
             assert result.summary[k] == v, k
+    assert result.summary["replay_frames"] is None
     assert result.status == summary["status"] == "ok"
 
 
