@@ -13,8 +13,17 @@ Getting started:
   quatcopter sweep paper-circle --runs 100   a Monte Carlo study on every core
   quatcopter scheme paper-circle-scheme      print and draw a block-diagram controller
 
-A run writes log.csv, summary.json and replay.html into runs/<scenario>/
-(or --out DIR). Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
+SCENARIO is a path or a built-in name: a path that exists (a file, a folder,
+a link) is always read as the scenario, and an error reading it is reported;
+the built-in of that name is used only when nothing exists at that path.
+Scenario files are read up to 10 MB.
+
+A run writes four files into runs/<scenario>/ (or --out DIR): log.csv,
+summary.json, scenario.toml and replay.html (and the figures in plots/ with
+--plots). The folder is replaced whole when the run is complete, so it
+always holds one run; a folder holding other files is refused.
+
+Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
 3 the run went non-finite or diverged, 4 it crashed on the ground (the output
 is still written in both cases).";
 
@@ -31,12 +40,14 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario and write its log, summary and replay.
+    /// Run a scenario and write its folder: log.csv, summary.json,
+    /// scenario.toml and replay.html.
     Run {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -44,6 +55,8 @@ pub enum Command {
         /// Also write the figures (PNG and SVG) into DIR/plots.
         #[arg(long)]
         plots: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Draw the figures of a run (PNG and SVG) from its log.csv.
     Plot {
@@ -55,39 +68,23 @@ pub enum Command {
     },
     /// Validate a scenario and print it with every default filled in.
     Check {
-        /// A scenario file, or the name of a built-in scenario.
+        /// A scenario file, or the name of a built-in scenario (see SCENARIO
+        /// below).
         scenario: String,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Fly a scenario many times (seeds, and parameters drawn from ranges) on
     /// every core; write a table and its statistics.
-    Sweep {
-        /// A scenario file, or the name of a built-in scenario.
-        scenario: String,
-        /// How many runs (run i uses sim.seed + i).
-        #[arg(long, default_value_t = 100)]
-        runs: u64,
-        /// Draw a parameter per run: KEY=LO..HI sets it, KEY*=LO..HI scales it
-        /// (e.g. --vary vehicle.mass=0.9..1.1 --vary 'vehicle.inertia*=0.8..1.2').
-        #[arg(long, value_name = "SPEC")]
-        vary: Vec<String>,
-        /// Output folder [default: runs/<scenario name>-sweep].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Print nothing but errors.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Which engine flies the runs.
-        #[arg(long, value_enum, default_value_t = Engine::Auto)]
-        engine: Engine,
-    },
+    Sweep(crate::commands::SweepArgs),
     /// Print a scenario's block-diagram scheme and draw it (scheme.dot for
     /// Graphviz, scheme.md with a Mermaid diagram).
     Scheme {
         /// A scenario file or a built-in name (a preset cascade is drawn as
         /// the scheme that computes the same).
         scenario: String,
-        /// Output folder [default: runs/<scenario name>].
-        #[arg(long)]
+        /// Output folder (default: `runs/NAME`, NAME the scenario's).
+        #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
         out: Option<PathBuf>,
     },
     /// Measure how fast the simulator runs on this machine.
@@ -96,22 +93,74 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
+    /// scripts written for PX4 connect to (see docs/mavlink.md).
+    #[cfg(feature = "mavlink")]
+    Mavlink(crate::commands::mavlink::Args),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.
         #[arg(long)]
         print: Option<String>,
     },
+    /// Fly a scenario live in the browser: a local web server with the 3-D
+    /// view, charts and controls, and a JSON API (docs/live-api.md). Needs
+    /// a build with `--features serve`.
+    Serve {
+        /// A scenario file or built-in name [default: paper-circle]; a folder
+        /// here is one of the SCENARIO_DIRs.
+        scenario: Option<String>,
+        /// Folders whose .toml files the page's scenario picker offers.
+        #[arg(value_name = "SCENARIO_DIR")]
+        folders: Vec<PathBuf>,
+        /// Port to listen on (0: any free one; the URL printed says which).
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Simulated seconds per wall second (0.1 to 10), `fastest` or
+        /// `lockstep`.
+        #[arg(long, default_value = "1")]
+        speed: String,
+        /// Address to listen on [default: 127.0.0.1, this machine only].
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+        /// Also a MAVLink vehicle on this endpoint (udpout://, udpin://,
+        /// tcpin://; repeatable): ground stations and the page fly the same
+        /// vehicle. Needs a build with `--features serve,mavlink`.
+        #[arg(long, value_name = "ENDPOINT")]
+        mavlink: Vec<String>,
+    },
 }
 
-/// Which engine flies a sweep's runs (`quatcopter sweep --engine`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Engine {
-    /// The batch engine when every run can fly in it, else `simulation`.
-    Auto,
-    /// All runs together in the batch engine (an error says why when a run
-    /// cannot fly in it: a scheme, [sensors], wind, aero, ground, ...).
-    Batch,
-    /// Each run by `Simulation::run`, the runs over the cores.
-    Simulation,
+/// How much work a scenario may ask for (`quatcopter_scenario::Limits`; the
+/// defaults are docs/scenario.md's). A run that legitimately needs more raises
+/// the limit it hits: the error names the flag.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct LimitArgs {
+    /// The largest scenario file read, bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = quatcopter_scenario::Limits::TEXT_BYTES)]
+    pub max_file_size: usize,
+    /// The most physics steps a run may take (sim.duration / sim.dt).
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::STEPS)]
+    pub max_steps: u64,
+    /// The most rows log.csv may hold (sim.duration x sim.log_rate + 1).
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::LOG_ROWS)]
+    pub max_log_rows: u64,
+    /// The most blocks a [controller.scheme] may have.
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::SCHEME_BLOCKS)]
+    pub max_blocks: usize,
+    /// The most waypoints a waypoints trajectory may have.
+    #[arg(long, value_name = "N", default_value_t = quatcopter_scenario::Limits::WAYPOINTS)]
+    pub max_waypoints: usize,
+}
+
+impl From<LimitArgs> for quatcopter_scenario::Limits {
+    fn from(a: LimitArgs) -> Self {
+        Self {
+            text_bytes: a.max_file_size,
+            steps: a.max_steps,
+            log_rows: a.max_log_rows,
+            scheme_blocks: a.max_blocks,
+            waypoints: a.max_waypoints,
+        }
+    }
 }

@@ -11,22 +11,18 @@ pub enum CliError {
     /// The scenario did not validate.
     #[error("{0}")]
     Scenario(#[from] ScenarioError),
-    /// No such file or built-in scenario.
-    #[error("cannot read scenario `{name}`: {source}{hint}")]
-    Read {
-        name: String,
-        source: std::io::Error,
-        hint: String,
-    },
+    /// Reading a scenario or writing a run's files failed.
+    #[error(transparent)]
+    Files(#[from] quatcopter_files::FilesError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Write {
         path: PathBuf,
         source: std::io::Error,
     },
-    /// Plotting failed.
-    #[error("cannot plot: {0}")]
-    Plot(String),
+    /// An argument that names nothing usable (exit code 1).
+    #[error("{0}")]
+    Usage(String),
     /// A sweep's specs or one of its runs' scenarios are wrong.
     #[error("{0}")]
     Sweep(String),
@@ -36,6 +32,11 @@ pub enum CliError {
     /// The run stopped early; its output was written.
     #[error("{0}")]
     RunFailed(String),
+    /// `quatcopter mavlink`'s (or `serve --mavlink`'s) arguments or
+    /// endpoints are wrong.
+    #[cfg(any(feature = "mavlink", feature = "serve"))]
+    #[error("{0}")]
+    Mavlink(String),
     /// The run ended in a crash on the ground; its output was written.
     #[error("{0}")]
     Crashed(String),

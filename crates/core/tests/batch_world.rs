@@ -209,7 +209,7 @@ fn wind(world: World, i: usize) -> Option<WindConfig> {
         Vector3::zeros()
     };
     let gusts = if world.gust {
-        let shape = if i % 2 == 0 {
+        let shape = if i.is_multiple_of(2) {
             GustShape::Pulse
         } else {
             GustShape::RiseAndHold
@@ -228,7 +228,7 @@ fn wind(world: World, i: usize) -> Option<WindConfig> {
         vec![]
     };
     let dryden = world.dryden.then(|| {
-        let altitude = if i % 3 == 0 {
+        let altitude = if i.is_multiple_of(3) {
             DrydenAltitude::Fixed(20.0)
         } else {
             DrydenAltitude::Vehicle
@@ -281,9 +281,9 @@ fn disturbances(i: usize) -> Vec<Disturbance> {
 /// The sensors of vehicle `i` (different schedules and suites).
 fn sensing(i: usize) -> Sensing {
     let sensors = SensorsConfig {
-        imu_rate: if i % 2 == 0 { 1000.0 } else { 500.0 },
+        imu_rate: if i.is_multiple_of(2) { 1000.0 } else { 500.0 },
         position: (i != 5).then(|| PositionParams {
-            rate: if i % 3 == 0 { 10.0 } else { 20.0 },
+            rate: if i.is_multiple_of(3) { 10.0 } else { 20.0 },
             latency: [0.0, 0.05, 0.1][i % 3],
             ..PositionParams::default()
         }),
@@ -305,7 +305,7 @@ fn fleet(world: World) -> Vec<VehicleSpec> {
                     Aero {
                         body_drag_linear: Vector3::new(0.01, 0.01, 0.02),
                         body_drag_quadratic: Vector3::new(0.01, 0.012, 0.02),
-                        rotor_drag: if i % 2 == 0 { 1.19e-4 } else { 0.0 },
+                        rotor_drag: if i.is_multiple_of(2) { 1.19e-4 } else { 0.0 },
                         rotor_drag_axial: 2.32e-4,
                         gyroscopic_inertia: (i % 3 != 0).then_some(3e-5),
                         reaction_inertia: (i % 3 != 1).then_some(3e-5),
@@ -367,7 +367,7 @@ fn fleet(world: World) -> Vec<VehicleSpec> {
             VehicleSpec {
                 vehicle: v,
                 environment,
-                controller: if i % 2 == 0 {
+                controller: if i.is_multiple_of(2) {
                     CascadeConfig::paper()
                 } else {
                     custom

@@ -4,20 +4,19 @@ use std::process::ExitCode;
 
 use crate::error::CliError;
 
-pub fn check(scenario: &str) -> Result<ExitCode, CliError> {
-    let source = super::load(scenario)?;
-    let s = quatcopter_scenario::parse(&source.text, &source.label)?;
-    let sim = &s.simulation;
-    let v = sim.vehicle();
+pub fn check(scenario: &str, limits: &quatcopter_scenario::Limits) -> Result<ExitCode, CliError> {
+    let (source, s) = super::parse(scenario, limits)?;
+    let sim = s.simulation();
+    let v = &sim.vehicle();
     let g = sim.environment().gravity();
-    let clock = sim.clock();
+    let clock = &sim.clock();
     let hover = v.hover_speed(g);
     let max = v.motor().max_speed();
     println!(
         "# {}: valid. Resolved scenario, every default filled in:\n",
         source.label
     );
-    print!("{}", s.raw.to_toml());
+    print!("{}", s.to_toml());
     println!("\n# Derived:");
     println!(
         "#   motor time constant t_c = {} s",

@@ -3,16 +3,19 @@
 mod bench;
 mod bench_batch;
 mod check;
+#[cfg(feature = "mavlink")]
+pub mod mavlink;
 mod plot;
 mod run;
 mod scenarios;
 mod scheme;
+mod serve;
 mod sweep;
 
-use std::path::Path;
+pub use sweep::SweepArgs;
+
 use std::process::ExitCode;
 
-use crate::builtin;
 use crate::cli::{Cli, Command};
 use crate::error::CliError;
 
@@ -23,60 +26,73 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             out,
             quiet,
             plots,
-        } => run::run(&scenario, out.as_deref(), quiet, plots),
+            limits,
+        } => run::run(&scenario, out.as_deref(), quiet, plots, &limits.into()),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
-        Command::Check { scenario } => check::check(&scenario),
-        Command::Sweep {
-            scenario,
-            runs,
-            vary,
-            out,
-            quiet,
-            engine,
-        } => sweep::sweep(&scenario, runs, &vary, out.as_deref(), quiet, engine),
+        Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
+        Command::Sweep(args) => sweep::sweep(&args),
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        Command::Serve {
+            scenario,
+            folders,
+            port,
+            speed,
+            bind,
+            mavlink,
+        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
+        #[cfg(feature = "mavlink")]
+        Command::Mavlink(args) => mavlink::mavlink(args),
     }
 }
 
-/// A scenario's text and its name: a file, or else a built-in scenario.
-pub struct Source {
-    /// Shown in messages (the path, or the built-in name).
-    pub label: String,
-    /// Names the output folder.
-    pub name: String,
-    pub text: String,
+/// What `serve --mavlink` starts on the served session once it runs: the
+/// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
+#[cfg(feature = "serve")]
+pub type Start =
+    Box<dyn FnOnce(&quatcopter_live::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
+
+/// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
+/// the vehicle on the served session.
+#[cfg(feature = "serve")]
+pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
+    #[cfg(feature = "mavlink")]
+    {
+        mavlink::for_serve(endpoints)
+    }
+    #[cfg(not(feature = "mavlink"))]
+    {
+        if endpoints.is_empty() {
+            Ok(Box::new(|_: &quatcopter_live::Handle| Ok(None)))
+        } else {
+            Err(CliError::Mavlink(
+                "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),
+            ))
+        }
+    }
 }
 
-pub fn load(scenario: &str) -> Result<Source, CliError> {
-    let path = Path::new(scenario);
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok(Source {
-            label: scenario.to_owned(),
-            name: path
-                .file_stem()
-                .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned()),
-            text,
-        }),
-        Err(source) => match builtin::get(scenario) {
-            Some(text) => Ok(Source {
-                label: format!("{scenario} (built-in)"),
-                name: scenario.to_owned(),
-                text: text.to_owned(),
-            }),
-            None => Err(CliError::Read {
-                name: scenario.to_owned(),
-                source,
-                hint: format!(
-                    " (nor is it a built-in scenario: {})",
-                    builtin::SCENARIOS
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            }),
-        },
-    }
+/// The scenario `scenario` names: a file, or else a built-in scenario.
+pub fn load(scenario: &str) -> Result<quatcopter_files::Source, CliError> {
+    load_with(scenario, &quatcopter_scenario::Limits::default())
+}
+
+/// [`load`] read within `limits.text_bytes`.
+pub fn load_with(
+    scenario: &str,
+    limits: &quatcopter_scenario::Limits,
+) -> Result<quatcopter_files::Source, CliError> {
+    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes)
+        .map_err(|e| CliError::Files(e.into()))
+}
+
+/// The scenario `scenario` names, read and validated within `limits`.
+pub fn parse(
+    scenario: &str,
+    limits: &quatcopter_scenario::Limits,
+) -> Result<(quatcopter_files::Source, quatcopter_scenario::Scenario), CliError> {
+    let source = load_with(scenario, limits)?;
+    let s = quatcopter_scenario::parse_with(&source.text, &source.label, limits)?;
+    Ok((source, s))
 }

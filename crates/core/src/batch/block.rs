@@ -296,6 +296,7 @@ impl Pilot<V> for Voltages<'_> {
     }
 
     #[inline(always)]
+    #[allow(clippy::eq_op)] // `x − x`: 0 for finite x, NaN otherwise
     fn steer(&mut self, _: M, _: V, _: &State<V>, _: &Flight<V>) -> Steering<V> {
         let n = self.voltages.len();
         let u: Vector4<V> =

@@ -66,6 +66,7 @@ impl<T: Real> State<T> {
     /// Whether every component is finite, per lane.
     #[must_use]
     #[inline(always)]
+    #[allow(clippy::eq_op)]
     pub fn finite(&self) -> T::Mask {
         // `x − x` is 0 for a finite `x` and NaN otherwise; so is their sum.
         let mut probe = T::splat(0.0);

@@ -151,6 +151,8 @@ impl<T: Real> Covariance<T> {
 
 impl Covariance<f64> {
     /// The dense matrix.
+    #[must_use]
+    #[allow(clippy::wrong_self_convention)] // 1.8 kB: by reference
     pub fn to_matrix(&self) -> SMatrix<f64, 15, 15> {
         SMatrix::from_fn(|r, c| self.get(r, c))
     }

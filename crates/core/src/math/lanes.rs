@@ -285,6 +285,7 @@ impl Real for V {
         self.test(o, |a, b| a == b)
     }
     #[inline(always)]
+    #[allow(clippy::eq_op)]
     fn finite(self) -> M {
         // `x − x` is 0 exactly for finite `x`, NaN for ±∞ and NaN.
         let mut r = [0; LANES];

@@ -413,6 +413,7 @@ impl<T: Real> PerLane<T> for Loads<T> {
 /// Whether a controller's outputs are all finite, per lane: the thrust,
 /// the torque, the rotor-speed demand and the voltages.
 #[inline(always)]
+#[allow(clippy::eq_op)]
 pub(crate) fn outputs_finite<T: Real>(
     thrust: T,
     torque: &Vector3<T>,

@@ -18,7 +18,7 @@ mod summary;
 pub use crate::time::Clock;
 pub use controller::{Controller, ControllerChoice};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
-pub use sensing::{EstimationSummary, Sensing, SensingRun};
+pub use sensing::{EstimationSummary, Readings, Sensing, SensingRun};
 pub use stepper::Run;
 pub(crate) use summary::Accumulator;
 pub use summary::Summary;

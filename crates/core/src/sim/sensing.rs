@@ -144,6 +144,7 @@ impl Sensing {
             room: in_flight,
             config: self.clone(),
             gravity,
+            readings: Readings::default(),
         };
         (lane, Ekf::new(initial, &self.estimator, noise, gravity))
     }
@@ -172,6 +173,23 @@ pub(crate) struct SensorLane {
     /// The most fixes in flight at once (a clone of the queue may hold less
     /// capacity).
     room: usize,
+    readings: Readings,
+}
+
+/// The sensors' latest readings (for front ends that show them: MAVLink's
+/// HIGHRES_IMU); `None` until a sensor has sampled.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Readings {
+    /// Gyroscope `ω_m`, rad/s, body frame.
+    pub gyro_b: Option<Vector3<f64>>,
+    /// Accelerometer specific force `f_m`, m/s², body frame.
+    pub specific_force_b: Option<Vector3<f64>>,
+    /// Barometric altitude, m (inertial z).
+    pub barometer_z: Option<f64>,
+    /// Magnetometer heading, rad.
+    pub heading: Option<f64>,
+    /// The tick of the last IMU sample.
+    pub imu_tick: u64,
 }
 
 impl SensorLane {
@@ -226,6 +244,12 @@ impl SensingRun {
     #[must_use]
     pub fn estimate(&self) -> &State {
         &self.estimate
+    }
+
+    /// The sensors' latest readings.
+    #[must_use]
+    pub fn readings(&self) -> &Readings {
+        &self.lane().readings
     }
 
     /// The filter.
@@ -359,11 +383,15 @@ impl<T: Real> SensingRun<T> {
                     && imu.lane(i)
                 {
                     let truth: State = state.pick(i);
-                    gyro.place(i, &l.gyro.measure(&truth.rates_b));
+                    let w = l.gyro.measure(&truth.rates_b);
+                    gyro.place(i, &w);
                     let f = l
                         .accelerometer
                         .measure(&truth.attitude_ib, &a_i.pick(i), l.gravity);
                     accelerometer.place(i, &f);
+                    l.readings.gyro_b = Some(w);
+                    l.readings.specific_force_b = Some(f);
+                    l.readings.imu_tick = ticks[i];
                     dt.place(i, &(l.config.ticks.imu_every as f64 * l.config.dt));
                 }
             }
@@ -431,7 +459,9 @@ impl<T: Real> SensingRun<T> {
                     && let (Some(sensor), Some(b)) =
                         (l.barometer.as_mut(), l.config.sensors.barometer)
                 {
-                    z.place(i, &sensor.measure(state.position_i.z.pick(i)));
+                    let zi = sensor.measure(state.position_i.z.pick(i));
+                    l.readings.barometer_z = Some(zi);
+                    z.place(i, &zi);
                     std.place(i, &b.noise_std);
                 }
             }
@@ -447,7 +477,9 @@ impl<T: Real> SensingRun<T> {
                     && let (Some(sensor), Some(mag)) =
                         (l.magnetometer.as_mut(), l.config.sensors.magnetometer)
                 {
-                    psi.place(i, &sensor.measure(&state.attitude_ib.pick(i)));
+                    let heading = sensor.measure(&state.attitude_ib.pick(i));
+                    l.readings.heading = Some(heading);
+                    psi.place(i, &heading);
                     std.place(i, &mag.heading_std);
                 }
             }

@@ -2,7 +2,7 @@
 //! a time, for front ends that fly a vehicle live (a server, a MAVLink
 //! vehicle, a Gymnasium environment) and change what it flies while it flies.
 
-use std::cell::OnceCell;
+use std::sync::OnceLock;
 
 use nalgebra::{Vector3, Vector4};
 
@@ -39,7 +39,7 @@ pub struct Run {
     flight: Flight<f64>,
     reference: Reference,
     signals: Signals,
-    control: OnceCell<ControlOutput>,
+    control: OnceLock<ControlOutput>,
 }
 
 /// The controller's signals of the last control step, as it gave them.
@@ -68,7 +68,7 @@ struct Flyer<'a, O: Observer> {
     sim: &'a mut Simulation,
     reference: &'a mut Reference,
     signals: &'a mut Signals,
-    control: &'a mut OnceCell<ControlOutput>,
+    control: &'a mut OnceLock<ControlOutput>,
     observer: &'a mut O,
 }
 
@@ -76,7 +76,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     #[inline(always)]
     fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
         *self.reference = self.sim.trajectory.reference(t);
-        *self.control = OnceCell::new();
+        *self.control = OnceLock::new();
         let bounded = matches!(self.sim.controller, Controller::Preset(_));
         let (voltages, saturated, finite) = match &mut self.sim.controller {
             Controller::Preset(c) => {
@@ -153,7 +153,7 @@ impl Run {
             flight,
             reference,
             signals: Signals::Output(ControlOutput::default()),
-            control: OnceCell::new(),
+            control: OnceLock::new(),
         }
     }
 
@@ -227,6 +227,12 @@ impl Run {
     #[must_use]
     pub fn estimate(&self) -> Option<&State> {
         self.flight.sensing.as_ref().map(SensingRun::estimate)
+    }
+
+    /// The sensors and filter, when the run has them.
+    #[must_use]
+    pub fn sensing(&self) -> Option<&SensingRun> {
+        self.flight.sensing.as_ref()
     }
 
     /// The reference of the last control tick.
