@@ -32,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let text = format!("{}{section}", base());
     if let Ok(s) = quatcopter_scenario::parse(&text, "fuzz-scheme.toml") {
-        let mut run = s.simulation.start(s.initial);
+        let mut run = s.simulation().start(s.initial());
         for _ in 0..20 {
             if run.step(&mut ()).is_some() {
                 break;

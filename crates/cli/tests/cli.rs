@@ -93,17 +93,19 @@ fn a_rejected_scenario_writes_nothing_and_names_the_key() {
 
 #[test]
 fn a_run_that_goes_non_finite_keeps_its_log_and_says_so() {
-    // dt = 0.5 s against a 0.05 s motor lag: RK4 is unstable and the rotor
-    // speeds blow up to infinity within a few hundred steps.
+    // A body torque of 1e9 N m from t = 1 s on a 0.025 kg m² airframe: the
+    // body rates reach 1e11 rad/s within a step and the attitude goes
+    // non-finite a few steps later (a step too long for the model is refused
+    // before flight, so the blow-up has to come from the world).
     let dir = scratch("nonfinite");
     let input = scratch("nonfinite-input.toml");
     let t = text(Path::new(&scenario("hover")))
-        .replace("dt = 0.001", "dt = 0.5")
-        .replace("duration = 30.0", "duration = 5000.0")
+        .replace("duration = 30.0", "duration = 200.0")
         .replace(
             "log_rate = 100",
             "log_rate = 2\ndivergence_distance = 1e300",
-        );
+        )
+        + "\n[[disturbance]]\nkind = \"torque\"\nframe = \"body\"\nstart = 1.0\nvalue = [1e9, 3e8, 1e9]\n";
     std::fs::write(&input, t).unwrap();
     let out = quatcopter(&[
         "run",

@@ -38,6 +38,7 @@ mod read;
 mod scenario;
 pub mod schema;
 mod set;
+mod stability;
 mod values;
 
 pub mod controller;

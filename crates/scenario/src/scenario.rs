@@ -291,6 +291,8 @@ impl Scenario {
         }
         let controller = controller::resolve(raw.controller.as_ref(), cx)?;
         let core_controller = controller::build(&controller, &core_vehicle, &core_env, &clock, cx)?;
+        let preset_motor_gain = controller.scheme.is_none().then_some(controller.motor_gain);
+        crate::stability::check(&clock, &core_vehicle, preset_motor_gain, cx)?;
         let thrust_to_weight = (core_vehicle.motor().max_speed() / hover_speed).powi(2);
         let (trajectory, built) = trajectory::resolve(&raw.trajectory, thrust_to_weight, cx)?;
         let (mission, core_trajectory) = match &raw.mission {

@@ -224,3 +224,37 @@ fn check_roll(e: &quatcopter_scenario::ScenarioError, text: &str) {
     assert_eq!(e.line, Some(line_of(text, "approach_roll")), "{e}");
     assert!(e.message.contains("times the weight"), "{e}");
 }
+
+#[test]
+fn a_step_the_motor_lag_is_unstable_at_is_refused_at_sim_dt() {
+    // Found by the property test: dt = 5 ms with t_c = 0.59 ms flew on as
+    // `ok` while the rotors reached 1e88 rad/s (RK4 on Ω̇ = −Ω/t_c is stable
+    // only for dt < 2.785 t_c).
+    let e = fails(EXAMPLE, "time_constant = 0.05", "time_constant = 0.0003");
+    check(
+        &e,
+        "sim.dt",
+        line("dt = "),
+        "0.001 s is too long a step for the motor lag of eq. (6) with t_c = 0.0003 s: RK4 is unstable beyond dt = 2.785 t_c",
+    );
+    // Just inside the edge it validates (the run is then the user's choice).
+    let ok = EXAMPLE.replace("time_constant = 0.05", "time_constant = 0.00036");
+    assert!(parse(&ok, "edge.toml").is_ok());
+}
+
+#[test]
+fn an_actuator_loop_unstable_at_the_control_period_is_refused_at_motor_gain() {
+    // (1 − e^(−T/t_c)) t_c k_m < 2: with t_c = 0.05 s and T = 1 ms, k_m = 2 000
+    // gives 1.98 (stable) and k_m = 2 100 gives 2.08 (the voltage overshoots
+    // more every period).
+    let with = |km: &str| format!("{EXAMPLE}\n[controller]\nmotor_gain = {km}\n");
+    assert!(parse(&with("2000.0"), "km.toml").is_ok());
+    let text = with("2100.0");
+    let e = parse(&text, "bad.toml").unwrap_err();
+    check(
+        &e,
+        "controller.motor_gain",
+        line_of(&text, "motor_gain"),
+        "k_m = 2100 1/s makes the actuator loop of eq. (13) unstable at a control period of 0.001 s with t_c = 0.05 s",
+    );
+}
