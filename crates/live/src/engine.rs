@@ -6,8 +6,12 @@
 //! real time × speed (simulated time = the time at the last (re)start of
 //! the clock + wall time since × speed, so it does not drift), as fast as
 //! possible (ticks in slices of [`SLICE`] wall time), or lockstep (only
-//! [`Command::Step`] advances it). When the machine cannot keep up, the
-//! clock is re-anchored rather than let run behind. Every
+//! [`Command::Step`] advances it). Steps queue, and a command that arrives
+//! while a step is queued waits behind it: it takes effect at the tick the
+//! steps before it end, however long they take on the wall clock, so the
+//! same commands in the same order give the same flight (a reset or a load
+//! cancels what waits). When the machine cannot keep up, the clock is
+//! re-anchored rather than let run behind. Every
 //! [`Options::frame_interval`] of wall time (and after every command) the
 //! thread publishes a snapshot: it replaces the latest one (an `Arc`
 //! swap), wakes [`Handle::wait_newer`] and calls every subscriber. A
@@ -64,6 +68,14 @@ pub type Subscriber = Box<dyn Fn(&Arc<Snapshot>) + Send + Sync>;
 enum Message {
     Command(Command, Answer),
     Shutdown,
+}
+
+/// Work queued in arrival order, the step being run at its front.
+enum Pending {
+    /// A step: the ticks it has left.
+    Step(u64, Answer),
+    /// A command (a step too) that arrived while a step was queued.
+    Command(Command, Answer),
 }
 
 struct Shared {
@@ -191,7 +203,7 @@ impl Engine {
             running,
             frame_interval: options.frame_interval,
             anchor: None,
-            steps: VecDeque::new(),
+            pending: VecDeque::new(),
             version: 1,
             rtf: None,
             rtf_mark: None,
@@ -249,7 +261,7 @@ struct Worker {
     running: bool,
     frame_interval: Duration,
     anchor: Option<Anchor>,
-    steps: VecDeque<(u64, Answer)>,
+    pending: VecDeque<Pending>,
     version: u64,
     rtf: Option<f64>,
     rtf_mark: Option<(Instant, f64)>,
@@ -280,7 +292,7 @@ impl Worker {
             }
             self.advance();
             self.measure();
-            let idle = !self.clock_running() && self.steps.is_empty();
+            let idle = !self.clock_running() && self.pending.is_empty();
             let every = if idle {
                 IDLE_INTERVAL
             } else {
@@ -297,7 +309,7 @@ impl Worker {
 
     /// How long to wait for a command before computing again.
     fn wait(&self) -> Duration {
-        if !self.steps.is_empty() && !self.session.run().has_ended() {
+        if !self.pending.is_empty() && !self.session.run().has_ended() {
             Duration::ZERO
         } else if self.clock_running() {
             if self.pacing == Pacing::Fastest {
@@ -314,10 +326,11 @@ impl Worker {
         self.running && self.pacing != Pacing::Lockstep && !self.session.run().has_ended()
     }
 
-    /// Runs the ticks that are due (or a slice of pending steps).
+    /// Runs the ticks that are due (or a slice of the queued step, then,
+    /// once it is done, the commands that waited behind it).
     fn advance(&mut self) {
         let start = Instant::now();
-        if let Some((left, _)) = self.steps.front_mut() {
+        if let Some(Pending::Step(left, _)) = self.pending.front_mut() {
             let mut going = true;
             while *left > 0 && going && start.elapsed() < SLICE {
                 for _ in 0..(*left).min(256) {
@@ -329,7 +342,9 @@ impl Worker {
                 }
             }
             if *left == 0 || !going {
-                let (_, answer) = self.steps.pop_front().expect("a step");
+                let Some(Pending::Step(_, answer)) = self.pending.pop_front() else {
+                    unreachable!("a step is at the front")
+                };
                 let run = self.session.run();
                 let reply = Reply::Stepped {
                     tick: run.tick(),
@@ -337,6 +352,12 @@ impl Worker {
                 };
                 self.answered.push((answer, Ok(reply)));
                 self.dirty = true;
+                while let Some(Pending::Command(..)) = self.pending.front() {
+                    let Some(Pending::Command(c, answer)) = self.pending.pop_front() else {
+                        unreachable!("a command is at the front")
+                    };
+                    self.apply(c, answer);
+                }
             }
             return;
         }
@@ -431,7 +452,33 @@ impl Worker {
         self.rtf = None;
     }
 
+    /// A command as it arrives: a reset or a load cancels what is queued;
+    /// anything else waits behind a queued step, or is applied now.
     fn handle(&mut self, command: Command, answer: Answer) {
+        self.dirty = true;
+        match command {
+            Command::Reset | Command::Load(_) => {
+                for p in self.pending.drain(..) {
+                    let (name, a) = match p {
+                        Pending::Step(_, a) => ("step", a),
+                        Pending::Command(c, a) => (c.name(), a),
+                    };
+                    let e = CommandError::refused(name, "cancelled by a reset");
+                    self.answered.push((a, Err(e)));
+                }
+                self.restart_clock();
+                let result = self.session.apply(command);
+                self.answered.push((answer, result));
+            }
+            other if !self.pending.is_empty() => {
+                self.pending.push_back(Pending::Command(other, answer));
+            }
+            other => self.apply(other, answer),
+        }
+    }
+
+    /// Applies a command now (a step: starts it, at the queue's front).
+    fn apply(&mut self, command: Command, answer: Answer) {
         let name = command.name();
         self.dirty = true;
         let result = match command {
@@ -485,17 +532,9 @@ impl Worker {
                 } else {
                     self.running = false;
                     self.restart_clock();
-                    self.steps.push_back((ticks, answer));
+                    self.pending.push_front(Pending::Step(ticks, answer));
                     return;
                 }
-            }
-            Command::Reset | Command::Load(_) => {
-                for (_, a) in self.steps.drain(..) {
-                    let e = CommandError::refused("step", "cancelled by a reset");
-                    self.answered.push((a, Err(e)));
-                }
-                self.restart_clock();
-                self.session.apply(command)
             }
             other => self.session.apply(other),
         };

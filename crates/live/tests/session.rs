@@ -592,3 +592,59 @@ fn engine_in_lockstep_steps_on_request_and_answers_every_command() {
     let e = live.request(Command::Hold).unwrap_err();
     assert!(e.message.contains("stopped"), "{e}");
 }
+
+#[test]
+fn engine_in_lockstep_applies_a_command_sent_behind_a_step_after_it() {
+    // Sent without waiting: a long step, a push, a short step. The push
+    // comes into effect at the tick the first step ends — however long
+    // that step takes on the wall clock — so the flight is the one of a
+    // session stepped by hand in the same order, bit for bit.
+    let push = || Command::Push {
+        kind: quatcopter_live::PushKind::Force,
+        frame: quatcopter_live::PushFrame::Inertial,
+        value: [2.0, 0.0, 0.0],
+        duration: 0.5,
+    };
+    let engine = Engine::spawn(
+        session(HOVER),
+        Options {
+            pacing: Pacing::Lockstep,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let live = engine.handle();
+    let (tx, rx) = std::sync::mpsc::channel();
+    for (label, c) in [
+        ("step", Command::Step { ticks: 100_000 }),
+        ("push", push()),
+        ("step", Command::Step { ticks: 2_000 }),
+    ] {
+        let tx = tx.clone();
+        live.submit(c, Box::new(move |r| tx.send((label, r)).unwrap()));
+    }
+    let answers: Vec<_> = (0..3)
+        .map(|_| rx.recv_timeout(std::time::Duration::from_secs(60)).unwrap())
+        .collect();
+    let order: Vec<_> = answers.iter().map(|(l, _)| *l).collect();
+    assert_eq!(order, ["step", "push", "step"]);
+    assert!(matches!(
+        answers[2].1,
+        Ok(Reply::Stepped { tick: 102_000, .. })
+    ));
+    let got = live.latest();
+    assert_eq!(got.tick, 102_000);
+
+    let mut by_hand = session(HOVER);
+    ticks(&mut by_hand, 100_000);
+    ok(&mut by_hand, push());
+    ticks(&mut by_hand, 2_000);
+    let want = by_hand.run().state();
+    assert_eq!(got.vehicle.position_i, <[f64; 3]>::from(want.position_i));
+    assert_eq!(got.vehicle.velocity_i, <[f64; 3]>::from(want.velocity_i));
+    // And the push did move it east.
+    let mut unpushed = session(HOVER);
+    ticks(&mut unpushed, 102_000);
+    let dx = want.position_i.x - unpushed.run().state().position_i.x;
+    assert!(dx > 0.01, "{dx}");
+}
