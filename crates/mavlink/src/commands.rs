@@ -110,25 +110,23 @@ impl Protocol {
         then: Then,
         result: Result<Reply, CommandError>,
     ) {
+        // A follow-up (arming in a selected mission or take-off mode
+        // starts it) is run before the COMMAND_ACK, which then shows it.
+        let follow_up = |what| Ctx::FollowedUp { to, command, what };
         match result {
-            Ok(_) => {
-                self.ack(to, command, MavResult::MAV_RESULT_ACCEPTED);
-                match then {
-                    Then::Nothing => {}
-                    Then::StartMission => {
-                        self.submit(Command::StartMission, Ctx::Quiet { what: "mission" });
-                    }
-                    Then::Takeoff => {
-                        self.submit(
-                            Command::Takeoff { altitude: None },
-                            Ctx::Quiet { what: "takeoff" },
-                        );
-                    }
-                    Then::SayCurrent => {
-                        self.last_current_changed();
-                    }
+            Ok(_) => match then {
+                Then::Nothing => self.ack(to, command, MavResult::MAV_RESULT_ACCEPTED),
+                Then::StartMission => {
+                    self.submit(Command::StartMission, follow_up("mission"));
                 }
-            }
+                Then::Takeoff => {
+                    self.submit(Command::Takeoff { altitude: None }, follow_up("takeoff"));
+                }
+                Then::SayCurrent => {
+                    self.ack(to, command, MavResult::MAV_RESULT_ACCEPTED);
+                    self.last_current_changed();
+                }
+            },
             Err(e) => self.deny(to, command, &e.to_string()),
         }
     }

@@ -9,6 +9,14 @@
 //! (MISSION_*), offboard setpoints, TIMESYNC. Telemetry follows the
 //! snapshots' simulated clock ([`crate::telemetry`]).
 //!
+//! **Answers follow their effect**: the live session answers a command
+//! once the snapshot that shows its effect is out, and the protocol takes
+//! that snapshot in (its telemetry, MISSION_ITEM_REACHED, STATUSTEXTs
+//! sent) before it answers. So a COMMAND_ACK (a lockstep step's too)
+//! comes after everything the command caused, and whatever a client sends
+//! once it has the answer is handled against the state the command left:
+//! in lockstep, the same messages in the same order fly the same flight.
+//!
 //! **Failsafes**: an offboard setpoint stream that stops makes the vehicle
 //! hold after `COM_OF_LOSS_T` simulated seconds (the live autopilot's
 //! setpoint timeout); the vehicle says so in a STATUSTEXT. A link loss — no
@@ -25,7 +33,7 @@ use std::time::{Duration, Instant};
 use mavlink::MavHeader;
 use mavlink::dialects::common::{
     MISSION_ITEM_INT_DATA, MISSION_ITEM_REACHED_DATA, MavCmd, MavMessage, MavMissionType,
-    MavParamType, MavSeverity, MissionState, STATUSTEXT_DATA, TIMESYNC_DATA,
+    MavParamType, MavResult, MavSeverity, MissionState, STATUSTEXT_DATA, TIMESYNC_DATA,
 };
 use quatcopter_live::{Command, CommandError, Handle, LandedState, Reply, Setpoint, Snapshot};
 
@@ -77,9 +85,16 @@ pub(crate) enum Ctx {
         command: MavCmd,
         then: Then,
     },
-    /// A command of the vehicle's own (a failsafe, a follow-up): errors
-    /// become a STATUSTEXT.
+    /// A command of the vehicle's own (a failsafe): errors become a
+    /// STATUSTEXT.
     Quiet { what: &'static str },
+    /// The follow-up of `command`, accepted: its error becomes a
+    /// STATUSTEXT, then `command`'s COMMAND_ACK (accepted) goes out.
+    FollowedUp {
+        to: From,
+        command: MavCmd,
+        what: &'static str,
+    },
     /// PARAM_REQUEST_LIST.
     ParamList { to: From },
     /// PARAM_REQUEST_READ by index or id (to every client when
@@ -244,7 +259,10 @@ impl Protocol {
             Event::Closed { link } => {
                 self.links.remove(&link);
             }
-            Event::Answer(a) => self.answered(a.ctx, a.result),
+            Event::Answer(a) => {
+                self.catch_up();
+                self.answered(a.ctx, a.result);
+            }
         }
     }
 
@@ -479,6 +497,12 @@ impl Protocol {
                     self.say(MavSeverity::MAV_SEVERITY_WARNING, &format!("{what}: {e}"));
                 }
             }
+            Ctx::FollowedUp { to, command, what } => {
+                if let Err(e) = result {
+                    self.say(MavSeverity::MAV_SEVERITY_WARNING, &format!("{what}: {e}"));
+                }
+                self.ack(to, command, MavResult::MAV_RESULT_ACCEPTED);
+            }
             Ctx::ParamList { to } => self.param_list_answered(to, result),
             Ctx::ParamRead {
                 to,
@@ -509,7 +533,9 @@ impl Protocol {
         self.heartbeat_sim = self.snap.time;
     }
 
-    fn tick(&mut self) {
+    /// Takes the newest snapshot in: telemetry due, items reached, the
+    /// run's end, lapsed setpoints.
+    fn catch_up(&mut self) {
         let latest = self.live.latest();
         if latest.version != self.snap.version {
             let fresh = latest.session != self.snap.session;
@@ -519,6 +545,10 @@ impl Protocol {
             }
             self.on_snapshot();
         }
+    }
+
+    fn tick(&mut self) {
+        self.catch_up();
         if self.heartbeat_wall.elapsed() >= Duration::from_secs(1)
             || self.snap.time - self.heartbeat_sim >= 1.0
             || self.snap.time < self.heartbeat_sim

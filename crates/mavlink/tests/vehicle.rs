@@ -285,24 +285,11 @@ fn heartbeat_arm_take_off_fly_a_mission_land_in_lockstep() {
         MavResult::MAV_RESULT_ACCEPTED
     );
     assert_eq!(heartbeat_mode(&c).0, Some(Px4Mode::Mission));
+    // Stepped a second at a time: the items reached in a step are said
+    // before the step's COMMAND_ACK.
     let mut reached = Vec::new();
     for _ in 0..60 {
-        c.send(&MavMessage::COMMAND_LONG(
-            mavlink::dialects::common::COMMAND_LONG_DATA {
-                param1: 1.0,
-                param2: 0.0,
-                param3: 0.0,
-                param4: 0.0,
-                param5: 0.0,
-                param6: 0.0,
-                param7: 0.0,
-                command: MavCmd::MAV_CMD_USER_1,
-                target_system: SYSTEM,
-                target_component: 1,
-                confirmation: 0,
-            },
-        ));
-        for m in c.drain(Duration::from_millis(150)) {
+        for m in c.step(1.0) {
             if let MavMessage::MISSION_ITEM_REACHED(r) = m {
                 reached.push(r.seq);
             }
@@ -480,17 +467,23 @@ fn parameters_are_read_and_tuned_live() {
     ));
     let mut seen = std::collections::BTreeSet::new();
     let mut count = 0;
-    for m in c.drain(Duration::from_millis(500)) {
+    let all = c.wait(S, |m| {
         if let MavMessage::PARAM_VALUE(v) = m {
             count = v.param_count;
             seen.insert(v.param_index);
         }
-    }
+        (count > 0 && seen.len() >= usize::from(count)).then_some(())
+    });
+    assert!(all.is_some(), "{} of {count} parameters came", seen.len());
     assert!(count >= 25, "{count}");
-    assert_eq!(seen.len(), usize::from(count));
+    assert_eq!(seen, (0..count).collect());
 }
 
 fn position_setpoint(c: &mut Client, ned: [f32; 3]) {
+    setpoint_in(c, MavFrame::MAV_FRAME_LOCAL_NED, ned);
+}
+
+fn setpoint_in(c: &mut Client, frame: MavFrame, ned: [f32; 3]) {
     let ignore = P::POSITION_TARGET_TYPEMASK_VX_IGNORE
         | P::POSITION_TARGET_TYPEMASK_VY_IGNORE
         | P::POSITION_TARGET_TYPEMASK_VZ_IGNORE
@@ -515,7 +508,7 @@ fn position_setpoint(c: &mut Client, ned: [f32; 3]) {
             type_mask: ignore,
             target_system: SYSTEM,
             target_component: 1,
-            coordinate_frame: MavFrame::MAV_FRAME_LOCAL_NED,
+            coordinate_frame: frame,
         },
     ));
 }
@@ -550,9 +543,9 @@ fn offboard_flies_streamed_setpoints_and_holds_when_they_stop() {
         (p[0] - 5.0).abs() < 0.05 && p[1].abs() < 0.05 && (p[2] + 2.5).abs() < 0.05,
         "{p:?}"
     );
-    // The client stops: after COM_OF_LOSS_T (1 s) the vehicle holds.
-    c.step(1.5);
-    let text = c.text();
+    // The client stops: after COM_OF_LOSS_T (1 s) the vehicle holds, and
+    // says so during the step.
+    let text = texts(&c.step(1.5));
     assert!(text.contains("Failsafe"), "{text}");
     assert_eq!(heartbeat_mode(&c).0, Some(Px4Mode::Hold));
     c.step(5.0);
@@ -561,6 +554,42 @@ fn offboard_flies_streamed_setpoints_and_holds_when_they_stop() {
         (q[0] - 5.0).abs() < 0.1 && (q[2] + 2.5).abs() < 0.1,
         "{q:?}"
     );
+}
+
+#[test]
+fn lockstep_flies_the_same_messages_to_the_same_state_bit_for_bit() {
+    // Setpoints 1 m north of wherever the vehicle is when each arrives
+    // (LOCAL_OFFSET_NED): each is read against the state the step before
+    // it left, so two flights of the same messages end in the same state.
+    let fly = || {
+        let r = rig(ground_session(), Pacing::Lockstep);
+        let mut c = Client::new(r.addr);
+        c.command(
+            MavCmd::MAV_CMD_COMPONENT_ARM_DISARM,
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        );
+        c.command(MavCmd::MAV_CMD_NAV_TAKEOFF, NAN7);
+        c.step(3.0);
+        let north = |c: &mut Client| {
+            setpoint_in(c, MavFrame::MAV_FRAME_LOCAL_OFFSET_NED, [1.0, 0.0, 0.0]);
+            c.step(0.05);
+        };
+        north(&mut c);
+        assert_eq!(
+            c.command(
+                MavCmd::MAV_CMD_DO_SET_MODE,
+                [1.0, 6.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            ),
+            MavResult::MAV_RESULT_ACCEPTED
+        );
+        for _ in 0..60 {
+            north(&mut c);
+        }
+        local_position(&mut c)
+    };
+    let (a, b) = (fly(), fly());
+    assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{a:?} vs {b:?}");
+    assert!(a[0] > 0.5, "it flew north: {a:?}");
 }
 
 #[test]

@@ -182,6 +182,13 @@ impl Client {
 
     /// Sends a COMMAND_LONG and waits for its COMMAND_ACK.
     pub fn command(&mut self, command: MavCmd, p: [f32; 7]) -> MavResult {
+        self.command_told(command, p).0
+    }
+
+    /// Sends a COMMAND_LONG and waits for its COMMAND_ACK: the result, and
+    /// every message that came before it (what the command caused comes
+    /// before its answer).
+    pub fn command_told(&mut self, command: MavCmd, p: [f32; 7]) -> (MavResult, Vec<MavMessage>) {
         self.send(&MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
             param1: p[0],
             param2: p[1],
@@ -195,19 +202,27 @@ impl Client {
             target_component: 1,
             confirmation: 0,
         }));
-        self.wait(Duration::from_secs(20), |m| match m {
-            MavMessage::COMMAND_ACK(a) if a.command == command => Some(a.result),
-            _ => None,
-        })
-        .unwrap_or_else(|| panic!("no COMMAND_ACK for {command:?}"))
+        let mut before = Vec::new();
+        let result = self
+            .wait(Duration::from_secs(20), |m| match m {
+                MavMessage::COMMAND_ACK(a) if a.command == command => Some(a.result),
+                _ => {
+                    before.push(m.clone());
+                    None
+                }
+            })
+            .unwrap_or_else(|| panic!("no COMMAND_ACK for {command:?}"));
+        (result, before)
     }
 
-    /// Lockstep: advances the simulation `s` seconds.
-    pub fn step(&mut self, s: f32) {
-        assert_eq!(
-            self.command(MavCmd::MAV_CMD_USER_1, [s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-            MavResult::MAV_RESULT_ACCEPTED
-        );
+    /// Lockstep: advances the simulation `s` seconds; returns what the
+    /// vehicle said while it ran (everything before the step's
+    /// COMMAND_ACK).
+    pub fn step(&mut self, s: f32) -> Vec<MavMessage> {
+        let (result, told) =
+            self.command_told(MavCmd::MAV_CMD_USER_1, [s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(result, MavResult::MAV_RESULT_ACCEPTED);
+        told
     }
 
     /// Reads away whatever has arrived.
@@ -262,3 +277,19 @@ impl Client {
 }
 
 pub const NAN7: [f32; 7] = [f32::NAN; 7];
+
+/// The STATUSTEXTs among `messages`, their chunks put together, one a line.
+pub fn texts(messages: &[MavMessage]) -> String {
+    let mut out = String::new();
+    for m in messages {
+        if let MavMessage::STATUSTEXT(t) = m {
+            let bytes: &[u8] = &t.text[..];
+            let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+            out.push_str(&String::from_utf8_lossy(&bytes[..end]));
+            if t.id == 0 || end < 50 {
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
