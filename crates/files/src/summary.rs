@@ -66,7 +66,7 @@ impl SummaryFile {
         let stop_reason = match outcome.status {
             Status::Completed => None,
             Status::NonFinite { time } => Some(format!(
-                "the state went non-finite in the step ending at t = {time} s; the log ends at the last finite state"
+                "the state (in the step ending at t = {time} s) or the controller's output (at t = {time} s) went non-finite; the log ends at the last finite state, with the control last applied"
             )),
             Status::Diverged {
                 time,

@@ -121,7 +121,9 @@ fn quat(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 4] {
 fn status_view(status: Status) -> StatusView {
     let message = match status {
         Status::Completed => None,
-        Status::NonFinite { time } => Some(format!("the state went non-finite at t = {time:.3} s")),
+        Status::NonFinite { time } => Some(format!(
+            "the state or the controller's output went non-finite at t = {time:.3} s"
+        )),
         Status::Diverged {
             time,
             position_error,

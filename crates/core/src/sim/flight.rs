@@ -272,7 +272,8 @@ impl<T: Real> Flight<T> {
             if !healthy {
                 applied = applied.component_mul(&self.health);
             }
-            self.voltages = choose(control, applied, self.voltages);
+            // A non-finite output is never applied (it ends the run below).
+            self.voltages = choose(control & out.finite, applied, self.voltages);
             let error = norm(&(self.state.position_i - out.position_d));
             self.acc
                 .control(control, error, out.tracked, out.saturated | clipped);

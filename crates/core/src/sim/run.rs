@@ -18,8 +18,10 @@ use crate::vehicle::Vehicle;
 pub enum Status {
     /// It reached the end of its duration.
     Completed,
-    /// The state went non-finite in the step ending at `time` [s]; the run
-    /// stopped at the last finite state.
+    /// The state went non-finite in the step ending at `time` (s), or the
+    /// controller's output at the control step at `time` (never applied);
+    /// the run stopped at the last finite state, its last sample showing
+    /// the control last applied.
     NonFinite {
         /// s.
         time: f64,

@@ -83,14 +83,20 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
                 let o = c.law().compute(&Target::from(&*self.reference), sensed);
                 let finite =
                     outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages);
-                *self.signals = Signals::Cascade(o);
+                // A non-finite output ends the run unapplied: the last
+                // sample keeps the signals last applied.
+                if finite {
+                    *self.signals = Signals::Cascade(o);
+                }
                 (o.voltages, o.saturated, finite)
             }
             Controller::Scheme(s) => {
                 let c = s.compute(t, self.reference, sensed);
                 let finite =
                     outputs_finite(c.thrust_d, &c.torque_d, &c.rotor_speeds_d, &c.voltages);
-                *self.signals = Signals::Output(c);
+                if finite {
+                    *self.signals = Signals::Output(c);
+                }
                 (c.voltages, c.saturated, finite)
             }
         };
