@@ -1,7 +1,7 @@
 //! Parameter checks: the bottom layer every validated type builds on.
 //!
 //! A [`ParamError`] names the offending field as scenario files name it;
-//! [`positive`] and [`non_negative`] are the range checks most parameters
+//! `positive` and `non_negative` are the range checks most parameters
 //! share.
 
 /// A parameter that is out of its physical range.

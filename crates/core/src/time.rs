@@ -15,7 +15,7 @@ pub struct Clock {
 }
 
 impl Clock {
-    /// A clock of step `dt` [s] for `duration` [s], logging `log_rate` rows
+    /// A clock of step `dt` (s) for `duration` (s), logging `log_rate` rows
     /// per simulated second and running the controller `control_rate` times a
     /// second (`None`: every step).
     ///

@@ -19,7 +19,7 @@ pub enum AttitudeError {
     Paper,
 }
 
-/// The attitude error `e` [rad] of `q` from `q_d`, as `kind` measures it.
+/// The attitude error `e` (rad) of `q` from `q_d`, as `kind` measures it.
 ///
 /// ```
 /// # use quatcopter_core::control::{AttitudeError, attitude_error};

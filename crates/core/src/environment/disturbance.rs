@@ -25,7 +25,7 @@ pub enum DisturbanceFrame {
     Body,
 }
 
-/// A force or torque `value` applied from `start` [s] for `duration` [s]
+/// A force or torque `value` applied from `start` (s) for `duration` (s)
 /// (a pulse), or from `start` on (a step, `duration = None`). It acts over
 /// the physics steps whose midpoint lies in `[start, start + duration)`,
 /// held over each such step; a pulse shorter than `dt` acts for one step.
@@ -80,7 +80,7 @@ impl Disturbance {
         t + 0.5 * dt >= self.start && t + 0.5 * dt < end
     }
 
-    /// Whether it has stopped acting by time `t` [s] (a step never does).
+    /// Whether it has stopped acting by time `t` (s) (a step never does).
     #[must_use]
     pub fn ended_by(&self, t: f64) -> bool {
         self.duration.is_some_and(|d| self.start + d < t)

@@ -73,7 +73,7 @@ impl Environment {
         self.wind = wind;
     }
 
-    /// Adds a disturbance, dropping those that ended before time `now` [s].
+    /// Adds a disturbance, dropping those that ended before time `now` (s).
     pub fn add_disturbance(&mut self, disturbance: Disturbance, now: f64) {
         self.disturbances.retain(|d| !d.ended_by(now));
         self.disturbances.push(disturbance);

@@ -18,7 +18,7 @@ use super::vector::{conjugate, from_rotation_vector, norm, parts, qmul, up_compo
 /// radians (half the rotation angle, along the rotation axis). Computed as
 /// `atan2(‖q_v‖, q_w)`, equal to `acos(q_w)` on unit quaternions and exact to
 /// rounding near `q_w = ±1`, where `acos` loses half its digits (the
-/// project's [`atan2`](super::trig::atan2), for `f64` and lanes alike).
+/// project's [`atan2`], for `f64` and lanes alike).
 ///
 /// ```
 /// # use quatcopter_core::math::quaternion::paper_ln;

@@ -27,7 +27,7 @@ fn read(s: &[f64], at: usize, width: usize) -> [f64; 4] {
 }
 
 impl Scheme {
-    /// One control step at time `time` [s]: the blocks in order, then the
+    /// One control step at time `time` (s): the blocks in order, then the
     /// unit delays take their inputs. Returns the output block's signals as
     /// a [`ControlOutput`]:
     ///

@@ -83,7 +83,7 @@ type Source = (usize, usize, usize);
 const ZERO: usize = 0;
 
 impl Scheme {
-    /// Checks and builds `spec` for a control period `dt` [s].
+    /// Checks and builds `spec` for a control period `dt` (s).
     ///
     /// # Errors
     /// A [`SchemeError`] naming the block and port: a duplicate or reserved

@@ -14,12 +14,59 @@
 //! every signal. [`Scheme::compute`] then evaluates the blocks in that order
 //! once per control step: a `match` per block, no allocation, no I/O.
 //!
+//! A scheme built in code (as the scenario crate builds one from
+//! `[controller.scheme]`): a `constant` block holding every motor at the
+//! hover voltage `u = Ω_h / Ω_idle` (eq. 6 at rest: `Ω = Ω_idle u`), wired
+//! to the output. Open loop, a vehicle at rest at the hover speed stays at
+//! rest:
+//!
+//! ```
+//! use quatcopter_core::dynamics::State;
+//! use quatcopter_core::environment::Environment;
+//! use quatcopter_core::scheme::{
+//!     Block, BlockSpec, Endpoint, PortType, Scheme, SchemeSpec, Value, Wire,
+//! };
+//! use quatcopter_core::sim::{Clock, Simulation, Status};
+//! use quatcopter_core::trajectory::{Hover, Trajectory};
+//! use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+//! use nalgebra::Vector3;
+//!
+//! let vehicle = Vehicle::new(1.0, Vector3::new(0.025, 0.025, 0.03),
+//!     RotorGeometry::new(0.17, 0.17, 5e-6, 1e-7).unwrap(),
+//!     Motor::from_time_constant(1000.0, 0.05).unwrap()).unwrap();
+//! let earth = Environment::default();
+//! let omega = vehicle.hover_speed(earth.gravity());
+//! let u = omega / 1000.0;
+//! let end = |s: &str| Endpoint::parse(s).unwrap();
+//! let spec = SchemeSpec {
+//!     blocks: vec![
+//!         BlockSpec {
+//!             name: "hold".into(),
+//!             block: Block::Constant(Value { ty: PortType::Vector4, data: [u; 4] }),
+//!         },
+//!         BlockSpec { name: "out".into(), block: Block::Output },
+//!     ],
+//!     wires: vec![Wire { from: end("hold.out"), to: end("out.voltages") }],
+//!     probes: vec![],
+//! };
+//! let scheme = Scheme::build(&spec).unwrap();
+//! let start = Vector3::new(0.0, 0.0, 2.0);
+//! let hover = Trajectory::Hover(Hover { position: start, yaw: 0.0 });
+//! let clock = Clock::new(0.001, 2.0, 10.0, None).unwrap();
+//! let sim = Simulation::new(vehicle, earth, Box::new(scheme), hover, clock, 50.0, None)
+//!     .unwrap();
+//! let outcome = sim.run(State::at_rest(start, omega), &mut ());
+//! assert_eq!(outcome.status, Status::Completed);
+//! assert!(outcome.summary.max_position_error.unwrap() < 1e-9);
+//! assert!(outcome.summary.max_tilt < 1e-12);
+//! ```
+//!
 //! - [`types`]: port types and the signal buffer layout;
 //! - [`block`]: every block kind, its ports and its typing rule;
 //! - [`library`]: the blocks' laws, by family, each tested;
 //! - [`graph`]: building (validation, order, buffer);
 //! - [`preset`]: the preset cascade as a scheme;
-//! - [`eval`]: one control step;
+//! - `eval`: one control step;
 //! - `params`: the tunable numbers, read and set while it flies.
 
 pub mod block;

@@ -59,7 +59,7 @@ pub struct Accelerometer {
 }
 
 impl Accelerometer {
-    /// An accelerometer sampled at `rate` [Hz], its noise drawn from `seed`
+    /// An accelerometer sampled at `rate` (Hz), its noise drawn from `seed`
     /// on streams [`streams::ACCELEROMETER_NOISE`] and
     /// [`streams::ACCELEROMETER_BIAS`].
     #[must_use]

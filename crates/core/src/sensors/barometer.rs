@@ -40,7 +40,7 @@ impl Barometer {
         }
     }
 
-    /// One sample of the true altitude `z` [m].
+    /// One sample of the true altitude `z` (m).
     #[inline]
     pub fn measure(&mut self, z: f64) -> f64 {
         z + self.std * self.noise.normal()

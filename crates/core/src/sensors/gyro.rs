@@ -39,7 +39,7 @@ pub struct Gyro {
 }
 
 impl Gyro {
-    /// A gyroscope sampled at `rate` [Hz], its noise drawn from `seed` on
+    /// A gyroscope sampled at `rate` (Hz), its noise drawn from `seed` on
     /// streams [`streams::GYRO_NOISE`] and [`streams::GYRO_BIAS`].
     #[must_use]
     pub fn new(params: &GyroParams, rate: f64, seed: u64) -> Self {

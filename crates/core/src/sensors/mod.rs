@@ -14,7 +14,7 @@
 //!
 //! ## Discretisation
 //! A datasheet gives white noise as a density `N` [unit/√Hz]; sampled at
-//! `f_s` [Hz] (one sample per `Δ = 1/f_s`) its per-sample standard deviation
+//! `f_s` (Hz) (one sample per `Δ = 1/f_s`) its per-sample standard deviation
 //! is `σ_d = N √f_s` (so that the variance of its integral over `Δ`,
 //! `σ_d² Δ²`, is `N² Δ`). A bias random walk of density `K`
 //! [unit/s/√Hz = unit/√s] steps as `b_{k+1} = b_k + K √Δ n_k`, `n_k ~ N(0, 1)`,

@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 /// Per-sample standard deviation of white noise of density `density`
-/// [unit/√Hz] sampled at `rate` [Hz]: `σ_d = N √f_s`.
+/// (unit/√Hz) sampled at `rate` (Hz): `σ_d = N √f_s`.
 ///
 /// ```
 /// # use quatcopter_core::sensors::discrete_std;
@@ -68,7 +68,7 @@ pub struct ImuNoise {
 impl ImuNoise {
     /// Noise of density `density` [unit/√Hz] and bias random walk
     /// `random_walk` [unit/s/√Hz], starting at `initial_bias` [unit],
-    /// sampled at `rate` [Hz], drawn from the two sources given.
+    /// sampled at `rate` (Hz), drawn from the two sources given.
     #[must_use]
     pub fn new(
         density: f64,

@@ -23,7 +23,7 @@ pub enum Controller {
 }
 
 impl Controller {
-    /// One control step at `time` [s]: the voltages (and the logged signals)
+    /// One control step at `time` (s): the voltages (and the logged signals)
     /// for `reference` from the sensed `state`.
     #[inline]
     pub fn compute(&mut self, time: f64, reference: &Reference, state: &State) -> ControlOutput {

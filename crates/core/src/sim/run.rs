@@ -18,21 +18,21 @@ use crate::vehicle::Vehicle;
 pub enum Status {
     /// It reached the end of its duration.
     Completed,
-    /// The state went non-finite in the step ending at `time` [s]; the run
+    /// The state went non-finite in the step ending at `time` (s); the run
     /// stopped at the last finite state.
     NonFinite {
         /// s.
         time: f64,
     },
     /// The distance from the desired position exceeded the divergence limit
-    /// at `time` [s]; the run stopped there.
+    /// at `time` (s); the run stopped there.
     Diverged {
         /// s.
         time: f64,
         /// `‖r − r_d‖` then, m.
         position_error: f64,
     },
-    /// The vehicle hit the ground too fast or too tilted at `time` [s]
+    /// The vehicle hit the ground too fast or too tilted at `time` (s)
     /// (limits in [`Ground`](crate::dynamics::Ground)); the run stopped there.
     Crashed {
         /// s.
@@ -297,6 +297,43 @@ impl Simulation {
     ///
     /// Deterministic: the same simulation and initial state give the same
     /// samples, bit for bit.
+    ///
+    /// Hover is an equilibrium of the plant and the cascade: a vehicle at
+    /// rest on the hover point with every rotor at `Ω = √(m g / 4k)` stays
+    /// there (eqs. 3–6 balance, the errors of eqs. 8–9 are zero):
+    ///
+    /// ```
+    /// use quatcopter_core::control::CascadeConfig;
+    /// use quatcopter_core::dynamics::State;
+    /// use quatcopter_core::environment::Environment;
+    /// use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
+    /// use quatcopter_core::trajectory::{Hover, Trajectory};
+    /// use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+    /// use nalgebra::Vector3;
+    ///
+    /// let vehicle = Vehicle::new(1.0, Vector3::new(0.025, 0.025, 0.03),
+    ///     RotorGeometry::new(0.17, 0.17, 5e-6, 1e-7).unwrap(),
+    ///     Motor::from_time_constant(1000.0, 0.05).unwrap()).unwrap();
+    /// let earth = Environment::default();
+    /// let point = Vector3::new(1.0, -0.5, 2.0);
+    /// let hover = Trajectory::Hover(Hover { position: point, yaw: 0.0 });
+    /// let clock = Clock::new(0.001, 10.0, 100.0, None).unwrap(); // 1 ms, 10 s, 100 Hz log
+    /// let sim = Simulation::new(vehicle.clone(), earth.clone(), CascadeConfig::paper(),
+    ///     hover, clock, 50.0, None).unwrap();
+    ///
+    /// let omega = (1.0 * earth.gravity() / (4.0 * 5e-6)).sqrt(); // 700.4 rad/s
+    /// assert_eq!(omega, vehicle.hover_speed(earth.gravity()));
+    /// let mut worst: f64 = 0.0;
+    /// let mut rows = 0;
+    /// let outcome = sim.run(State::at_rest(point, omega), &mut |s: &Sample<'_>| {
+    ///     worst = worst.max((s.state.position_i - point).norm());
+    ///     rows += 1;
+    /// });
+    /// assert_eq!(outcome.status, Status::Completed);
+    /// assert_eq!(rows, 1001); // t = 0 to 10 s inclusive
+    /// assert!(worst < 1e-9, "drifted {worst} m");
+    /// assert!((outcome.summary.max_rotor_speed - omega).abs() < 1e-9 * omega);
+    /// ```
     pub fn run(&self, initial: State, observer: &mut impl Observer) -> Outcome {
         let mut run = Run::new(self.clone(), initial);
         while run.step(observer).is_none() {}

@@ -46,8 +46,8 @@ lanes_fields!(Circle {
 });
 
 impl Circle {
-    /// A circle of `radius` [m] about `center` [m] at `altitude` [m], once
-    /// round every `period` [s], counter-clockwise seen from above.
+    /// A circle of `radius` (m) about `center` (m) at `altitude` (m), once
+    /// round every `period` (s), counter-clockwise seen from above.
     ///
     /// # Errors
     /// `trajectory.radius` or `trajectory.period` when not finite and

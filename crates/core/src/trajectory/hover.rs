@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 
 use super::PathPoint;
 
-/// Hover at `position` [m] with yaw `yaw` [rad].
+/// Hover at `position` (m) with yaw `yaw` (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hover {
     /// m, inertial.

@@ -119,7 +119,7 @@ impl Mission {
         self.takeoff.as_ref().map_or(0.0, |(d, _)| *d)
     }
 
-    /// The reference at `t` [s].
+    /// The reference at `t` (s).
     #[must_use]
     pub fn sample(&self, t: f64) -> Reference {
         if let Some((at, segment)) = &self.landing

@@ -171,7 +171,7 @@ pub enum Trajectory {
 }
 
 impl Trajectory {
-    /// The reference at time `t` [s].
+    /// The reference at time `t` (s).
     #[must_use]
     #[inline]
     pub fn reference(&self, t: f64) -> Reference {

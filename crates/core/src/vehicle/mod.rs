@@ -30,7 +30,7 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Builds a vehicle from its mass `m` [kg], the diagonal of its inertia
+    /// Builds a vehicle from its mass `m` (kg), the diagonal of its inertia
     /// matrix `I` in the body frame [kg·m²], its rotors and its motors.
     ///
     /// # Errors

@@ -20,7 +20,7 @@ pub struct Motor {
 
 impl Motor {
     /// A motor given by its idle speed `Ω_idle` [rad/s] and time constant
-    /// `t_c` [s].
+    /// `t_c` (s).
     ///
     /// # Errors
     /// A [`ParamError`] naming `motor.idle_speed` or `motor.time_constant`

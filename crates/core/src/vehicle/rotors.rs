@@ -43,7 +43,7 @@ pub struct RotorGeometry {
 }
 
 impl RotorGeometry {
-    /// Rotor coordinates `lx, ly` [m], thrust coefficient `k` [N/(rad/s)²]
+    /// Rotor coordinates `lx, ly` (m), thrust coefficient `k` [N/(rad/s)²]
     /// (`T = k Ω²`) and drag-torque coefficient `b` [N·m/(rad/s)²]
     /// (`Q = b Ω²`).
     ///

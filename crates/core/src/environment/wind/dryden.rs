@@ -153,7 +153,7 @@ impl DrydenConfig {
     }
 }
 
-/// Intensities [m/s] and scale lengths [m] at one altitude.
+/// Intensities [m/s] and scale lengths (m) at one altitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrydenScales {
     /// `σ_u, σ_v, σ_w`, m/s.
@@ -163,7 +163,7 @@ pub struct DrydenScales {
 }
 
 impl DrydenScales {
-    /// MIL-F-8785C low altitude at `altitude` [m] (clamped to 10–1000 ft)
+    /// MIL-F-8785C low altitude at `altitude` (m) (clamped to 10–1000 ft)
     /// for `W20` = `wind_speed_6m` [m/s].
     #[must_use]
     pub fn low_altitude(altitude: f64, wind_speed_6m: f64) -> Self {
@@ -357,7 +357,7 @@ impl Dryden {
         }
     }
 
-    /// The turbulence velocity now, at the vehicle's `altitude` [m]: m/s,
+    /// The turbulence velocity now, at the vehicle's `altitude` (m): m/s,
     /// inertial.
     #[must_use]
     #[inline]
@@ -370,8 +370,8 @@ impl Dryden {
         Vector3::new(u * c - v * s, u * s + v * c, w)
     }
 
-    /// Advances the filters by `h` [s] (exact discretisation), with the scales
-    /// taken at `altitude` [m].
+    /// Advances the filters by `h` (s) (exact discretisation), with the scales
+    /// taken at `altitude` (m).
     pub fn advance(&mut self, h: f64, altitude: f64) {
         let c = self.coefficients(altitude, h);
         let mut n = || -> f64 { self.rng.sample(StandardNormal) };

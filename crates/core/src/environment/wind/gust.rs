@@ -18,8 +18,8 @@ pub enum GustShape {
     RiseAndHold,
 }
 
-/// A discrete gust, inertial frame, uniform in space: `τ = t − start` [s],
-/// `d = duration` [s], amplitude `A` [m/s]. MIL-F-8785C writes it in the
+/// A discrete gust, inertial frame, uniform in space: `τ = t − start` (s),
+/// `d = duration` (s), amplitude `A` [m/s]. MIL-F-8785C writes it in the
 /// distance flown, `x = V τ`, over a gust length `d_m = V d`; for a
 /// hovering vehicle time is the natural variable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,8 +31,8 @@ pub struct Gust {
 }
 
 impl Gust {
-    /// A gust starting at `start` [s] (≥ 0), lasting (`Pulse`) or rising
-    /// over (`RiseAndHold`) `duration` [s] (> 0), of peak `amplitude_i`
+    /// A gust starting at `start` (s) (≥ 0), lasting (`Pulse`) or rising
+    /// over (`RiseAndHold`) `duration` (s) (> 0), of peak `amplitude_i`
     /// [m/s, inertial].
     ///
     /// # Errors
@@ -61,7 +61,7 @@ impl Gust {
         })
     }
 
-    /// The gust velocity at `t` [s], m/s, inertial.
+    /// The gust velocity at `t` (s), m/s, inertial.
     #[must_use]
     #[inline]
     pub fn velocity(&self, t: f64) -> Vector3<f64> {

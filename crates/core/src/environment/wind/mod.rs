@@ -96,7 +96,7 @@ impl Wind {
         &self.config
     }
 
-    /// The wind velocity at time `t` [s] for a vehicle at `altitude` [m]:
+    /// The wind velocity at time `t` (s) for a vehicle at `altitude` (m):
     /// m/s, inertial.
     #[must_use]
     #[inline]
@@ -111,8 +111,8 @@ impl Wind {
         w
     }
 
-    /// Advances the turbulence by one step `h` [s] (the vehicle at
-    /// `altitude` [m] at the step's start).
+    /// Advances the turbulence by one step `h` (s) (the vehicle at
+    /// `altitude` (m) at the step's start).
     #[inline]
     pub fn advance(&mut self, h: f64, altitude: f64) {
         if let Some(d) = &mut self.dryden {

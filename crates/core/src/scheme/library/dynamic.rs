@@ -63,7 +63,7 @@ pub struct LowPass {
 }
 
 impl LowPass {
-    /// Time constant `τ` [s] (> 0), control period `dt` [s].
+    /// Time constant `τ` (s) (> 0), control period `dt` (s).
     #[must_use]
     pub fn new(time_constant: f64, dt: f64, initial: Option<[f64; 4]>) -> Self {
         Self {

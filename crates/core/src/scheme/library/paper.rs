@@ -57,7 +57,7 @@ pub struct ThrustTiltBlock {
 }
 
 impl ThrustTiltBlock {
-    /// `F` [N], `φ_d`, `θ_d` [rad] for the acceleration `a` and yaw `ψ_d`.
+    /// `F` (N), `φ_d`, `θ_d` (rad) for the acceleration `a` and yaw `ψ_d`.
     #[must_use]
     #[inline]
     pub fn output(&self, acceleration: &Vector3<f64>, yaw: f64) -> ThrustTilt {
@@ -77,7 +77,7 @@ pub struct AttitudeControl {
 }
 
 impl AttitudeControl {
-    /// `(e, τ)`: the error [rad] and the torque [N·m, body].
+    /// `(e, τ)`: the error (rad) and the torque [N·m, body].
     #[must_use]
     #[inline]
     pub fn output(

@@ -1,4 +1,4 @@
-//! Signal sources: functions of the control step's time `t` [s].
+//! Signal sources: functions of the control step's time `t` (s).
 
 use core::f64::consts::TAU;
 
