@@ -192,18 +192,7 @@ impl Batch {
             return Err(BatchError::Empty);
         }
         for (vehicle, s) in specs.iter().enumerate() {
-            positive("divergence_distance", s.divergence_distance)?;
-            if s.control_every == 0 {
-                return Err(ParamError::new("control_every", "must be at least 1 step").into());
-            }
-            if let Some(sensing) = &s.sensing
-                && sensing.dt().to_bits() != dt.to_bits()
-            {
-                return Err(BatchError::Unsupported {
-                    vehicle,
-                    what: "[sensors] scheduled for another sim.dt",
-                });
-            }
+            check_spec(vehicle, s, dt)?;
         }
         Ok(Self {
             blocks: specs.chunks(LANES).map(Block::new).collect(),
@@ -405,6 +394,57 @@ impl Batch {
         }
     }
 
+    /// Replaces `vehicle`'s spec by `spec` (its vehicle and motor
+    /// parameters, world, controller, trajectory, sensors, seed, initial
+    /// state) and puts it at `spec.initial`, time 0, as [`Batch::reset`]
+    /// does: from then on it flies as the vehicle of a fresh batch of
+    /// `spec`, bit for bit (`tests/batch_reset_with.rs`); the other
+    /// vehicles are untouched. For a front end that draws each episode's
+    /// parameters (domain randomisation) or random streams (`spec.seed`).
+    ///
+    /// # Errors
+    /// What [`Batch::new`] refuses for `spec` at this batch's `dt`, and
+    /// [`BatchError::Unsupported`] when `spec` adds or removes sensors
+    /// (a vehicle keeps flying on sensors or on the truth); nothing is
+    /// changed then.
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    pub fn reset_with(&mut self, vehicle: usize, spec: VehicleSpec) -> Result<(), BatchError> {
+        check_spec(vehicle, &spec, self.dt)?;
+        let (b, i) = self.lane_mut(vehicle);
+        if b.specs[i].sensing.is_some() != spec.sensing.is_some() {
+            return Err(BatchError::Unsupported {
+                vehicle,
+                what: "adding or removing [sensors] at a reset",
+            });
+        }
+        let mut specs = b.specs.clone();
+        specs[i] = spec;
+        // Every lane's parameters derived again (the others' to the same
+        // bits), the flights kept; then lane `i` started afresh.
+        let fresh = Block::new(&specs);
+        b.setup = fresh.setup;
+        b.law = fresh.law;
+        b.circle = fresh.circle;
+        b.circling = fresh.circling;
+        b.specs = fresh.specs;
+        let initial = b.specs[i].initial;
+        b.reset_lane(i, &initial, 0);
+        Ok(())
+    }
+
+    /// `vehicle`'s spec: what it flies since its last
+    /// [`Batch::reset_with`] (or since [`Batch::new`]).
+    ///
+    /// # Panics
+    /// When the index is out of range.
+    #[must_use]
+    pub fn spec(&self, vehicle: usize) -> &VehicleSpec {
+        let (b, i) = self.lane(vehicle);
+        &b.specs[i]
+    }
+
     /// Puts `vehicle` at `state`, time 0, as [`Batch::reset`] does (its
     /// initial state for later resets is unchanged).
     ///
@@ -588,4 +628,22 @@ impl Batch {
         let (b, i) = self.lane(vehicle);
         b.specs[i].seed
     }
+}
+
+/// What [`Batch::new`] checks of vehicle `vehicle`'s `spec` on a batch
+/// stepped at `dt`.
+fn check_spec(vehicle: usize, s: &VehicleSpec, dt: f64) -> Result<(), BatchError> {
+    positive("divergence_distance", s.divergence_distance)?;
+    if s.control_every == 0 {
+        return Err(ParamError::new("control_every", "must be at least 1 step").into());
+    }
+    if let Some(sensing) = &s.sensing
+        && sensing.dt().to_bits() != dt.to_bits()
+    {
+        return Err(BatchError::Unsupported {
+            vehicle,
+            what: "[sensors] scheduled for another sim.dt",
+        });
+    }
+    Ok(())
 }
