@@ -11,6 +11,7 @@ use quatcopter_core::trajectory::{Reference, Trajectory};
 
 use crate::arrays::{indices, matrix};
 use crate::scenario::PyScenario;
+use crate::setpoint::{Scales, Setpoints};
 
 /// The columns of a state row, in order: position `r` (m, inertial), velocity
 /// `v` (m/s, inertial), attitude `q = (qw, qx, qy, qz)` (body to inertial),
@@ -70,6 +71,39 @@ pub fn read_row(row: &[f64], name: &str, index: usize) -> PyResult<State> {
     })
 }
 
+/// The rows of `states` (a `(rows, 17)` float64 array of
+/// [`STATE_COLUMNS`]) as states.
+///
+/// # Errors
+/// As [`matrix`] and [`read_row`], naming `name`.
+pub fn read_rows(states: &Bound<'_, PyAny>, name: &str, rows: usize) -> PyResult<Vec<State>> {
+    let a = matrix(states, name, rows, STATE_DIM)?;
+    let a = a.as_array();
+    (0..rows)
+        .map(|k| read_row(&a.row(k).to_vec(), name, k))
+        .collect()
+}
+
+/// That `seeds` (and `scenarios`, when given) have one entry per id.
+///
+/// # Errors
+/// `ValueError` naming the list of another length.
+pub fn check_lengths(ids: usize, seeds: usize, scenarios: Option<usize>) -> PyResult<()> {
+    if seeds != ids {
+        return Err(PyValueError::new_err(format!(
+            "`seeds` has {seeds} entries for {ids} ids: one seed per id"
+        )));
+    }
+    if let Some(s) = scenarios
+        && s != ids
+    {
+        return Err(PyValueError::new_err(format!(
+            "`scenarios` has {s} entries for {ids} ids: one scenario per id"
+        )));
+    }
+    Ok(())
+}
+
 /// The status code of [`STATUS_NAMES`].
 fn code(s: VehicleStatus) -> u8 {
     match s {
@@ -92,10 +126,6 @@ const SLICE_STEPS: u64 = 1000;
 #[pyclass(name = "Batch", module = "quatcopter")]
 pub struct PyBatch {
     inner: Batch,
-    /// Each vehicle's trajectory (the batch's own, for [`PyBatch::references`]).
-    trajectories: Vec<Trajectory>,
-    /// Each vehicle's largest rotor speed, rad/s.
-    max_rotor_speeds: Vec<f64>,
     /// The scenarios' labels, for messages.
     label: String,
 }
@@ -104,23 +134,13 @@ impl PyBatch {
     fn from_specs(specs: &[VehicleSpec], dt: f64, label: String) -> PyResult<Self> {
         let inner =
             Batch::new(dt, specs).map_err(|e| PyValueError::new_err(format!("{label}: {e}")))?;
-        let trajectories = specs.iter().map(|s| s.trajectory.clone()).collect();
-        let max_rotor_speeds = specs
-            .iter()
-            .map(|s| s.vehicle.motor().max_speed())
-            .collect();
-        Ok(Self {
-            inner,
-            trajectories,
-            max_rotor_speeds,
-            label,
-        })
+        Ok(Self { inner, label })
     }
 
     fn spec(s: &PyScenario, initial: State, seed: u64) -> PyResult<VehicleSpec> {
         VehicleSpec::from_simulation(s.scenario.simulation(), initial, seed).map_err(|e| {
             PyValueError::new_err(format!(
-                "{}: {e} (the batch engine flies the paper's plant and preset cascade)",
+                "{}: {e} (the batch engine flies the preset cascade)",
                 s.label
             ))
         })
@@ -138,12 +158,12 @@ impl PyBatch {
 
     /// Vehicle `i`'s trajectory.
     pub fn trajectory(&self, i: usize) -> &Trajectory {
-        &self.trajectories[i]
+        &self.inner.spec(i).trajectory
     }
 
     /// Vehicle `i`'s largest rotor speed, rad/s.
     pub fn max_rotor_speed(&self, i: usize) -> f64 {
-        self.max_rotor_speeds[i]
+        self.inner.spec(i).vehicle.motor().max_speed()
     }
 }
 
@@ -153,10 +173,12 @@ impl PyBatch {
     /// scenario's initial state (or at the rows of ``states``), vehicle
     /// ``i`` with seed ``scenario.seed() + i``.
     ///
-    /// Raises ValueError when the scenario uses something the batch engine
-    /// does not fly (a scheme, sensors, wind, aerodynamics, ground,
-    /// disturbances, the `paper` attitude error, the prioritised mixer, a
-    /// control rate below the step rate), naming it.
+    /// The batch flies the scenario's whole world (wind, gusts, Dryden
+    /// turbulence, drag, ground, disturbances, sensors and the EKF,
+    /// missions, a control rate below the step rate), bit for bit as
+    /// :func:`run` flies each vehicle. Raises ValueError for a scenario
+    /// whose controller is a block-diagram scheme (schemes fly one vehicle
+    /// at a time: :func:`run`).
     #[new]
     #[pyo3(signature = (scenario, n = 1, *, states = None))]
     fn new(
@@ -323,18 +345,120 @@ impl PyBatch {
     /// quaternion is normalised), time 0, flying, its statistics cleared.
     fn reset_to(&mut self, ids: &Bound<'_, PyAny>, states: &Bound<'_, PyAny>) -> PyResult<()> {
         let ids = indices(ids, "ids", self.inner.len())?;
-        let a = matrix(states, "states", ids.len(), STATE_DIM)?;
-        let a = a.as_array();
-        let rows = (0..ids.len())
-            .map(|k| {
-                let row = a.row(k).to_vec();
-                read_row(&row, "states", k)
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+        let rows = read_rows(states, "states", ids.len())?;
         for (&i, s) in ids.iter().zip(&rows) {
             self.inner.reset_to(i, s);
         }
         Ok(())
+    }
+
+    /// Starts vehicle ``ids[k]`` afresh at state row ``states[k]``, time 0,
+    /// flying, its statistics cleared, with ``scenarios[k]``'s vehicle,
+    /// world, controller, trajectory and sensors (when None, what it flew
+    /// so far) and every random stream (turbulence, sensor noise) drawn
+    /// from ``seeds[k]`` (``Batch::reset_with``: from then on it flies as
+    /// a fresh batch of that scenario, seed and start, bit for bit). What
+    /// the environments do at each episode's start (domain randomisation,
+    /// each episode's own streams).
+    ///
+    /// Raises ValueError for lists of other lengths, a scenario of another
+    /// ``sim.dt``, with a scheme controller, or that adds or removes
+    /// sensors; nothing is reset then.
+    #[pyo3(signature = (ids, states, seeds, scenarios = None))]
+    fn reset_with(
+        &mut self,
+        ids: &Bound<'_, PyAny>,
+        states: &Bound<'_, PyAny>,
+        seeds: Vec<u64>,
+        scenarios: Option<Vec<PyRef<'_, PyScenario>>>,
+    ) -> PyResult<()> {
+        let ids = indices(ids, "ids", self.inner.len())?;
+        let rows = read_rows(states, "states", ids.len())?;
+        check_lengths(ids.len(), seeds.len(), scenarios.as_ref().map(Vec::len))?;
+        let dt = self.inner.dt();
+        let mut specs = Vec::with_capacity(ids.len());
+        for (k, (&i, s)) in ids.iter().zip(&rows).enumerate() {
+            let spec = match &scenarios {
+                Some(list) => {
+                    let sc = &list[k];
+                    let d = sc.scenario.simulation().clock().dt();
+                    if d.to_bits() != dt.to_bits() {
+                        return Err(PyValueError::new_err(format!(
+                            "scenarios[{k}] ({}) has sim.dt = {d}, the batch {dt}: a batch has one step",
+                            sc.label
+                        )));
+                    }
+                    Self::spec(sc, *s, seeds[k])?
+                }
+                None => {
+                    let mut spec = self.inner.spec(i).clone();
+                    spec.initial = *s;
+                    spec.seed = seeds[k];
+                    spec
+                }
+            };
+            if spec.sensing.is_some() != self.inner.spec(i).sensing.is_some() {
+                return Err(PyValueError::new_err(format!(
+                    "scenarios[{k}]: vehicle {i} flies {} sensors, this scenario {}: a reset keeps a vehicle on sensors or on the true state",
+                    if self.inner.spec(i).sensing.is_some() {
+                        "on"
+                    } else {
+                        "without"
+                    },
+                    if spec.sensing.is_some() {
+                        "has them"
+                    } else {
+                        "has none"
+                    },
+                )));
+            }
+            specs.push((i, spec));
+        }
+        for (i, spec) in specs {
+            self.inner
+                .reset_with(i, spec)
+                .map_err(|e| PyValueError::new_err(format!("{}: {e}", self.label)))?;
+        }
+        Ok(())
+    }
+
+    /// ``steps`` physics steps of every flying vehicle with the setpoint of
+    /// its action row ``actions[i]`` (an ``(N, 4)`` float64 array, each
+    /// entry in [-1, 1]) held, through the preset cascade, ``mode``
+    /// ``"rates"``, ``"position"`` or ``"velocity"``
+    /// (``quatcopter.gym.actions``; the setpoint taken about the
+    /// vehicle's trajectory's path point at its time). In one GIL-free
+    /// call.
+    #[pyo3(signature = (mode, actions, steps, max_rate, max_offset, max_speed))]
+    #[allow(clippy::too_many_arguments)]
+    fn step_setpoints(
+        &mut self,
+        py: Python<'_>,
+        mode: &str,
+        actions: &Bound<'_, PyAny>,
+        steps: u64,
+        max_rate: f64,
+        max_offset: f64,
+        max_speed: f64,
+    ) -> PyResult<()> {
+        let n = self.inner.len();
+        let scales = Scales {
+            max_rate,
+            max_offset,
+            max_speed,
+        };
+        let sp = Setpoints::read(mode, actions, n, scales)?;
+        let references = (0..n)
+            .map(|i| sp.reference(i, self.trajectory(i), self.inner.time(i)))
+            .collect::<PyResult<Vec<Reference>>>()?;
+        let b = &mut self.inner;
+        py.detach(|| {
+            for _ in 0..steps {
+                b.step_with_references(&references)?;
+            }
+            Ok::<(), quatcopter_core::batch::BatchError>(())
+        })
+        .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// Every vehicle's state: a new ``(N, 17)`` float64 array, columns
@@ -362,7 +486,7 @@ impl PyBatch {
         let mut flat = vec![0.0; n * REFERENCE_COLUMNS.len()];
         for (i, row) in flat.chunks_exact_mut(REFERENCE_COLUMNS.len()).enumerate() {
             let t = self.inner.time(i);
-            let Reference::Path(p) = self.trajectories[i].reference(t) else {
+            let Reference::Path(p) = self.trajectory(i).reference(t) else {
                 return Err(PyValueError::new_err(format!(
                     "vehicle {i}: its trajectory gives no path point at t = {t} s (an attitude schedule)"
                 )));

@@ -1,20 +1,23 @@
-//! What the environments fly: the batch engine (voltages) or a set of
-//! caller-stepped runs (`quatcopter_core::sim::Run`, one per vehicle) for
-//! the modes that enter the cascade at a setpoint, and what both show the
-//! observation ([`Fleet`]).
+//! What the environments fly: the batch engine (the vector env, and the
+//! single env's voltages) or caller-stepped runs
+//! (`quatcopter_core::sim::Run`: the single env's setpoint modes, the
+//! reference the batch is held to), and what both show the observation
+//! ([`Fleet`]).
 
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector4;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use quatcopter_core::batch::VehicleSpec;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::sim::{Run, Sample, Simulation, Status};
-use quatcopter_core::trajectory::{PathPoint, RatesPoint, Reference, Trajectory, VelocityPoint};
+use quatcopter_core::trajectory::{Reference, Trajectory};
 use rayon::prelude::*;
 
-use crate::arrays::{indices, matrix};
-use crate::batch::{PyBatch, STATE_DIM, read_row, write_row};
+use crate::arrays::indices;
+use crate::batch::{PyBatch, STATE_DIM, read_rows, write_row};
 use crate::scenario::PyScenario;
+use crate::setpoint::{Scales, Setpoints};
 
 /// The vehicles an environment observes.
 pub trait Fleet: Sync {
@@ -53,67 +56,6 @@ impl Fleet for PyBatch {
     }
 }
 
-/// The physical scales of the normalised setpoint actions
-/// (`quatcopter.gym.actions`).
-#[derive(Debug, Clone, Copy)]
-struct Scales {
-    /// Body rate at `|a| = 1`, rad/s.
-    max_rate: f64,
-    /// Position offset at `|a| = 1`, m.
-    max_offset: f64,
-    /// Speed per axis at `|a| = 1`, m/s.
-    max_speed: f64,
-}
-
-/// How an action row enters the cascade.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Mode {
-    /// `Reference::Rates`: thrust `(1 + a0) m g`, rates `max_rate · a[1..4]`.
-    Rates,
-    /// `Reference::Path`: the task's point plus `max_offset · a[0..3]`,
-    /// yaw `ψ_d + π a3`.
-    Position,
-    /// `Reference::Velocity`: `max_speed · a[0..3]`, yaw `ψ_d + π a3`.
-    Velocity,
-}
-
-impl Mode {
-    fn parse(s: &str) -> PyResult<Self> {
-        match s {
-            "rates" => Ok(Self::Rates),
-            "position" => Ok(Self::Position),
-            "velocity" => Ok(Self::Velocity),
-            _ => Err(PyValueError::new_err(format!(
-                "mode must be rates, position or velocity; got {s:?}"
-            ))),
-        }
-    }
-
-    /// The setpoint for action `a` (each entry in [-1, 1]) against the
-    /// task's path point `p`.
-    fn reference(self, a: &[f64], p: &PathPoint, k: Scales) -> Reference {
-        let v3 = |s: f64| Vector3::new(a[0], a[1], a[2]) * s;
-        let yaw = p.yaw + core::f64::consts::PI * a[3];
-        match self {
-            Self::Rates => Reference::Rates(RatesPoint {
-                rates_b: Vector3::new(a[1], a[2], a[3]) * k.max_rate,
-                thrust_to_weight: 1.0 + a[0],
-            }),
-            Self::Position => Reference::Path(PathPoint {
-                position: p.position + v3(k.max_offset),
-                velocity: p.velocity,
-                acceleration: p.acceleration,
-                yaw,
-            }),
-            Self::Velocity => Reference::Velocity(VelocityPoint {
-                velocity: v3(k.max_speed),
-                acceleration: Vector3::zeros(),
-                yaw,
-            }),
-        }
-    }
-}
-
 /// One vehicle of a [`PyRunSet`].
 #[derive(Clone)]
 struct Member {
@@ -142,11 +84,12 @@ impl Member {
 
 /// `N` vehicles, each a run of `Simulation::run`'s loop stepped by the
 /// caller (`quatcopter_core::sim::Run`), flying setpoints through the
-/// preset cascade: what the environments' ``rates``, ``position`` and
-/// ``velocity`` modes fly (the batch engine takes only voltages from
-/// outside so far). The whole world of the scenario flies (wind, drag,
-/// ground, sensors and the estimator the controller reads). Stepping
-/// releases the GIL and shares the vehicles over the cores.
+/// preset cascade: what the single environment's ``rates``, ``position``
+/// and ``velocity`` modes fly (the vector environment flies the batch
+/// engine, and is tested equal to it). The whole world of the scenario
+/// flies (wind, drag, ground, sensors and the estimator the controller
+/// reads). Stepping releases the GIL and shares the vehicles over the
+/// cores.
 #[pyclass(name = "RunSet", module = "quatcopter")]
 pub struct PyRunSet {
     members: Vec<Member>,
@@ -229,37 +172,26 @@ impl PyRunSet {
         max_offset: f64,
         max_speed: f64,
     ) -> PyResult<()> {
-        let mode = Mode::parse(mode)?;
         let n = self.members.len();
-        let a = matrix(actions, "actions", n, 4)?;
-        let a = a.as_array();
-        if let Some(((r, c), v)) = a.indexed_iter().find(|(_, v)| v.abs() > 1.0) {
-            return Err(PyValueError::new_err(format!(
-                "`actions`[{r}, {c}] = {v}: setpoint actions must be in [-1, 1]"
-            )));
-        }
-        let rows: Vec<[f64; 4]> = a
-            .rows()
-            .into_iter()
-            .map(|r| [r[0], r[1], r[2], r[3]])
-            .collect();
-        let k = Scales {
+        let scales = Scales {
             max_rate,
             max_offset,
             max_speed,
         };
+        let sp = Setpoints::read(mode, actions, n, scales)?;
+        let references = self
+            .members
+            .iter()
+            .enumerate()
+            .map(|(i, m)| sp.reference(i, &m.trajectory, m.run.time()))
+            .collect::<PyResult<Vec<Reference>>>()?;
         let members = &mut self.members;
         py.detach(|| {
-            members.par_iter_mut().zip(&rows).for_each(|(m, a)| {
+            members.par_iter_mut().zip(references).for_each(|(m, r)| {
                 if m.run.has_ended() {
                     return;
                 }
-                let t = m.run.time();
-                let Reference::Path(p) = m.trajectory.reference(t) else {
-                    return;
-                };
-                m.run
-                    .set_trajectory(Trajectory::Setpoint(mode.reference(a, &p, k)));
+                m.run.set_trajectory(Trajectory::Setpoint(r));
                 for _ in 0..steps {
                     if m.run.step(&mut |_: &Sample<'_>| {}).is_some() {
                         break;
@@ -274,14 +206,54 @@ impl PyRunSet {
     /// :data:`STATE_COLUMNS`), time 0, its run started afresh.
     fn reset_to(&mut self, ids: &Bound<'_, PyAny>, states: &Bound<'_, PyAny>) -> PyResult<()> {
         let ids = indices(ids, "ids", self.members.len())?;
-        let a = matrix(states, "states", ids.len(), STATE_DIM)?;
-        let a = a.as_array();
-        let rows = (0..ids.len())
-            .map(|k| read_row(&a.row(k).to_vec(), "states", k))
-            .collect::<PyResult<Vec<_>>>()?;
+        let rows = read_rows(states, "states", ids.len())?;
         for (&i, s) in ids.iter().zip(rows) {
             let sim = self.members[i].simulation.clone();
             self.members[i] = Member::new(sim, s);
+        }
+        Ok(())
+    }
+
+    /// Starts vehicle ``ids[k]`` afresh at state row ``states[k]``, time 0,
+    /// flying ``scenarios[k]`` (its vehicle, world, controller, sensors;
+    /// when None, what it flew so far) with every random stream of its
+    /// run (turbulence, sensor noise) drawn from ``seeds[k]``: the run
+    /// ``Batch.reset_with`` gives the batch's vehicle, bit for bit.
+    /// Raises ValueError for lists of other lengths, a scenario of another
+    /// ``sim.dt`` or with a scheme controller; nothing is reset then.
+    #[pyo3(signature = (ids, states, seeds, scenarios = None))]
+    fn reset_with(
+        &mut self,
+        ids: &Bound<'_, PyAny>,
+        states: &Bound<'_, PyAny>,
+        seeds: Vec<u64>,
+        scenarios: Option<Vec<PyRef<'_, PyScenario>>>,
+    ) -> PyResult<()> {
+        let ids = indices(ids, "ids", self.members.len())?;
+        let rows = read_rows(states, "states", ids.len())?;
+        crate::batch::check_lengths(ids.len(), seeds.len(), scenarios.as_ref().map(Vec::len))?;
+        let mut fresh = Vec::with_capacity(ids.len());
+        for (k, (&i, s)) in ids.iter().zip(&rows).enumerate() {
+            let (sim, label) = match &scenarios {
+                Some(list) => (list[k].scenario.simulation(), list[k].label.as_str()),
+                None => (&self.members[i].simulation, "the run set's scenario"),
+            };
+            let dt = sim.clock().dt();
+            if dt.to_bits() != self.dt.to_bits() {
+                return Err(PyValueError::new_err(format!(
+                    "scenarios[{k}] ({label}) has sim.dt = {dt}, the run set {}: one step for all",
+                    self.dt
+                )));
+            }
+            let spec = VehicleSpec::from_simulation(sim, *s, seeds[k])
+                .map_err(|e| PyValueError::new_err(format!("{label}: {e}")))?;
+            let seeded = spec
+                .simulation(sim.clock())
+                .map_err(|e| PyValueError::new_err(format!("{label}: {e}")))?;
+            fresh.push((i, Member::new(seeded, *s)));
+        }
+        for (i, m) in fresh {
+            self.members[i] = m;
         }
         Ok(())
     }

@@ -19,8 +19,10 @@ mod batch;
 mod error;
 mod fleet;
 mod observe;
+mod randomize;
 mod run;
 mod scenario;
+mod setpoint;
 mod sweep;
 
 /// The extension module `quatcopter._native`.
@@ -34,6 +36,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<batch::PyBatch>()?;
     m.add_class::<fleet::PyRunSet>()?;
+    m.add_class::<randomize::PyRandomizer>()?;
     m.add_class::<sweep::PySweepPlan>()?;
     let py = m.py();
     m.add("STATE_COLUMNS", PyTuple::new(py, batch::STATE_COLUMNS)?)?;

@@ -1,6 +1,7 @@
 //! `quatcopter.load` / `quatcopter.parse` and the `Scenario` class.
 
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::error::{scenario_error, source_error};
 
@@ -146,35 +147,85 @@ impl PyScenario {
     }
 }
 
-/// Parses and validates TOML `text`; `file` names it in errors.
+impl PyScenario {
+    /// Every `key: value` of `overrides` set at once, validated as
+    /// [`PyScenario::set`] validates each.
+    fn overridden(
+        mut self,
+        py: Python<'_>,
+        overrides: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let Some(overrides) = overrides.filter(|o| !o.is_empty()) else {
+            return Ok(self);
+        };
+        let mut settings = Vec::with_capacity(overrides.len());
+        for (k, v) in overrides.iter() {
+            let key: String = k.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "overrides: a key is a dotted scenario key such as \"vehicle.mass\", got {}",
+                    k.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+                ))
+            })?;
+            settings.push((key, quatcopter_scenario::Setting(setting(&v)?)));
+        }
+        let refs: Vec<(&str, quatcopter_scenario::Setting)> = settings
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.clone()))
+            .collect();
+        self.scenario = self
+            .scenario
+            .with(&refs)
+            .map_err(|e| scenario_error(py, &e))?;
+        self.text = self.scenario.to_toml();
+        Ok(self)
+    }
+}
+
+/// Parses and validates TOML `text`; `file` names it in errors;
+/// `overrides` (``{"vehicle.mass": 1.2}``) sets keys as
+/// :meth:`Scenario.set` does.
 #[pyfunction]
-#[pyo3(signature = (text, file = "<string>"))]
-pub fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<PyScenario> {
+#[pyo3(signature = (text, file = "<string>", *, overrides = None))]
+pub fn parse(
+    py: Python<'_>,
+    text: &str,
+    file: &str,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<PyScenario> {
     let scenario = quatcopter_scenario::parse(text, file).map_err(|e| scenario_error(py, &e))?;
     let name = std::path::Path::new(file)
         .file_stem()
         .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
-    Ok(PyScenario {
+    PyScenario {
         scenario,
         label: file.to_owned(),
         name,
         text: text.to_owned(),
-    })
+    }
+    .overridden(py, overrides)
 }
 
 /// The scenario `source` names: the file at that path, or else the
 /// built-in scenario of that name (``quatcopter scenarios`` lists them),
-/// validated.
+/// validated; `overrides` (``{"vehicle.mass": 1.2}``) sets keys as
+/// :meth:`Scenario.set` does, all at once (a bad key or value raises
+/// ScenarioError naming it).
 #[pyfunction]
-pub fn load(py: Python<'_>, source: std::path::PathBuf) -> PyResult<PyScenario> {
+#[pyo3(signature = (source, *, overrides = None))]
+pub fn load(
+    py: Python<'_>,
+    source: std::path::PathBuf,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<PyScenario> {
     let arg = source.to_string_lossy().into_owned();
     let src = quatcopter_files::source::load(&arg).map_err(|e| source_error(py, &arg, &e))?;
     let scenario =
         quatcopter_scenario::parse(&src.text, &src.label).map_err(|e| scenario_error(py, &e))?;
-    Ok(PyScenario {
+    PyScenario {
         scenario,
         label: src.label,
         name: src.name,
         text: src.text,
-    })
+    }
+    .overridden(py, overrides)
 }

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import quatcopter
+from conftest import same_bits
 
 
 @pytest.fixture()
@@ -147,3 +148,100 @@ def test_what_the_batch_does_not_fly_is_refused_by_name():
         quatcopter.Batch(quatcopter.load("paper-circle-scheme"), 2)
     with pytest.raises(ValueError, match="n >= 1"):
         quatcopter.Batch(quatcopter.load("paper-circle"), 0)
+
+
+def test_reset_with_is_a_fresh_batch_of_that_scenario_and_seed():
+    # Turbulence and sensors: the streams follow the seed. Vehicle 1 of a
+    # batch that has flown 0.3 s is started afresh flying a heavier vehicle
+    # with seed 77; it then flies as a fresh batch of that scenario with
+    # sim.seed = 77 from the same state, bit for bit, while vehicles 0 and
+    # 2 fly on untouched.
+    base = quatcopter.load("paper-circle-turbulence-noisy")
+    heavy = quatcopter.load("paper-circle-turbulence-noisy", overrides={"vehicle.mass": 1.2})
+    b = quatcopter.Batch(base, 3)
+    untouched = quatcopter.Batch(base, 3)
+    b.run(300)
+    untouched.run(300)
+    row = b.states()[1:2].copy()
+    row[0, 2] += 0.1
+    b.reset_with([1], row, [77], [heavy])
+    fresh = quatcopter.Batch(
+        quatcopter.load(
+            "paper-circle-turbulence-noisy", overrides={"vehicle.mass": 1.2, "sim.seed": 77}
+        ),
+        1,
+        states=row,
+    )
+    for _ in range(5):
+        b.run(200)
+        untouched.run(200)
+        fresh.run(200)
+        s, u, f = b.states(), untouched.states(), fresh.states()
+        assert same_bits(s[1], f[0])
+        assert same_bits(s[[0, 2]], u[[0, 2]])
+    assert b.summary(1) == fresh.summary(0)
+    assert b.times()[1] == 1.0
+
+
+def test_reset_with_seeds_the_streams():
+    # The same start with the same seed flies the same gusts and noise;
+    # another seed, others.
+    s = quatcopter.load("paper-circle-turbulence-noisy")
+    b = quatcopter.Batch(s, 3)
+    rows = np.tile(s.initial_state(), (3, 1))
+    b.reset_with([0, 1, 2], rows, [5, 5, 6])
+    b.run(500)
+    x = b.states()
+    assert same_bits(x[0], x[1])
+    assert not np.array_equal(x[0], x[2])
+
+
+def test_reset_with_bad_input():
+    s = quatcopter.load("hover")
+    b = quatcopter.Batch(s, 2)
+    rows = np.tile(s.initial_state(), (1, 1))
+    with pytest.raises(ValueError, match="one seed per id"):
+        b.reset_with([0], rows, [1, 2])
+    with pytest.raises(ValueError, match="one scenario per id"):
+        b.reset_with([0], rows, [1], [s, s])
+    with pytest.raises(ValueError, match="sim.dt"):
+        b.reset_with([0], rows, [1], [quatcopter.load("hover", overrides={"sim.dt": 0.002})])
+    with pytest.raises(ValueError, match="sensors"):
+        b.reset_with([0], rows, [1], [quatcopter.load("paper-circle-turbulence-noisy")])
+    with pytest.raises(IndexError, match="out of range"):
+        b.reset_with([2], rows, [1])
+    before = b.states()
+    assert np.array_equal(before, b.states())
+
+
+def test_step_setpoints_bad_input():
+    b = quatcopter.Batch(quatcopter.load("hover"), 2)
+    with pytest.raises(ValueError, match="mode must be"):
+        b.step_setpoints("thrust", np.zeros((2, 4)), 1, 6.0, 1.0, 2.0)
+    with pytest.raises(ValueError, match=r"in \[-1, 1\]"):
+        b.step_setpoints("rates", np.full((2, 4), 1.5), 1, 6.0, 1.0, 2.0)
+    with pytest.raises(ValueError, match="shape"):
+        b.step_setpoints("rates", np.zeros((3, 4)), 1, 6.0, 1.0, 2.0)
+    loop = quatcopter.Batch(quatcopter.load("paper-loop"), 1)
+    loop.run(1500)  # into the loop's attitude schedule
+    with pytest.raises(ValueError, match="no path point"):
+        loop.step_setpoints("position", np.zeros((1, 4)), 1, 6.0, 1.0, 2.0)
+
+
+def test_run_set_and_batch_reset_with_fly_the_same_bits():
+    # The single env's engine (sim::Run) and the vector env's (the batch)
+    # started with a heavier vehicle and a seed, in turbulence on sensors,
+    # flying position setpoints: the same bits, and not the unchanged
+    # vehicle's.
+    base = quatcopter.load("paper-circle-turbulence-noisy")
+    heavy = quatcopter.load("paper-circle-turbulence-noisy", overrides={"vehicle.mass": 1.3})
+    rows = np.tile(base.initial_state(), (2, 1))
+    b, r = quatcopter.Batch(base, 2), quatcopter.RunSet(base, 2)
+    for fleet in (b, r):
+        fleet.reset_with([0, 1], rows, [11, 11], [heavy, base])
+    a = np.array([[0.2, -0.1, 0.05, 0.1], [0.2, -0.1, 0.05, 0.1]])
+    for _ in range(50):
+        b.step_setpoints("position", a, 10, 6.0, 1.0, 2.0)
+        r.step_setpoints("position", a, 10, 6.0, 1.0, 2.0)
+    assert same_bits(b.states(), r.states())
+    assert not np.array_equal(b.states()[0], b.states()[1])

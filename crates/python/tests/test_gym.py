@@ -9,12 +9,19 @@ import numpy as np
 import pytest
 
 gym = pytest.importorskip("gymnasium")
+import quatcopter  # noqa: E402
 import quatcopter.gym as qgym  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-# The action modes this build flies (every mode of quatcopter.gym.MODES once
-# the batch engine takes references).
-MODES = [m for m in qgym.MODES if qgym.actions.flown(m)]
+MODES = list(qgym.MODES)
+
+#: Domain randomisation of the three quantities the issue names: a set
+#: mass, inertia scaled, a set motor time constant.
+RANDOMIZE = {
+    "vehicle.mass": (0.8, 1.25),
+    "vehicle.inertia*": (0.8, 1.2),
+    "vehicle.motor.time_constant": (0.035, 0.065),
+}
 
 
 def test_ids_are_registered_with_their_vector_entry_point():
@@ -77,6 +84,58 @@ def run_both(env_id, n, steps, seed, make_actions, **kwargs):
     native.close()
     sync.close()
     return worst, terminated, truncated
+
+
+def mixed_actions(mode):
+    """Half the copies near the neutral action (most last the episode:
+    truncated), the others anything in the box (terminated, mostly)."""
+
+    def actions(rng, n):
+        if mode == "voltages":
+            a = rng.uniform(0.62, 0.78, (n, 4))
+            a[n // 2 :] = rng.uniform(0.0, 1.0, (n - n // 2, 4))
+        else:
+            a = rng.uniform(-0.3, 0.3, (n, 4))
+            a[n // 2 :] = rng.uniform(-1.0, 1.0, (n - n // 2, 4))
+        return a.astype(np.float32)
+
+    return actions
+
+
+def assert_native_is_sync(env_id, mode, **kwargs):
+    worst, terminated, truncated = run_both(
+        env_id, 6, 1000, 9, mixed_actions(mode), action_mode=mode, episode_seconds=1.0, **kwargs
+    )
+    assert worst == 0.0, f"differs by {worst}"  # bit for bit (the issue asks 1e-9)
+    assert terminated > 0 or truncated > 0
+    assert truncated > 0
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("env_id", qgym.IDS)
+def test_vector_env_is_sync_vector_env_in_every_env_and_mode(env_id, mode):
+    # The native vector env flies the batch engine; SyncVectorEnv's copies
+    # are single envs (sim::Run in the setpoint modes). 1000 steps, resets
+    # included.
+    assert_native_is_sync(env_id, mode)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_vector_env_is_sync_with_domain_randomisation(mode):
+    assert_native_is_sync("quatcopter/Hover-v0", mode, randomize=RANDOMIZE)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_vector_env_is_sync_in_turbulence_on_sensors_and_the_ekf(mode):
+    # paper-circle-turbulence-noisy: Dryden turbulence over a mean wind,
+    # body drag, the IMU, GNSS, barometer and compass, the EKF the cascade
+    # reads; each copy's streams seeded per episode from its generator.
+    assert_native_is_sync(
+        "quatcopter/Circle-v0",
+        mode,
+        scenario="paper-circle-turbulence-noisy",
+        randomize={"vehicle.mass": (0.9, 1.1)},
+    )
 
 
 def test_vector_env_equals_sync_vector_env_over_1000_steps_with_resets():
@@ -149,29 +208,15 @@ def test_bad_make_arguments():
         gym.make("quatcopter/Hover-v0", episode_seconds=float("nan"))
 
 
-@pytest.mark.parametrize("mode", ["rates", "position", "velocity"])
-def test_vector_env_equals_sync_in_the_cascade_modes(mode):
-    def actions(rng, n):
-        a = rng.uniform(-0.3, 0.3, (n, 4))
-        a[n // 2 :] = rng.uniform(-1.0, 1.0, (n - n // 2, 4))
-        return a.astype(np.float32)
-
-    worst, terminated, truncated = run_both(
-        "quatcopter/Hover-v0", 6, 1000, 9, actions, action_mode=mode, episode_seconds=1.0
-    )
-    assert worst <= 1e-9
-    assert terminated + truncated > 0
-
-
-def at_rest(engine):
+def at_rest(engine, speed=None):
     """The engine's vehicle 0 level and still at the task's point, rotors at
-    the hover speed."""
+    the hover speed (or ``speed``)."""
     row = engine.scenario.initial_state().copy()
     row[0:3] = engine.reference0[0:3]
     row[3:6] = 0.0
     row[6:10] = [1.0, 0.0, 0.0, 0.0]
     row[10:13] = 0.0
-    row[13:17] = engine.hover_speed
+    row[13:17] = engine.hover_speed if speed is None else speed
     engine.batch.reset_to([0], row[None, :])
     engine.steps[:] = 0
 
@@ -204,3 +249,100 @@ def test_rates_mode_flies_the_commanded_body_rate():
         assert abs(s[axis] - 3.0) < 0.01
         others = [a for a in (10, 11, 12) if a != axis]
         assert np.all(np.abs(s[others]) < 0.01)
+
+
+def hover_speed(mass):
+    """√(m g / 4k) of the hover scenario's airframe with mass ``mass``."""
+    return quatcopter.load("hover", overrides={"vehicle.mass": mass}).hover_rotor_speed
+
+
+def test_randomised_episodes_fly_their_drawn_vehicle():
+    # A range of one value is that value every episode: a 1.6 kg vehicle
+    # starts at its own hover speed √(m g / 4k), and held at the 1 kg
+    # vehicle's hover voltage it sinks (its weight exceeds the thrust),
+    # while the 1 kg one holds its height.
+    def flown(mass):
+        env = gym.make("quatcopter/Hover-v0", randomize={"vehicle.mass": (mass, mass)}).unwrapped
+        obs, _ = env.reset(seed=4)
+        e = env.engine
+        assert np.allclose(obs[18:22] * e.max_speed, hover_speed(mass), rtol=1e-12)
+        at_rest(e, speed=hover_speed(mass))
+        u = hover_voltage(e)
+        for _ in range(30):
+            e.fly(np.full((1, 4), u))
+        return e.batch.states()[0]
+
+    light, heavy = flown(1.0), flown(1.6)
+    z0 = qgym.Engine(qgym.TASKS["Hover"], 1).reference0[2]
+    assert abs(light[2] - z0) < 2e-3
+    # The rotors decay from the heavy hover speed to the light one (t_c =
+    # 0.05 s): the thrust falls from 1.6 m0 g to m0 g against the weight
+    # 1.6 m0 g. Over 0.3 s it sinks less than under the whole deficit from
+    # the start (a = −0.375 g: 0.166 m), and more than that deficit would
+    # sink it starting 0.1 s late (two time constants).
+    free = 0.5 * 0.375 * 9.81
+    assert z0 - free * 0.3**2 < heavy[2] < z0 - free * 0.2**2
+
+
+def hover_voltage(engine):
+    """The normalised voltage of the base scenario's hover speed (the motor
+    law's steady state: Ω = U Ω_idle)."""
+    return engine.hover_speed / quatcopter.load("hover").max_rotor_speed
+
+
+def test_randomised_values_are_drawn_per_episode_in_their_ranges():
+    env = gym.make("quatcopter/Hover-v0", randomize={"vehicle.mass": (0.8, 1.25)}).unwrapped
+    lo, hi = hover_speed(0.8), hover_speed(1.25)
+    speeds = []
+    for seed in range(20):
+        obs, _ = env.reset(seed=seed)
+        speeds.append(obs[18] * env.engine.max_speed)
+    speeds = np.array(speeds)
+    assert np.all((speeds >= lo) & (speeds <= hi))
+    assert len(set(speeds.tolist())) == 20
+    # The same seed, the same draw.
+    again, _ = env.reset(seed=3)
+    assert again[18] * env.engine.max_speed == speeds[3]
+
+
+@pytest.mark.parametrize(
+    "randomize,key,match",
+    [
+        ({"vehicle.mas": (0.9, 1.1)}, "vehicle.mas", "vehicle.mass"),
+        ({"vehicle.mass": (1.1, 0.9)}, "vehicle.mass", "low end is above"),
+        ({"vehicle.mass": (-1.0, 1.0)}, "vehicle.mass", "at -1"),
+        ({"vehicle.mass": (0.9, float("nan"))}, "vehicle.mass", "finite numbers"),
+        ({"vehicle.mass": 1.0}, "vehicle.mass", "pair of finite numbers"),
+        ({"sim.dt": (0.001, 0.002)}, "sim.dt", "cannot be drawn"),
+        ({"trajectory.position[0]": (0.0, 1.0)}, "trajectory.position[0]", "cannot be drawn"),
+        ({"controller.attitude_error*": (0.9, 1.1)}, "controller.attitude_error", "cannot be scaled"),
+        ({"vehicle.motor.time_constant": (0.0, 0.05)}, "vehicle.motor.time_constant", "at 0"),
+    ],
+)
+def test_bad_randomize_raises_a_scenario_error_naming_the_key(randomize, key, match):
+    for make in (
+        lambda: gym.make("quatcopter/Hover-v0", randomize=randomize),
+        lambda: gym.make_vec(
+            "quatcopter/Hover-v0", num_envs=2, vectorization_mode="vector_entry_point", randomize=randomize
+        ),
+    ):
+        with pytest.raises(quatcopter.ScenarioError, match=match) as e:
+            make()
+        assert e.value.key == key
+    with pytest.raises(TypeError, match="randomize must be a dict"):
+        gym.make("quatcopter/Hover-v0", randomize=[("vehicle.mass", (0.9, 1.1))])
+
+
+def test_turbulent_episodes_repeat_with_their_seed():
+    env = gym.make(
+        "quatcopter/Circle-v0", scenario="paper-circle-turbulence-noisy", action_mode="position"
+    ).unwrapped
+    a = np.zeros(4, np.float32)
+
+    def episode(seed):
+        obs, _ = env.reset(seed=seed)
+        return np.stack([obs] + [env.step(a)[0] for _ in range(100)])
+
+    first, again, other = episode(5), episode(5), episode(6)
+    assert np.array_equal(first, again)
+    assert not np.array_equal(first, other)

@@ -91,3 +91,41 @@ def test_set_validates_as_the_file_would():
             assert info.value.key is not None and info.value.key.startswith("vehicle.mas")
     assert s.mass == 1.2, "a rejected value leaves the scenario unchanged"
     assert quatcopter.run(s).summary["status"] == "ok"
+
+
+def test_load_with_overrides_is_set_at_once():
+    s = quatcopter.load("hover", overrides={"vehicle.mass": 1.2, "vehicle.motor.time_constant": 0.04})
+    assert s.mass == 1.2
+    # Defaults derived from the key follow it: √(m g / 4k).
+    assert s.hover_rotor_speed == pytest.approx((1.2 * s.gravity / (4 * 5.0e-6)) ** 0.5, rel=1e-15)
+    t = quatcopter.load("hover")
+    t.set("vehicle.mass", 1.2)
+    t.set("vehicle.motor.time_constant", 0.04)
+    assert s.to_toml() == t.to_toml()
+    p = quatcopter.parse(quatcopter.load("hover").to_toml(), "h.toml", overrides={"vehicle.mass": 1.2})
+    assert p.mass == 1.2
+    assert quatcopter.load("hover", overrides={}).to_toml() == quatcopter.load("hover").to_toml()
+
+
+@pytest.mark.parametrize(
+    "overrides,key,match",
+    [
+        ({"vehicle.mas": 1.2}, "vehicle.mas", "did you mean `vehicle.mass`"),
+        ({"vehicle.mass": -1.0}, "vehicle.mass", "> 0"),
+        ({"vehicle.inertia": 2.0}, "vehicle.inertia", "an array of 3 numbers"),
+    ],
+)
+def test_bad_overrides_raise_as_set_does(overrides, key, match):
+    with pytest.raises(quatcopter.ScenarioError, match=match) as e:
+        quatcopter.load("hover", overrides=overrides)
+    assert e.value.key == key
+    assert e.value.file == "hover (built-in)"
+    # Exactly what set says.
+    s = quatcopter.load("hover")
+    with pytest.raises(quatcopter.ScenarioError) as f:
+        ((k, v),) = overrides.items()
+        s.set(k, v)
+    assert str(e.value) == str(f.value)
+    assert (e.value.line, e.value.column) == (f.value.line, f.value.column)
+    with pytest.raises(TypeError, match="dotted scenario key"):
+        quatcopter.load("hover", overrides={1: 2.0})

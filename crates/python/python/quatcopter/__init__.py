@@ -18,6 +18,7 @@ See docs/python.md in the repository.
 from ._native import (
     STATE_COLUMNS,
     Batch,
+    Randomizer,
     RunResult,
     RunSet,
     Scenario,
@@ -33,6 +34,7 @@ from .sweep import SweepTable, sweep
 __all__ = [
     "STATE_COLUMNS",
     "Batch",
+    "Randomizer",
     "RunResult",
     "RunSet",
     "Scenario",

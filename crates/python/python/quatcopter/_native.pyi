@@ -9,7 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 __all__ = [
-    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "RunSet", "SweepPlan", "STATE_COLUMNS",
+    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "Batch", "RunSet", "Randomizer", "SweepPlan", "STATE_COLUMNS",
     "observe", "OBS_COLUMNS", "OBS_LOW", "OBS_HIGH", "TERMINATION_REASONS", "__version__",
 ]
 
@@ -86,13 +86,19 @@ class Scenario:
         """Sets ``key`` (``"vehicle.mass"``) to ``value``, validated as the
         file would be; raises ScenarioError (the scenario unchanged)."""
 
-def load(source: _Source) -> Scenario:
-    """The scenario at path ``source``, or else the built-in of that name,
-    validated. Raises ScenarioError."""
+_Value = Union[float, int, bool, str, Sequence[Any]]
 
-def parse(text: str, file: str = "<string>") -> Scenario:
-    """Parses and validates TOML ``text`` (``file`` names it in errors).
-    Raises ScenarioError."""
+def load(source: _Source, *, overrides: Optional[Dict[str, _Value]] = None) -> Scenario:
+    """The scenario at path ``source``, or else the built-in of that name,
+    validated; ``overrides`` (``{"vehicle.mass": 1.2}``) sets keys as
+    ``Scenario.set`` does, all at once. Raises ScenarioError (with
+    ``file``, ``line``, ``column``, ``key``)."""
+
+def parse(
+    text: str, file: str = "<string>", *, overrides: Optional[Dict[str, _Value]] = None
+) -> Scenario:
+    """Parses and validates TOML ``text`` (``file`` names it in errors);
+    ``overrides`` as for ``load``. Raises ScenarioError."""
 
 @final
 class RunResult:
@@ -133,15 +139,17 @@ class Batch:
     #: The columns of references(): x_d, y_d, z_d (m), vx_d, vy_d, vz_d
     #: (m/s), ax_d, ay_d, az_d (m/s²), yaw_d (rad).
     REFERENCE_COLUMNS: ClassVar[List[str]]
-    #: Names of the status codes: ``ok``, ``nonfinite``, ``diverged``.
+    #: Names of the status codes: ``ok``, ``nonfinite``, ``diverged``,
+    #: ``crashed``.
     STATUS_NAMES: ClassVar[List[str]]
 
     def __new__(
         cls, scenario: Scenario, n: int = 1, *, states: Optional[npt.NDArray[np.float64]] = None
     ) -> "Batch":
         """``n`` copies of ``scenario``'s vehicle (seed ``sim.seed + i``),
-        at its initial state or the rows of ``states`` (n, 17). Raises
-        ValueError for what the batch engine does not fly."""
+        at its initial state or the rows of ``states`` (n, 17); the
+        scenario's whole world flies. Raises ValueError for a scheme
+        controller."""
     @staticmethod
     def from_scenarios(scenarios: Sequence[Scenario]) -> "Batch":
         """One vehicle per scenario (same ``sim.dt``), each its own
@@ -172,6 +180,28 @@ class Batch:
     def reset_to(self, ids: _Ids, states: npt.NDArray[np.float64]) -> None:
         """Vehicle ``ids[k]`` to state row ``states[k]`` (len(ids), 17),
         time 0, flying."""
+    def reset_with(
+        self,
+        ids: _Ids,
+        states: npt.NDArray[np.float64],
+        seeds: Sequence[int],
+        scenarios: Optional[Sequence[Scenario]] = None,
+    ) -> None:
+        """Vehicle ``ids[k]`` started afresh at ``states[k]`` flying
+        ``scenarios[k]`` (None: what it flew) with its random streams from
+        ``seeds[k]``: as a fresh batch of that scenario, bit for bit."""
+    def step_setpoints(
+        self,
+        mode: str,
+        actions: npt.NDArray[np.float64],
+        steps: int,
+        max_rate: float,
+        max_offset: float,
+        max_speed: float,
+    ) -> None:
+        """``steps`` physics steps with each row of ``actions`` (N, 4), in
+        [-1, 1], as a ``rates``, ``position`` or ``velocity`` setpoint
+        through the cascade, in one GIL-free call."""
     def states(self) -> npt.NDArray[np.float64]:
         """Every state: a new (N, 17) array."""
     def references(self) -> npt.NDArray[np.float64]:
@@ -190,8 +220,8 @@ class Batch:
 class RunSet:
     """N caller-stepped runs (``Simulation::run``'s loop, one per vehicle)
     flying setpoints through the preset cascade, the scenario's whole world
-    included: what the environments' rates, position and velocity modes
-    fly. Stepping releases the GIL and uses every core."""
+    included: what the single environment's rates, position and velocity
+    modes fly. Stepping releases the GIL and uses every core."""
 
     def __new__(cls, scenario: Scenario, n: int = 1) -> "RunSet":
         """``n`` copies of ``scenario`` at its initial state (a scheme
@@ -213,6 +243,16 @@ class RunSet:
         [-1, 1], as a ``rates``, ``position`` or ``velocity`` setpoint."""
     def reset_to(self, ids: _Ids, states: npt.NDArray[np.float64]) -> None:
         """Vehicle ``ids[k]`` to state row ``states[k]``, time 0."""
+    def reset_with(
+        self,
+        ids: _Ids,
+        states: npt.NDArray[np.float64],
+        seeds: Sequence[int],
+        scenarios: Optional[Sequence[Scenario]] = None,
+    ) -> None:
+        """Vehicle ``ids[k]``'s run started afresh at ``states[k]`` flying
+        ``scenarios[k]`` (None: what it flew) with its random streams from
+        ``seeds[k]``."""
     def states(self) -> npt.NDArray[np.float64]:
         """Every true state: a new (N, 17) array."""
     def times(self) -> npt.NDArray[np.float64]:
@@ -221,6 +261,31 @@ class RunSet:
         """The voltages of each vehicle's last control step: (N, 4)."""
     def status_names(self) -> List[str]:
         """Each vehicle's status (``ok`` while it flies)."""
+
+@final
+class Randomizer:
+    """Ranges of scenario keys drawn per episode (an environment's
+    ``randomize=``): ``{"vehicle.mass": (0.9, 1.1)}`` sets a key,
+    ``{"vehicle.inertia*": (0.8, 1.2)}`` scales it. Checked against the
+    scenario (each end as ``Scenario.set`` checks a value); raises
+    ScenarioError naming the key."""
+
+    def __new__(
+        cls, scenario: Scenario, ranges: Dict[str, Tuple[float, float]]
+    ) -> "Randomizer": ...
+    @property
+    def keys(self) -> List[str]:
+        """The keys as given, in order."""
+    @property
+    def lows(self) -> List[float]:
+        """Each range's low end."""
+    @property
+    def highs(self) -> List[float]:
+        """Each range's high end."""
+    def scenario(self, values: Sequence[float], seed: int) -> Scenario:
+        """The scenario with ``sim.seed = seed`` and each key at
+        ``values[k]`` (scaled by it for a ``*`` key), validated once."""
+    def __len__(self) -> int: ...
 
 def observe(
     fleet: Union[Batch, RunSet], box: float

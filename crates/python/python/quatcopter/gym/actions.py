@@ -81,9 +81,9 @@ def flown(mode: str) -> bool:
 
 
 def fly(fleet, mode: str, actions: np.ndarray, steps: int, scale: ActionScale) -> None:
-    """Flies ``steps`` physics steps of ``fleet`` (a ``Batch`` for
-    ``voltages``, a ``RunSet`` for the setpoint modes) with the checked,
-    clipped ``actions`` (one row per vehicle) held."""
+    """Flies ``steps`` physics steps of ``fleet`` (a ``Batch``, or a
+    ``RunSet`` for the single env's setpoint modes) with the checked,
+    clipped ``actions`` (one row per vehicle) held, in one native call."""
     if mode == "voltages":
         fleet.step_with_voltages(actions, steps)
     else:

@@ -1,5 +1,23 @@
-"""N copies of a task flown by one ``quatcopter.Batch``: the logic the single
-environment (N = 1) and the vector environment share, vectorised over N.
+"""N copies of a task: the logic the single environment (N = 1) and the
+vector environment share, vectorised over N.
+
+What flies: the vector environment flies its copies in one
+``quatcopter.Batch`` (the batch engine) in every action mode; the single
+environment flies ``quatcopter.RunSet`` of one (``sim::Run``, the loop of
+``quatcopter.run``) in the setpoint modes and a ``Batch`` of one in the
+``voltages`` mode (a run takes no voltages from outside). Both fly the
+scenario's whole world: wind, gusts, Dryden turbulence, drag, ground,
+disturbances, sensors and the EKF the cascade reads (the observation is the
+true state).
+
+Each episode (each ``reset`` of a copy) draws from the copy's generator, in
+this order: the start (``rng.random(12)``, :func:`quatcopter.gym.tasks.draw_starts`),
+then one number per ``randomize`` range, in the order of the dict
+(``low + (high - low) * rng.random()``), then the seed of the episode's
+random streams, ``rng.integers(0, 2**63)``: the scenario's turbulence and
+sensor noise are drawn from it as ``quatcopter.run`` draws them from
+``sim.seed``. The same generator state gives the same episode, single or
+vector.
 
 Observation (24 float64 entries, each clipped to its bound), with ``r_d``,
 ``ṙ_d``, ``ψ_d`` the task's reference at the vehicle's time:
@@ -32,7 +50,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .. import Batch, RunSet, Scenario, _native, load
+from .. import Batch, Randomizer, RunSet, Scenario, _native, load
 from . import actions
 from .tasks import Task, draw_starts
 
@@ -61,6 +79,8 @@ class Engine:
         scenario: "str | Scenario | None" = None,
         box: Optional[float] = None,
         scale: actions.ActionScale = actions.ActionScale(),
+        randomize: Optional[dict] = None,
+        vector: bool = False,
     ) -> None:
         if int(physics_steps) != physics_steps or physics_steps < 1:
             raise ValueError(f"physics_steps must be an integer >= 1, got {physics_steps!r}")
@@ -72,10 +92,21 @@ class Engine:
         if scenario is None:
             scenario = task.scenario
         self.scenario = scenario if isinstance(scenario, Scenario) else load(scenario)
-        # Voltages fly the batch engine; the setpoint modes enter the cascade
-        # through caller-stepped runs (quatcopter.RunSet), the batch engine
-        # taking no setpoints from outside yet.
-        self.batch = Batch(self.scenario, num) if action_mode == "voltages" else RunSet(self.scenario, num)
+        # The vector env flies the batch engine; the single env's setpoint
+        # modes the caller-stepped run (the batch is tested equal to it).
+        if vector or action_mode == "voltages":
+            self.batch = Batch(self.scenario, num)
+        else:
+            self.batch = RunSet(self.scenario, num)
+        if randomize is not None and not isinstance(randomize, dict):
+            raise TypeError(
+                "randomize must be a dict of scenario keys to (low, high) ranges, "
+                f'e.g. {{"vehicle.mass": (0.9, 1.1)}}; got a {type(randomize).__name__}'
+            )
+        self.randomizer = Randomizer(self.scenario, randomize) if randomize else None
+        if self.randomizer is not None:
+            self._low = np.array(self.randomizer.lows)
+            self._span = np.array(self.randomizer.highs) - self._low
         self.num = num
         self.env_dt = self.scenario.dt * self.physics_steps
         seconds = task.episode_seconds if episode_seconds is None else float(episode_seconds)
@@ -92,10 +123,20 @@ class Engine:
         self.closed = False
 
     def reset(self, ids: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
-        """Puts vehicles ``ids`` at starts drawn from ``rngs`` (one per id)."""
+        """Starts an episode of vehicles ``ids``, drawn from ``rngs`` (one
+        per id; see the module's documentation for what is drawn)."""
+        ids = np.asarray(ids, dtype=np.int64)
         rows = draw_starts(rngs, self.task, self.reference0, self.hover_speed)
-        self.batch.reset_to(np.asarray(ids, dtype=np.int64), rows)
-        self.steps[np.asarray(ids, dtype=np.int64)] = 0
+        scenarios = None
+        if self.randomizer is not None:
+            values = [self._low + self._span * rng.random(len(self._low)) for rng in rngs]
+        seeds = [int(rng.integers(0, 2**63)) for rng in rngs]
+        if self.randomizer is not None:
+            scenarios = [self.randomizer.scenario(v.tolist(), s) for v, s in zip(values, seeds)]
+            # Each vehicle starts at its own hover speed.
+            rows[:, 13:17] = np.array([sc.hover_rotor_speed for sc in scenarios])[:, None]
+        self.batch.reset_with(ids, rows, seeds, scenarios)
+        self.steps[ids] = 0
 
     def fly(self, a: np.ndarray) -> None:
         """One env step of every vehicle with the (checked) actions ``a``."""

@@ -36,7 +36,21 @@ class QuatcopterEnv(gymnasium.Env):
             default when None).
         max_rate, max_offset, max_speed: Action scales
             (``quatcopter.gym.actions.ActionScale``).
+        randomize: Domain randomisation: ranges of scenario keys drawn per
+            episode from the env's ``np_random`` at ``reset``, e.g.
+            ``{"vehicle.mass": (0.9, 1.1), "vehicle.inertia*": (0.8, 1.2),
+            "vehicle.motor.time_constant": (0.04, 0.06)}`` (a key ending in
+            ``*`` scales the scenario's value by a factor drawn in the
+            range; ``"vehicle.inertia[2]"`` is one axis). Checked at
+            ``make`` time as ``Scenario.set`` checks a value (a bad key or
+            range raises ``quatcopter.ScenarioError`` naming it); each
+            episode's vehicle starts at its own hover speed. Keys under
+            ``sim``, ``trajectory`` and ``initial`` cannot be drawn.
         render_mode: Only None (no rendering).
+
+    What flies: ``quatcopter.gym.engine``. Each episode's random streams
+    (turbulence, sensor noise) are seeded by a number drawn from
+    ``np_random`` after the start and the randomised values.
     """
 
     metadata = {"render_modes": [], "render_fps": 100}
@@ -52,6 +66,7 @@ class QuatcopterEnv(gymnasium.Env):
         max_rate: float = 6.0,
         max_offset: float = 1.0,
         max_speed: float = 2.0,
+        randomize: Optional[dict] = None,
         render_mode: Optional[str] = None,
     ) -> None:
         if task not in TASKS:
@@ -68,6 +83,8 @@ class QuatcopterEnv(gymnasium.Env):
             scenario=scenario,
             box=box,
             scale=actions.ActionScale(max_rate, max_offset, max_speed),
+            randomize=randomize,
+            vector=False,
         )
         low, high = actions.bounds(action_mode)
         self.action_space = spaces.Box(low, high, dtype=np.float32)

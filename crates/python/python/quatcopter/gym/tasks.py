@@ -47,7 +47,7 @@ class Task:
     episode_seconds: float
 
 
-#: Hover at the ``hover`` scenario's point (1, -0.5, 2.5) m with yaw 0.7 rad,
+#: Hover at the ``hover`` scenario's point (1, -0.5, 2.5) m with yaw 0,
 #: from starts up to 1 m away, 0.5 m/s, 0.3 rad of tilt.
 HOVER = Task(
     name="Hover",

@@ -1,4 +1,6 @@
-"""The native vector environment: N copies stepped in one ``Batch`` call."""
+"""The native vector environment: N copies stepped by the batch engine, one
+GIL-free ``Batch`` call per env step (several physics steps) in every
+action mode."""
 
 from __future__ import annotations
 
@@ -30,7 +32,11 @@ class QuatcopterVectorEnv(VectorEnv):
     ``s + i`` (or ``seed[i]`` for a list), as ``SyncVectorEnv`` does, so
     that the same seeds and actions give the same observations, rewards,
     terminations and truncations as ``SyncVectorEnv`` over the single
-    environment.
+    environment (``tests/test_gym.py`` finds them equal to the bit, with
+    domain randomisation, turbulence and sensors too). Copy ``i``'s
+    episodes draw their start, randomised values and stream seed from copy
+    ``i``'s generator, as the single environment draws them from its
+    ``np_random`` (``quatcopter.gym.engine``).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -47,6 +53,7 @@ class QuatcopterVectorEnv(VectorEnv):
         max_rate: float = 6.0,
         max_offset: float = 1.0,
         max_speed: float = 2.0,
+        randomize: Optional[dict] = None,
         render_mode: Optional[str] = None,
     ) -> None:
         if task not in TASKS:
@@ -66,6 +73,8 @@ class QuatcopterVectorEnv(VectorEnv):
             scenario=scenario,
             box=box,
             scale=actions.ActionScale(max_rate, max_offset, max_speed),
+            randomize=randomize,
+            vector=True,
         )
         low, high = actions.bounds(action_mode)
         self.single_action_space = spaces.Box(low, high, dtype=np.float32)
