@@ -9,7 +9,8 @@ each chosen mode, 10 physics steps of 1 ms per env step):
   makes per env step (``Batch.step_with_voltages(u, 10)`` in ``voltages``
   mode, ``Batch.step_setpoints(mode, a, 10, ...)`` in a setpoint mode) on a
   batch of the same N with the same actions, nothing else around it
-  (no observation, reward, autoreset, action checks);
+  (no observation, reward, action checks; a vehicle the batch stops is put
+  back at its start, so all N keep flying);
 - their ratio: the share of the batch's throughput the Python layer keeps;
 
 and ``gymnasium.vector.SyncVectorEnv`` over the single env at N = 16 for
@@ -79,10 +80,20 @@ def raw(n: int, mode: str):
     space = gym.spaces.Box(low, high, dtype=np.float32)
     actions = [np.asarray(a, np.float64) for a in random_actions(space, n)]
     k = [0]
+
+    def restart_stopped():
+        # A vehicle the batch stopped (non-finite, diverged) is no longer
+        # stepped: put it back, as the env's autoreset would, so that the
+        # batch keeps flying all N.
+        stopped = np.flatnonzero(batch.statuses())
+        if stopped.size:
+            batch.reset(stopped)
+
     if mode == "voltages":
 
         def step():
             batch.step_with_voltages(actions[k[0] % len(actions)], PHYSICS_STEPS)
+            restart_stopped()
             k[0] += 1
 
     else:
@@ -92,6 +103,7 @@ def raw(n: int, mode: str):
                 mode, actions[k[0] % len(actions)], PHYSICS_STEPS,
                 scale.max_rate, scale.max_offset, scale.max_speed,
             )
+            restart_stopped()
             k[0] += 1
 
     return step, None
