@@ -97,6 +97,15 @@ pub enum Command {
     /// scripts written for PX4 connect to (see docs/mavlink.md).
     #[cfg(feature = "mavlink")]
     Mavlink(crate::commands::mavlink::Args),
+    /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
+    /// scripts written for PX4 connect to (docs/mavlink.md). Needs a build
+    /// with `--features mavlink`.
+    #[cfg(not(feature = "mavlink"))]
+    Mavlink {
+        /// The command's arguments (docs/mavlink.md).
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.

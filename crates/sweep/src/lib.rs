@@ -38,7 +38,7 @@
 //! all runs share one `sim.dt` and number of steps (everything but a
 //! block-diagram scheme flies in it: the world, sensors, missions). Both
 //! write the same table, bit for bit: each vehicle of the batch runs its
-//! single run's code (`crates/cli/tests/sweep_engine.rs`).
+//! single run's code (`crates/cli/tests/suite/sweep_engine.rs`).
 //!
 //! ```
 //! use quatcopter_sweep::{Engine, Plan, Vary, csv};

@@ -44,6 +44,15 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),
+        #[cfg(not(feature = "mavlink"))]
+        Command::Mavlink { .. } => {
+            eprintln!(
+                "error: this quatcopter was built without the `mavlink` feature (the MAVLink vehicle is optional, to keep the default build quick).\n\
+                 Rebuild it with: cargo build --release --features mavlink\n\
+                 or run it with:  cargo run --release --features mavlink -- mavlink [SCENARIO] ENDPOINT..."
+            );
+            Ok(ExitCode::from(2))
+        }
     }
 }
 

@@ -3,9 +3,7 @@
 //! overflow, is refused at validation with the key, its line and the
 //! limit; a raised limit lets it through.
 
-mod common;
-
-use common::{check, fails, line_of};
+use crate::common::{check, fails, line_of};
 use quatcopter_scenario::{EXAMPLE, Limits, parse, parse_with};
 
 fn line(needle: &str) -> usize {

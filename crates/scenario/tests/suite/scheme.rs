@@ -1,10 +1,8 @@
 //! `[controller.scheme]`: bad schemes give errors that name the block and
 //! the port, with the file and line. (That the scheme scenarios fly as the
-//! presets is `crates/cli/tests/scheme.rs`, on the logs.)
+//! presets is `crates/cli/tests/suite/scheme.rs`, on the logs.)
 
 use quatcopter_core::sim::Sample;
-mod common;
-
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -55,10 +53,10 @@ position = [0.0, 0.0, 2.0]
 /// line of `at` (in the changed text), under `key`, and say every `says`.
 fn fails(from: &str, to: &str, key: &str, at: &str, says: &[&str]) -> ScenarioError {
     assert!(!says.is_empty());
-    let e = common::fails(GOOD, from, to);
-    let line = common::line_of(&GOOD.replacen(from, to, 1), at);
+    let e = crate::common::fails(GOOD, from, to);
+    let line = crate::common::line_of(&GOOD.replacen(from, to, 1), at);
     for s in says {
-        common::check(&e, key, line, s);
+        crate::common::check(&e, key, line, s);
     }
     e
 }

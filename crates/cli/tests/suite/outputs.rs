@@ -3,12 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-
-use common::{quatcopter, scenario, text};
+use crate::common::{quatcopter, scenario, text};
 
 fn scratch(name: &str) -> PathBuf {
-    common::scratch("outputs", name)
+    crate::common::scratch("outputs", name)
 }
 
 fn stderr(out: &std::process::Output) -> String {
@@ -144,14 +142,14 @@ fn a_rerun_into_a_used_folder_holds_one_run() {
     let first = base.join("first.toml");
     short_hover("2.0", &first);
     let out = quatcopter(&run_args(first.to_str().unwrap(), &dir, &["--plots"]));
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert!(dir.join("replay.html").exists() && dir.join("plots/position.svg").exists());
     // Again, without plots: the old plots/ may not stay beside the new log,
     // and every file is the second run's.
     let second = base.join("second.toml");
     short_hover("3.0", &second);
     let out = quatcopter(&run_args(second.to_str().unwrap(), &dir, &[]));
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let summary = text(&dir.join("summary.json"));
     assert!(summary.contains("second.toml"), "{summary}");
     let replay = text(&dir.join("replay.html"));
@@ -181,7 +179,7 @@ fn an_out_that_is_a_file_says_so() {
     std::fs::write(&file, b"mine").unwrap();
     let (input, run) = (base.join("hover.toml"), base.join("run"));
     short_hover("0.5", &input);
-    common::run_ok(input.to_str().unwrap(), &run);
+    crate::common::run_ok(input.to_str().unwrap(), &run);
     for args in [
         run_args("hover", &file, &[]),
         vec![
@@ -259,13 +257,13 @@ fn plot_replaces_its_figures_whole() {
     let input = base.join("hover.toml");
     std::fs::create_dir_all(&base).unwrap();
     short_hover("1.0", &input);
-    common::run_ok(input.to_str().unwrap(), &dir);
+    crate::common::run_ok(input.to_str().unwrap(), &dir);
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots).unwrap();
     // A figure of an earlier, windy run, not drawn for this one.
     std::fs::write(plots.join("wind.svg"), b"<svg/>").unwrap();
     let out = quatcopter(&["plot", dir.to_str().unwrap()]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert!(plots.join("position.svg").exists());
     assert!(
         !plots.join("wind.svg").exists(),
@@ -290,7 +288,7 @@ fn a_killed_run_leaves_the_previous_run_whole() {
     let first = base.join("first.toml");
     short_hover("1.0", &first);
     let out = quatcopter(&run_args(first.to_str().unwrap(), &dir, &["--plots"]));
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let before: Vec<(String, Vec<u8>)> = [
         "log.csv",
         "summary.json",
@@ -342,7 +340,7 @@ fn a_killed_run_leaves_the_previous_run_whole() {
     // the next run into it.
     assert_eq!(leftovers(&base).len(), 1, "{:?}", leftovers(&base));
     let out = quatcopter(&run_args(first.to_str().unwrap(), &dir, &[]));
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert!(leftovers(&base).is_empty(), "{:?}", leftovers(&base));
     let _ = std::fs::remove_dir_all(base);
 }
@@ -361,7 +359,7 @@ fn the_loop_is_told_phase_by_phase_and_its_figures_agree_with_its_summary() {
         dir.to_str().unwrap(),
         "--plots",
     ]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let said = String::from_utf8_lossy(&out.stdout).into_owned();
     let summary: serde_json::Value =
         serde_json::from_str(&text(&dir.join("summary.json"))).unwrap();
@@ -434,7 +432,7 @@ fn rotor_speeds_are_scaled_to_what_was_flown() {
     std::fs::create_dir_all(&base).unwrap();
     short_hover("5.0", &input);
     let out = quatcopter(&run_args(input.to_str().unwrap(), &dir, &["--plots"]));
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert!(svg(&dir, "rotors").contains("max 1000 rad/s (above)"));
     let _ = std::fs::remove_dir_all(base);
 }

@@ -2,14 +2,12 @@
 //! user's own input, exit code 1 and nothing written; its limits are raised
 //! by flags.
 
-mod common;
-
-use common::quatcopter;
+use crate::common::quatcopter;
 
 /// `quatcopter sweep hover ARGS... --out DIR`: exit code and stderr, and
 /// whether DIR was written.
 fn sweep(name: &str, args: &[&str]) -> (Option<i32>, String, bool) {
-    let dir = common::scratch("sweep-errors", name);
+    let dir = crate::common::scratch("sweep-errors", name);
     let mut all = vec!["sweep", "hover", "--out", dir.to_str().unwrap(), "--quiet"];
     all.extend_from_slice(args);
     let out = quatcopter(&all);

@@ -2,13 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-
-use common::{quatcopter, run_ok, scenario, text};
+use crate::common::{quatcopter, run_ok, scenario, text};
 
 /// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    common::scratch("cli", name)
+    crate::common::scratch("cli", name)
 }
 
 #[test]
@@ -190,7 +188,7 @@ fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
         "--quiet",
         "--plots",
     ]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     for name in [
         "position",
         "tracking_error",
@@ -212,7 +210,7 @@ fn run_with_plots_writes_every_figure_and_plot_redraws_them() {
         "--out",
         again.to_str().unwrap(),
     ]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert_eq!(
         std::fs::read(again.join("path3d.svg")).unwrap(),
         std::fs::read(dir.join("plots").join("path3d.svg")).unwrap()
@@ -240,7 +238,7 @@ fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
             dir.to_str().unwrap(),
             "--quiet",
         ]);
-        common::assert_ok(&out);
+        crate::common::assert_ok(&out);
     }
     let table = text(&a.join("sweep.csv"));
     assert_eq!(
@@ -295,5 +293,22 @@ fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
     }
     for d in [a, b] {
         let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+#[cfg(not(any(feature = "serve", feature = "mavlink")))]
+fn the_optional_front_ends_say_how_to_build_them() {
+    for (args, feature) in [
+        (&["serve", "hover"][..], "--features serve"),
+        (
+            &["mavlink", "udpout://127.0.0.1:14550", "--speed", "2"][..],
+            "--features mavlink",
+        ),
+    ] {
+        let out = quatcopter(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(feature), "{args:?}: {err}");
     }
 }

@@ -1,8 +1,6 @@
 //! Bad scenarios give errors that name the key, the file and the line.
 
-mod common;
-
-use common::check;
+use crate::common::check;
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -35,11 +33,11 @@ attitude = [1.0, 0.0, 0.0, 0.0]
 
 /// Line (1-based) of the first line of GOOD containing `needle`.
 fn line_of(needle: &str) -> usize {
-    common::line_of(GOOD, needle)
+    crate::common::line_of(GOOD, needle)
 }
 
 fn fails(from: &str, to: &str) -> ScenarioError {
-    common::fails(GOOD, from, to)
+    crate::common::fails(GOOD, from, to)
 }
 
 #[test]

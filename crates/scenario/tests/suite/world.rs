@@ -1,10 +1,8 @@
 //! The world sections: they parse, resolve their defaults, and bad values
 //! name the key, the file and the line.
 
+use crate::common::check;
 use quatcopter_core::environment::wind::DrydenAltitude;
-mod common;
-
-use common::check;
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]
@@ -75,11 +73,11 @@ value = [0.0, 0.0, 0.01]
 
 /// Line (1-based) of the first line of GOOD containing `needle`.
 fn line_of(needle: &str) -> usize {
-    common::line_of(GOOD, needle)
+    crate::common::line_of(GOOD, needle)
 }
 
 fn fails(from: &str, to: &str) -> ScenarioError {
-    common::fails(GOOD, from, to)
+    crate::common::fails(GOOD, from, to)
 }
 
 #[test]

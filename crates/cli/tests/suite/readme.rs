@@ -187,10 +187,6 @@ const CLAIMS: &[Claim] = &[
             ]
         },
     },
-];
-
-/// Claims the README gets wrong today: `(claim, the README's figures)`.
-const STALE: &[(Claim, &[&str])] = &[(
     Claim {
         text: "(past 10° at t = {} s, ψ_d = {} rad), the vehicle tumbles, and the run stops as `diverged` at t = {} s",
         figures: || {
@@ -203,8 +199,40 @@ const STALE: &[(Claim, &[&str])] = &[(
             ]
         },
     },
-    &["36.3", "3.80", "39.2"],
-)];
+    Claim {
+        text: "∫ω_x dt = {} rad (one full turn), through 90° and inverted (max tilt {}°) with nothing non-finite, lowest altitude {} m (start 10 m)",
+        figures: || {
+            let s = fly("paper-loop", same).0.summary;
+            assert!(s.total_rotation.y.abs() < 1e-3 && s.total_rotation.z.abs() < 1e-3);
+            vec![
+                format!("{:.3}", s.total_rotation.x),
+                format!("{:.1}", s.max_tilt.to_degrees()),
+                format!("{:.2}", s.min_altitude),
+            ]
+        },
+    },
+    Claim {
+        text: "the recovery starts {} m from its desired position, stays within 0.1 m of it from {} s later on and ends {} m from it",
+        figures: || {
+            let text = quatcopter_files::builtin::get("paper-loop").unwrap();
+            let s = quatcopter_scenario::parse(text, "paper-loop").unwrap();
+            let flight = quatcopter_files::fly_in_memory(&s, "paper-loop");
+            let phases = &flight.summary.phases;
+            let names: Vec<_> = phases.iter().map(|p| p.name).collect();
+            assert_eq!(names, ["approach", "turn", "recovery"]);
+            assert!(phases[..2].iter().all(|p| p.rms_position_error.is_none()));
+            let r = &phases[2];
+            vec![
+                format!("{:.2}", r.initial_position_error.unwrap()),
+                format!("{:.1}", r.settle_time.unwrap()),
+                format!("{:.4}", r.final_position_error.unwrap()),
+            ]
+        },
+    },
+];
+
+/// Claims the README gets wrong today: `(claim, the README's figures)`.
+const STALE: &[(Claim, &[&str])] = &[];
 
 fn readme() -> String {
     let text =

@@ -4,13 +4,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-mod common;
-
-use common::{quatcopter, scenario};
+use crate::common::{quatcopter, scenario};
 
 /// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    common::scratch("world", name)
+    crate::common::scratch("world", name)
 }
 
 fn run(file: &str, dir: &Path) -> Output {
@@ -33,7 +31,7 @@ fn turbulence_logs_wind_columns_and_is_byte_identical_per_seed() {
     std::fs::write(&other, text.replace("seed = 1 ", "seed = 2 ")).unwrap();
     for dir in [&a, &b] {
         let out = run(file.to_str().unwrap(), dir);
-        common::assert_ok(&out);
+        crate::common::assert_ok(&out);
     }
     let log = std::fs::read_to_string(a.join("log.csv")).unwrap();
     assert_eq!(log, std::fs::read_to_string(b.join("log.csv")).unwrap());
@@ -89,7 +87,7 @@ fn without_wind_there_are_no_wind_columns() {
 fn takeoff_circle_land_reports_its_touchdown() {
     let dir = scratch("tcl");
     let out = run("takeoff-circle-land", &dir);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let s = summary(&dir);
     assert_eq!(s["status"], "ok");
     let v = s["touchdown_speed"].as_f64().unwrap();
@@ -152,7 +150,7 @@ fn a_crash_stops_the_run_with_exit_code_4() {
 fn gust_rejection_is_pushed_and_returns() {
     let dir = scratch("gust");
     let out = run("gust-rejection", &dir);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let s = summary(&dir);
     let max = s["max_position_error"].as_f64().unwrap();
     let end = s["final_position_error"].as_f64().unwrap();

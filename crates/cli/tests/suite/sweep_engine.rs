@@ -1,14 +1,12 @@
 //! `quatcopter sweep --engine`: the batch engine writes the table the
 //! simulation engine writes, to rounding, and is used only where it applies.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::{quatcopter, scenario, text};
+use crate::common::{quatcopter, scenario, text};
 
 fn scratch(name: &str) -> PathBuf {
-    common::scratch("sweep-engine", name)
+    crate::common::scratch("sweep-engine", name)
 }
 
 /// `quatcopter sweep SCENARIO --engine ENGINE ARGS... --out DIR`: its output.
@@ -142,7 +140,7 @@ fn the_world_scenarios_fly_in_the_batch_with_the_simulation_engines_table() {
             scratch(&format!("{name}-auto")),
         );
         for (engine, dir) in [("batch", &b), ("simulation", &s), ("auto", &a)] {
-            common::assert_ok(&sweep(&path, engine, &args, dir));
+            crate::common::assert_ok(&sweep(&path, engine, &args, dir));
         }
         assert_eq!(engine_of(&a), "batch", "{name}: auto takes the batch");
         assert_eq!(engine_of(&b), "batch");
@@ -179,7 +177,7 @@ fn a_scheme_falls_back_to_simulation_and_the_batch_engine_refuses_it() {
     let args = ["--runs", "2", "--vary", "sim.duration=1..1", "--quiet"];
     let dir = scratch("scheme-auto");
     let out = sweep(&scheme, "auto", &args, &dir);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert_eq!(engine_of(&dir), "simulation");
     let _ = std::fs::remove_dir_all(&dir);
 

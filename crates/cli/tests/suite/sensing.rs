@@ -4,18 +4,16 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-mod common;
-
 /// Runs `scenario` into a fresh folder named `name`.
 fn run(scenario: &str, name: &str) -> PathBuf {
-    let dir = common::scratch("sensing", name);
-    common::run_ok(scenario, &dir);
+    let dir = crate::common::scratch("sensing", name);
+    crate::common::run_ok(scenario, &dir);
     dir
 }
 
 #[test]
 fn a_noisy_run_logs_the_estimate_and_its_error_deterministically() {
-    let text = include_str!("../../../scenarios/paper-circle-noisy.toml")
+    let text = include_str!("../../../../scenarios/paper-circle-noisy.toml")
         .replace("duration = 60.0", "duration = 2.0");
     let file = std::env::temp_dir().join(format!("quatcopter-sensing-{}.toml", std::process::id()));
     std::fs::write(&file, text).unwrap();
@@ -58,7 +56,7 @@ fn without_sensors_there_are_no_estimate_columns_or_keys() {
 
 #[test]
 fn a_sweep_of_the_noisy_circle_reports_the_estimate_error_per_seed() {
-    let text = include_str!("../../../scenarios/paper-circle-noisy.toml")
+    let text = include_str!("../../../../scenarios/paper-circle-noisy.toml")
         .replace("duration = 60.0", "duration = 1.0");
     let file = std::env::temp_dir().join(format!(
         "quatcopter-sensing-sweep-{}.toml",
@@ -73,7 +71,7 @@ fn a_sweep_of_the_noisy_circle_reports_the_estimate_error_per_seed() {
         .arg("--quiet")
         .output()
         .unwrap();
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.ends_with(",rms_position_estimate_error,max_attitude_estimate_error"));

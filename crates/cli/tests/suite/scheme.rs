@@ -4,13 +4,11 @@
 
 use std::path::PathBuf;
 
-mod common;
-
-use common::{quatcopter, run_ok, scenario};
+use crate::common::{quatcopter, run_ok, scenario};
 
 /// A fresh folder for this file's tests.
 fn scratch(name: &str) -> PathBuf {
-    common::scratch("scheme", name)
+    crate::common::scratch("scheme", name)
 }
 
 /// Runs `name` into a fresh folder; its log's header and rows.
@@ -91,7 +89,7 @@ fn scheme_prints_and_draws_the_diagram() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("position (position_control, eq. 9)"),
@@ -112,7 +110,7 @@ fn scheme_prints_and_draws_the_diagram() {
 fn scheme_of_a_preset_scenario_draws_the_equivalent_scheme() {
     let dir = scratch("preset");
     let out = quatcopter(&["scheme", "paper-loop", "--out", dir.to_str().unwrap()]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("the preset cascade, drawn as the scheme"),

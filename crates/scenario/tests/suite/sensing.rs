@@ -5,8 +5,8 @@ use quatcopter_core::math::quaternion::geodesic_error;
 use quatcopter_core::sim::{Outcome, Sample};
 use quatcopter_scenario::{Scenario, parse};
 
-const NOISY: &str = include_str!("../../../scenarios/paper-circle-noisy.toml");
-const CIRCLE: &str = include_str!("../../../scenarios/paper-circle.toml");
+const NOISY: &str = include_str!("../../../../scenarios/paper-circle-noisy.toml");
+const CIRCLE: &str = include_str!("../../../../scenarios/paper-circle.toml");
 
 /// Per log row: t, tracking error, position and attitude estimate errors,
 /// and the bits of the estimate.

@@ -2,9 +2,7 @@
 //! says what would be valid in the format's words, and echoes numbers
 //! short. Each case was a confusing message before (quoted in its test).
 
-mod common;
-
-use common::{check, fails, line_of};
+use crate::common::{check, fails, line_of};
 use quatcopter_scenario::{ScenarioError, parse};
 
 const GOOD: &str = r#"[sim]

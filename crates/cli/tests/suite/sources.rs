@@ -5,8 +5,6 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-mod common;
-
 /// Runs `quatcopter args` in `dir`.
 fn quatcopter_in(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_quatcopter"))
@@ -22,7 +20,7 @@ fn stderr(out: &Output) -> String {
 
 #[test]
 fn a_file_named_like_a_builtin_that_is_not_text_is_reported_not_replaced() {
-    let dir = common::scratch("sources", "not-utf8");
+    let dir = crate::common::scratch("sources", "not-utf8");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("hover"), b"[sim]\ndt = 0.001 # \xff\xfe\n").unwrap();
     for verb in ["run", "check"] {
@@ -44,7 +42,7 @@ fn a_file_named_like_a_builtin_that_is_not_text_is_reported_not_replaced() {
 
 #[test]
 fn a_folder_named_like_a_builtin_is_reported_not_replaced() {
-    let dir = common::scratch("sources", "folder");
+    let dir = crate::common::scratch("sources", "folder");
     std::fs::create_dir_all(dir.join("paper-loop")).unwrap();
     let out = quatcopter_in(&dir, &["run", "paper-loop"]);
     let err = stderr(&out);
@@ -62,7 +60,7 @@ fn a_folder_named_like_a_builtin_is_reported_not_replaced() {
 
 #[test]
 fn a_dangling_link_named_like_a_builtin_is_reported_not_replaced() {
-    let dir = common::scratch("sources", "dangling");
+    let dir = crate::common::scratch("sources", "dangling");
     std::fs::create_dir_all(&dir).unwrap();
     std::os::unix::fs::symlink(dir.join("gone.toml"), dir.join("hover")).unwrap();
     let out = quatcopter_in(&dir, &["check", "hover"]);
@@ -74,10 +72,10 @@ fn a_dangling_link_named_like_a_builtin_is_reported_not_replaced() {
 
 #[test]
 fn a_builtin_name_with_no_such_file_flies_the_builtin() {
-    let dir = common::scratch("sources", "builtin");
+    let dir = crate::common::scratch("sources", "builtin");
     std::fs::create_dir_all(&dir).unwrap();
     let out = quatcopter_in(&dir, &["check", "hover"]);
-    common::assert_ok(&out);
+    crate::common::assert_ok(&out);
     assert!(String::from_utf8_lossy(&out.stdout).contains("hover (built-in)"));
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -116,10 +114,10 @@ fn reading_a_scenario_is_bounded() {
         "{err}"
     );
     // A regular file over the limit names its size and the limit.
-    let dir = common::scratch("sources", "big");
+    let dir = crate::common::scratch("sources", "big");
     std::fs::create_dir_all(&dir).unwrap();
     let big = dir.join("big.toml");
-    let mut text = common::text(Path::new(&common::scenario("hover")));
+    let mut text = crate::common::text(Path::new(&crate::common::scenario("hover")));
     while text.len() <= quatcopter_files::source::MAX_SCENARIO_BYTES {
         text.push_str("# padding padding padding padding padding padding padding\n");
     }
@@ -136,7 +134,7 @@ fn reading_a_scenario_is_bounded() {
 
 #[test]
 fn help_says_how_paths_and_builtin_names_are_told_apart() {
-    let out = common::quatcopter(&["--help"]);
+    let out = crate::common::quatcopter(&["--help"]);
     let help = String::from_utf8_lossy(&out.stdout);
     assert!(
         help.contains("a path that exists") && help.contains("is always read"),
@@ -179,7 +177,7 @@ fn a_closed_pipe_ends_the_output_quietly() {
 
 #[test]
 fn help_names_the_four_files_a_run_writes() {
-    let out = common::quatcopter(&["--help"]);
+    let out = crate::common::quatcopter(&["--help"]);
     let help = String::from_utf8_lossy(&out.stdout)
         .split_whitespace()
         .collect::<Vec<_>>()
@@ -189,8 +187,8 @@ fn help_names_the_four_files_a_run_writes() {
             && help.contains("log.csv, summary.json, scenario.toml and replay.html"),
         "{help}"
     );
-    let dir = common::scratch("sources", "four");
-    common::run_ok("hover", &dir);
+    let dir = crate::common::scratch("sources", "four");
+    crate::common::run_ok("hover", &dir);
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -1,0 +1,8 @@
+//! The crate's integration tests as one test binary (each file a module),
+//! so the crate and its dependencies are linked, and its generic code
+//! instantiated and optimised, once rather than once per file.
+
+mod builtins;
+mod log;
+mod property;
+mod replay;
