@@ -88,6 +88,7 @@ fn main() {
             simulation.vehicle(),
             simulation.environment(),
         );
+        let start = std::time::Instant::now();
         for k in 0..steps {
             let t = k as f64 * 0.001;
             match part.as_str() {
@@ -100,6 +101,13 @@ fn main() {
                 "cascade" => {
                     let r = simulation.trajectory().reference(1.0);
                     acc += cascade.compute(black_box(&r), black_box(&state)).voltages[0];
+                }
+                "bare" => {
+                    let r = simulation.trajectory().reference(t);
+                    let o = cascade.compute(&r, &state);
+                    state = quatcopter_core::dynamics::rk4_step(&state, 0.001, |x| {
+                        plant.derivative(x, &o.voltages, None)
+                    });
                 }
                 "sincos" => acc += probe_sin_cos(black_box(t)).0,
                 "atan2" => acc += quatcopter_core::math::trig::atan2(black_box(t), black_box(0.3)),
@@ -123,7 +131,12 @@ fn main() {
                 }
             }
         }
-        println!("{acc} {:?}", state.position_i);
+        let seconds = start.elapsed().as_secs_f64();
+        println!(
+            "{part}: {:.2} M/s; {acc} {:?}",
+            steps as f64 / seconds / 1e6,
+            state.position_i
+        );
         return;
     }
     let start = std::time::Instant::now();

@@ -75,7 +75,8 @@ fn same(a: &ControlOutput, b: &ControlOutput) {
 }
 
 /// The largest difference between two samples over every number they hold,
-/// relative to the value where it exceeds 1 (rotor speeds are ~700 rad/s).
+/// relative to the value where it exceeds 1 (rotor speeds are ~700 rad/s;
+/// the rotor-speed demands are compared as their squares, scaled).
 /// The preset computes eq. (7) from the sines eqs. (10)–(12) already hold,
 /// a scheme through the angles (`thrust_tilt` → `desired_attitude`), so the
 /// two agree to rounding, not bit for bit.
@@ -92,12 +93,12 @@ fn difference(a: &(f64, State, ControlOutput), b: &(f64, State, ControlOutput)) 
         v.extend(c.acceleration_d.unwrap_or_default().iter());
         let e = c.euler_d.map_or([0.0; 3], |e| [e.roll, e.pitch, e.yaw]);
         v.extend(e.iter().chain(c.attitude_d.coords.iter()).chain(&c.rates_d));
-        v.extend(
-            c.attitude_error
-                .iter()
-                .chain(&c.torque_d)
-                .chain(&c.rotor_speeds_d),
-        );
+        v.extend(c.attitude_error.iter().chain(&c.torque_d));
+        // The mixer's demands as squares over the scale of the terms it sums
+        // (`Ω_idle² = 10⁶`): its square root turns a demand that rounds to
+        // either side of 0 (a rotor cut off: ~1e-11, a rounding of terms
+        // ~5e5) into a speed of √1e-11 ~ 5e-6 rad/s.
+        v.extend(c.rotor_speeds_d.iter().map(|w| w * w / 1e6));
         v.extend(c.voltages.iter().chain([&c.thrust_d]));
         v
     }

@@ -30,19 +30,20 @@ pub struct MixerOutput<T: Real = f64> {
 /// The inverse of eq. (3) for one vehicle (or lanes of them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mixer<T: Real = f64> {
-    k: T,
-    k_ly: T,
-    k_lx: T,
-    b: T,
+    /// `1/k`, `1/(k ly)`, `1/(k lx)`, `1/b`.
+    inverse_k: T,
+    inverse_k_ly: T,
+    inverse_k_lx: T,
+    inverse_b: T,
     max_square: T,
     prioritized: T::Mask,
 }
 
 lanes_fields!(Mixer {
-    k,
-    k_ly,
-    k_lx,
-    b,
+    inverse_k,
+    inverse_k_ly,
+    inverse_k_lx,
+    inverse_b,
     max_square,
     prioritized
 });
@@ -60,10 +61,10 @@ impl Mixer {
     pub fn new(geometry: RotorGeometry, max_speed: f64, allocation: Allocation) -> Self {
         let k = geometry.thrust_coefficient();
         Self {
-            k,
-            k_ly: k * geometry.ly(),
-            k_lx: k * geometry.lx(),
-            b: geometry.drag_coefficient(),
+            inverse_k: 1.0 / k,
+            inverse_k_ly: 1.0 / (k * geometry.ly()),
+            inverse_k_lx: 1.0 / (k * geometry.lx()),
+            inverse_b: 1.0 / geometry.drag_coefficient(),
             max_square: max_speed * max_speed,
             prioritized: allocation == Allocation::Prioritized,
         }
@@ -77,7 +78,13 @@ impl<T: Real> Mixer<T> {
     #[must_use]
     #[inline(always)]
     pub fn mix(&self, wrench: &Wrench<T>) -> MixerOutput<T> {
-        let squares = rotor_squares(self.k, self.k_ly, self.k_lx, self.b, wrench);
+        let squares = rotor_squares(
+            self.inverse_k,
+            self.inverse_k_ly,
+            self.inverse_k_lx,
+            self.inverse_b,
+            wrench,
+        );
         let (zero, m) = (T::splat(0.0), self.max_square);
         let mut inside = T::Mask::splat(true);
         for i in 0..4 {
@@ -116,10 +123,10 @@ impl<T: Real> Mixer<T> {
         let c = T::splat;
         let (zero, m) = (c(0.0), self.max_square);
         let quarter = c(0.25);
-        let thrust = quarter * wrench.thrust / self.k;
-        let b = quarter * wrench.torque_b.x / self.k_ly;
-        let cc = quarter * wrench.torque_b.y / self.k_lx;
-        let d = quarter * wrench.torque_b.z / self.b;
+        let thrust = quarter * wrench.thrust * self.inverse_k;
+        let b = quarter * wrench.torque_b.x * self.inverse_k_ly;
+        let cc = quarter * wrench.torque_b.y * self.inverse_k_lx;
+        let d = quarter * wrench.torque_b.z * self.inverse_b;
         let rp: [T; 4] = core::array::from_fn(|i| b * c(ROLL[i]) + cc * c(PITCH[i]));
         let (lo, hi) = min_max(&rp);
         // Even roll and pitch alone do not fit: scale them to the range.

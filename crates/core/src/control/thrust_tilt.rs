@@ -65,16 +65,20 @@ pub fn desired_attitude(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> 
 /// [`desired_attitude`] of the angles to rounding (a few ulp), with one
 /// `sin_cos` where that takes three.
 ///
-/// The half angles come from the sines and cosines the equations already
-/// hold: `sin ψ = 2 s c`, `cos ψ = c² − s²` from `(s, c) = sin_cos(ψ/2)`;
-/// `sin φ` is eq. (11)'s argument and `cos φ = √(1 − sin²φ) ≥ 0`;
-/// `(sin θ, cos θ) = (b, a_z + g)/√(b² + (a_z + g)²)` with `b` eq. (12)'s
-/// numerator; then `cos(α/2) = √((1 + cos α)/2)` and
-/// `sin(α/2) = sin α / (2 cos(α/2))`, or for `cos θ < 0` (pitch past 90°)
-/// the same with sine and cosine swapped, so no division loses digits. The
-/// angles are `φ = atan2(sin φ, cos φ)`, `θ = atan2(b, a_z + g)` (the
-/// project's [`atan2`]). Free fall commanded (`n = 0`) gives no thrust and
-/// a level `q_d`; a roll of exactly ±90° (`b = a_z + g = 0`) a pitch of 0.
+/// In the yaw frame (`(s, c) = (sin ψ, cos ψ)`, by the double-angle formulas
+/// from `sin_cos(ψ/2)`), the thrust direction is `(u, −e, w)/n` with
+/// `u = ax c + ay s`, `e = ax s − ay c`, `w = a_z + g`: so
+/// `sin φ = e/n`, `cos φ = h/n` with `h = √(u² + w²) ≥ 0`, and
+/// `θ = atan2(u, w)`. The half angles follow without cancellation, each
+/// pair from one square root: with `d_φ = √(2n(n + h))`,
+/// `cos(φ/2) = (n + h)/d_φ`, `sin(φ/2) = e/d_φ` (as `cos(φ/2) =
+/// √((1 + cos φ)/2)`, `sin(φ/2) = sin φ/(2 cos(φ/2))`); with
+/// `d_θ = √(2h(h + |w|))`, for `w ≥ 0` `cos(θ/2) = (h + w)/d_θ`,
+/// `sin(θ/2) = u/d_θ`, and for `w < 0` (pitch past 90°)
+/// `sin(θ/2) = ±(h − w)/d_θ` (the sign of `u`), `cos(θ/2) = |u|/d_θ`.
+/// The angles are `φ = atan2(e, h)`, `θ = atan2(u, w)` (the project's
+/// [`atan2`]). Free fall commanded (`n = 0`) gives no thrust and a level
+/// `q_d`; a roll of exactly ±90° (`h = 0`) a pitch of 0.
 ///
 /// ```
 /// # use quatcopter_core::control::{desired_attitude, thrust_tilt_attitude};
@@ -102,17 +106,18 @@ pub fn thrust_tilt_attitude<T: Real>(
     (tt, q)
 }
 
-/// The thrust and the sines and cosines eqs. (11), (12) hold, from which
+/// The thrust and what eqs. (11), (12) hold, from which
 /// [`thrust_tilt_attitude`] takes the angles (`atan2`s a loop needs only
 /// when it logs them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Tilt<T: Real> {
     pub thrust: T,
-    sin_roll: T,
-    cos_roll: T,
-    /// Eq. (12)'s numerator and denominator.
-    b: T,
-    az_g: T,
+    /// `e`, `h`: `φ = atan2(e, h)`.
+    e: T,
+    h: T,
+    /// `u`, `w`: `θ = atan2(u, w)`.
+    u: T,
+    w: T,
     /// Free fall commanded, and a roll of ±90° (or free fall).
     free: T::Mask,
     flat: T::Mask,
@@ -124,10 +129,10 @@ impl<T: Real> crate::math::real::Select<T> for Tilt<T> {
         let pick = |x: T::Mask, y: T::Mask| (m & x) | (!m & y);
         Self {
             thrust: T::select(m, a.thrust, b.thrust),
-            sin_roll: T::select(m, a.sin_roll, b.sin_roll),
-            cos_roll: T::select(m, a.cos_roll, b.cos_roll),
-            b: T::select(m, a.b, b.b),
-            az_g: T::select(m, a.az_g, b.az_g),
+            e: T::select(m, a.e, b.e),
+            h: T::select(m, a.h, b.h),
+            u: T::select(m, a.u, b.u),
+            w: T::select(m, a.w, b.w),
             free: pick(a.free, b.free),
             flat: pick(a.flat, b.flat),
         }
@@ -141,29 +146,25 @@ impl<T: Real> Tilt<T> {
         let (zero, one) = (T::splat(0.0), T::splat(1.0));
         Self {
             thrust,
-            sin_roll: zero,
-            cos_roll: one,
-            b: zero,
-            az_g: one,
+            e: zero,
+            h: one,
+            u: zero,
+            w: one,
             free: crate::math::Mask::splat(false),
             flat: crate::math::Mask::splat(false),
         }
     }
 
-    /// `φ_d = atan2(sin φ, cos φ)`, rad (0 in free fall).
+    /// `φ_d = atan2(e, h)`, rad (0 in free fall).
     #[inline(always)]
     pub(crate) fn roll(&self) -> T {
-        T::select(
-            self.free,
-            T::splat(0.0),
-            atan2(self.sin_roll, self.cos_roll),
-        )
+        T::select(self.free, T::splat(0.0), atan2(self.e, self.h))
     }
 
-    /// `θ_d = atan2(b, a_z + g)`, rad (0 at a roll of ±90°).
+    /// `θ_d = atan2(u, w)`, rad (0 at a roll of ±90°).
     #[inline(always)]
     pub(crate) fn pitch(&self) -> T {
-        T::select(self.flat, T::splat(0.0), atan2(self.b, self.az_g))
+        T::select(self.flat, T::splat(0.0), atan2(self.u, self.w))
     }
 }
 
@@ -178,37 +179,38 @@ pub(crate) fn tilt_attitude<T: Real>(
 ) -> (Tilt<T>, UnitQuaternion<T>) {
     let c = T::splat;
     let (zero, one, two, half) = (c(0.0), c(1.0), c(2.0), c(0.5));
-    let (ax, ay, az_g) = (
+    let (ax, ay, w) = (
         acceleration_i.x,
         acceleration_i.y,
         acceleration_i.z + gravity,
     );
-    let n = (ax * ax + ay * ay + az_g * az_g).sqrt();
+    let n = (ax * ax + ay * ay + w * w).sqrt();
     let (sy, cy) = sin_cos(yaw * half);
     let (s, co) = (two * sy * cy, cy * cy - sy * sy);
-    let b = ax * co + ay * s;
-    let pitch_norm = (b * b + az_g * az_g).sqrt();
-    // Free fall commanded: nothing to tilt towards (the numerators are 0).
+    let u = ax * co + ay * s;
+    let e = ax * s - ay * co;
+    let h = (u * u + w * w).sqrt();
+    // Free fall commanded: nothing to tilt towards; a roll of ±90°: no pitch.
     let free = n.equals(zero);
-    let sin_roll = ((ax * s - ay * co) / T::select(free, one, n)).clamp(c(-1.0), one);
-    let cos_roll = (one - sin_roll * sin_roll).max(zero).sqrt();
-    let cr = ((one + cos_roll) * half).sqrt();
-    let sr = sin_roll / (two * cr);
-    // A roll of ±90° (or free fall): no pitch.
-    let flat = pitch_norm.equals(zero);
-    let sin_pitch = b / T::select(flat, one, pitch_norm);
-    let cos_pitch = T::select(flat, one, az_g / T::select(flat, one, pitch_norm));
-    let ahead = cos_pitch.ge(zero);
-    let cp_up = ((one + cos_pitch) * half).sqrt();
-    let sp_down = ((one - cos_pitch) * half).sqrt().copysign(b);
-    let sp = T::select(ahead, sin_pitch / (two * cp_up), sp_down);
-    let cp = T::select(ahead, cp_up, sin_pitch / (two * sp_down));
+    let flat = h.equals(zero);
+    let nh = n + h;
+    let d_roll = T::select(free, one, (two * n * nh).sqrt());
+    let cr = T::select(free, one, nh / d_roll);
+    let sr = T::select(free, zero, e / d_roll);
+    let ahead = w.ge(zero);
+    let hw = h + w.abs();
+    let d_pitch = T::select(flat, one, (two * h * hw).sqrt());
+    let (cp_up, sp_up) = (hw / d_pitch, u / d_pitch);
+    let sp = T::select(ahead, sp_up, cp_up.copysign(u));
+    let cp = T::select(ahead, cp_up, sp_up.abs());
+    let sp = T::select(flat, zero, sp);
+    let cp = T::select(flat, one, cp);
     let tilt = Tilt {
         thrust: mass * n,
-        sin_roll,
-        cos_roll,
-        b,
-        az_g,
+        e,
+        h,
+        u,
+        w,
         free,
         flat,
     };

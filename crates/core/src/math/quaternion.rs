@@ -5,8 +5,8 @@
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use super::real::{Real, select};
-use super::trig::{acos, atan2};
-use super::vector::{conjugate, from_rotation_vector, norm, parts, qmul, up_component};
+use super::trig::{acos, atan2_over};
+use super::vector::{conjugate, from_rotation_vector, norm_squared, parts, qmul, up_component};
 
 /// The paper's eq. (1), literally: `ln q = q_v/‖q_v‖ · acos(q_w)`, and `0`
 /// when `q_v = 0`.
@@ -16,9 +16,10 @@ use super::vector::{conjugate, from_rotation_vector, norm, parts, qmul, up_compo
 /// `(π, 2π]`. The two halves of the double cover (`q` and `−q`, the same
 /// rotation) give different logs. Input must have unit norm; the result is in
 /// radians (half the rotation angle, along the rotation axis). Computed as
-/// `atan2(‖q_v‖, q_w)`, equal to `acos(q_w)` on unit quaternions and exact to
-/// rounding near `q_w = ±1`, where `acos` loses half its digits (the
-/// project's [`atan2`](super::trig::atan2), for `f64` and lanes alike).
+/// `q_v · atan2(‖q_v‖, q_w)/‖q_v‖`, equal to `acos(q_w)` on unit quaternions
+/// and exact to rounding near `q_w = ±1`, where `acos` loses half its digits
+/// (the project's [`atan2_over`](super::trig::atan2_over), from `‖q_v‖²`,
+/// for `f64` and lanes alike).
 ///
 /// ```
 /// # use quatcopter_core::math::quaternion::paper_ln;
@@ -32,12 +33,11 @@ use super::vector::{conjugate, from_rotation_vector, norm, parts, qmul, up_compo
 pub fn paper_ln<T: Real>(q: &Quaternion<T>) -> Vector3<T> {
     let (w, x, y, z) = parts(q);
     let v = Vector3::new(x, y, z);
-    let n = norm(&v);
-    let zero = n.equals(T::splat(0.0));
     // atan2(‖q_v‖, q_w) is acos(q_w) for a unit q, without acos's loss of
     // precision near q_w = ±1 (small rotations and rotations near 2π).
-    let k = atan2(n, w) / T::select(zero, T::splat(1.0), n);
-    select(zero, Vector3::zeros(), v * k)
+    let n2 = norm_squared(&v);
+    let k = atan2_over(n2, w);
+    select(n2.equals(T::splat(0.0)), Vector3::zeros(), v * k)
 }
 
 /// `a = 2 ln q` with the paper's eq. (1): the rotation vector of the paper's

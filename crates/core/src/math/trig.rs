@@ -7,7 +7,7 @@
 //! `−`, `×`, `÷` and `floor`: about 1 ulp, the same result on every machine
 //! (no fused multiply-add). `libm` is used nowhere a lane could not follow.
 
-use super::real::Real;
+use super::real::{Mask, Real};
 
 /// `π/2`.
 const FRAC_PI_2: f64 = core::f64::consts::FRAC_PI_2;
@@ -101,6 +101,16 @@ pub fn atan_pos<T: Real>(y: T, x: T) -> T {
     let big = lo.gt(c(0.66) * hi);
     let r = T::select(big, lo - hi, lo) / T::select(big, lo + hi, hi);
     let z = r * r;
+    let (p, q) = atan_rational(z);
+    let a = r + r * z * p / q + T::select(big, c(FRAC_PI_4), c(0.0));
+    T::select(swap, c(FRAC_PI_2) - a, a)
+}
+
+/// Cephes' `P(z)`, `Q(z)` of `atan r = r + r z P(z)/Q(z)`, `z = r²`,
+/// `|r| ≤ 0.66` (`atan.c`), in Horner form.
+#[inline(always)]
+fn atan_rational<T: Real>(z: T) -> (T, T) {
+    let c = T::splat;
     let p = (((c(-8.750_608_600_031_904e-1) * z - c(1.615_753_718_733_365e1)) * z
         - c(7.500_855_792_314_705e1))
         * z
@@ -113,8 +123,39 @@ pub fn atan_pos<T: Real>(y: T, x: T) -> T {
         + c(4.853_903_996_359_137e2))
         * z
         + c(1.945_506_571_482_614e2);
-    let a = r + r * z * p / q + T::select(big, c(FRAC_PI_4), c(0.0));
-    T::select(swap, c(FRAC_PI_2) - a, a)
+    (p, q)
+}
+
+/// `atan2(y, x)/y` for `y ≥ 0` from `y²` (`y = √y2`), `x ≠ 0` or `y > 0`:
+/// what a log map multiplies a vector part of norm `y` by.
+///
+/// Where `0 < x` and `y ≤ 0.66 x` (`z = y²/x² ≤ 0.4356`: the rational's
+/// range, no reduction), `atan(y/x)/y = (1 + z P(z)/Q(z))/x`, computed as
+/// `(Q + z P)/(Q x)`: no square root and two divisions (one from `y` = 0
+/// on, where it is `1/x`); elsewhere [`atan2`]`(y, x)/y`. Equal to
+/// `atan2(y, x)/y` to a few ulp.
+///
+/// ```
+/// # use quatcopter_core::math::trig::atan2_over;
+/// for (y, x) in [(0.0_f64, 1.0), (0.3, 0.95), (0.9, 0.4), (0.6, -0.8)] {
+///     let want = if y == 0.0 { 1.0 / x } else { y.atan2(x) / y };
+///     assert!((atan2_over(y * y, x) - want).abs() < 8.0 * f64::EPSILON * want.abs());
+/// }
+/// ```
+#[inline(always)]
+#[must_use]
+pub fn atan2_over<T: Real>(y2: T, x: T) -> T {
+    let c = T::splat;
+    let z = y2 / (x * x);
+    let near = z.le(c(0.4356)) & x.gt(c(0.0));
+    let (p, q) = atan_rational(T::select(near, z, c(0.0)));
+    let fast = (q + z * p) / (q * x);
+    if near.all() {
+        return fast;
+    }
+    let y = y2.sqrt();
+    let far = atan2(y, x) / T::select(y.equals(c(0.0)), c(1.0), y);
+    T::select(near, fast, far)
 }
 
 /// `atan2(y, x)`: the angle of `(x, y)`, in `[−π, π]`, signed as `y` (`±0`

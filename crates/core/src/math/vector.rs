@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
 
-use super::real::Real;
+use super::real::{Mask, Real};
 use super::trig::sin_cos;
 
 /// `Σ vᵢ²`, summed in index order.
@@ -123,11 +123,38 @@ pub fn rotate_back<T: Real>(q: &UnitQuaternion<T>, v: &Vector3<T>) -> Vector3<T>
     v + t * w + qv.cross(&t)
 }
 
-/// `q / ‖q‖` (as `q · (1/‖q‖)`).
+/// `q / ‖q‖`, as `q · k` with `k = 1/‖q‖`.
+///
+/// Near the unit sphere (`ε = ‖q‖² − 1`, `|ε| ≤ 10⁻⁴`, as after an
+/// integration step or a filter's small turn) `k` is the series of
+/// `(1 + ε)^(−1/2)` to third order, `(1 − ε/2) + ε² (3/8 − 5ε/16)`: its
+/// error `35ε⁴/128 < 3·10⁻¹⁷` is below half an ulp of 1, so `k` is
+/// `1/‖q‖` to rounding, without a square root and a division on the
+/// integrator's critical path. Farther out, `k = 1/√‖q‖²`.
+///
+/// ```
+/// # use quatcopter_core::math::vector::normalize;
+/// # use nalgebra::Quaternion;
+/// for q in [Quaternion::new(1.0, 2e-3, -1e-3, 4e-3), Quaternion::new(3.0, 0.0, 4.0, 0.0)] {
+///     let exact = q.coords / q.coords.norm();
+///     let unit = normalize(&q);
+///     assert!((unit.as_ref().coords - exact).norm() < 4.0 * f64::EPSILON);
+/// }
+/// ```
 #[inline(always)]
 #[must_use]
 pub fn normalize<T: Real>(q: &Quaternion<T>) -> UnitQuaternion<T> {
-    let k = T::splat(1.0) / norm(&q.coords);
+    let c = T::splat;
+    let one = c(1.0);
+    let n2 = norm_squared(&q.coords);
+    let eps = n2 - one;
+    let near = eps.abs().le(c(1e-4));
+    let series = (one - c(0.5) * eps) + (eps * eps) * (c(0.375) - c(0.3125) * eps);
+    let k = if near.all() {
+        series
+    } else {
+        T::select(near, series, one / n2.sqrt())
+    };
     UnitQuaternion::new_unchecked(Quaternion::from(q.coords * k))
 }
 

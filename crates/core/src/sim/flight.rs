@@ -184,13 +184,13 @@ impl<T: Real> Flight<T> {
     }
 
     /// The state the controller reads: the estimate where the lanes fly on
-    /// sensors, the truth elsewhere.
+    /// sensors, the truth elsewhere (`None`: the truth in every lane, read
+    /// in place).
     #[inline(always)]
-    pub(crate) fn sensed(&self) -> State<T> {
-        match &self.sensing {
-            Some(s) => select(s.on(), *s.estimates(), self.state),
-            None => self.state,
-        }
+    pub(crate) fn sensed(&self) -> Option<State<T>> {
+        self.sensing
+            .as_ref()
+            .map(|s| select(s.on(), *s.estimates(), self.state))
     }
 
     /// One tick of every lane that has not ended (see the module docs);
@@ -255,8 +255,9 @@ impl<T: Real> Flight<T> {
         let control =
             active & self.lanes(|b| b.status.is_ok() && (always || every(b.tick, b.control_every)));
         if control.any() {
-            let sensed = self.sensed();
-            let out = pilot.steer(control, t, &sensed, self);
+            let estimated = self.sensed();
+            let sensed = estimated.as_ref().unwrap_or(&self.state);
+            let out = pilot.steer(control, t, sensed, self);
             let (one, mut clipped) = (T::splat(1.0), T::Mask::splat(false));
             let mut applied = out.voltages;
             if !out.bounded {

@@ -121,18 +121,31 @@ impl RotorGeometry {
     #[must_use]
     #[inline]
     pub fn squares_for(&self, wrench: &Wrench) -> Vector4<f64> {
-        rotor_squares(self.k, self.k * self.ly, self.k * self.lx, self.b, wrench)
+        rotor_squares(
+            1.0 / self.k,
+            1.0 / (self.k * self.ly),
+            1.0 / (self.k * self.lx),
+            1.0 / self.b,
+            wrench,
+        )
     }
 }
 
-/// The inverse of eq. (3) over any scalar (see [`RotorGeometry::squares_for`]).
+/// The inverse of eq. (3) over any scalar (see [`RotorGeometry::squares_for`]),
+/// from the reciprocals `1/k`, `1/(k ly)`, `1/(k lx)`, `1/b`.
 #[must_use]
 #[inline(always)]
-pub fn rotor_squares<T: Real>(k: T, k_ly: T, k_lx: T, b: T, wrench: &Wrench<T>) -> Vector4<T> {
-    let a = wrench.thrust / k;
-    let bb = wrench.torque_b.x / k_ly;
-    let c = wrench.torque_b.y / k_lx;
-    let d = wrench.torque_b.z / b;
+pub fn rotor_squares<T: Real>(
+    inverse_k: T,
+    inverse_k_ly: T,
+    inverse_k_lx: T,
+    inverse_b: T,
+    wrench: &Wrench<T>,
+) -> Vector4<T> {
+    let a = wrench.thrust * inverse_k;
+    let bb = wrench.torque_b.x * inverse_k_ly;
+    let c = wrench.torque_b.y * inverse_k_lx;
+    let d = wrench.torque_b.z * inverse_b;
     Vector4::new(
         a + bb - c - d,
         a + bb + c + d,
