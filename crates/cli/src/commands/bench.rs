@@ -14,6 +14,10 @@
 //!   paper's Fig. 2 from blocks); the budget is 2× the cascade;
 //! - **full step**: `Simulation::run` over the whole scenario with a `()`
 //!   observer: reference, cascade, RK4 and the run statistics;
+//! - **world**: the built-in `paper-circle-turbulence-noisy` (Dryden
+//!   turbulence, body drag, virtual sensors and the EKF) for 1 000 vehicles
+//!   of about 2 000 steps each, flown by the batch engine and, side by side,
+//!   by `Simulation::run` of each vehicle on rayon's threads;
 //! - **end to end**: "file to log", as `quatcopter run` does it: parse the
 //!   built-in scenario text, fly it while writing `log.csv` (6 001 rows)
 //!   through the same `LogWriter`, then write `summary.json`, into a fresh
@@ -39,6 +43,7 @@
 //! | `paper_circle_real_time_factor` | `{"median", "min", "max"}`: simulated time over that wall time |
 //! | `paper_circle_log_rows` | rows written to log.csv |
 //! | `batch` | the batch engine's figures: see `bench_batch.rs` for its keys |
+//! | `world` | the turbulent, noisy circle both ways: `{"scenario": "paper-circle-turbulence-noisy", "vehicles": 1000, "steps", "batch_vehicle_steps_per_s": {"median", "min", "max"}, "single_vehicle_steps_per_s": {"median", "min", "max"}, "batch_over_single"}`: the same vehicles (seeds `seed + i`, vehicle `i` starting `i mod 1000` mm further out) flown `steps` steps by one batch and by `Simulation::run` of each vehicle's own simulation shared over rayon's threads; `batch_over_single` is the ratio of the medians |
 //!
 //! `min` and `max` are the extremes of the runs in the key's own unit (so
 //! the slowest run gives the `min` steps per second).
@@ -134,6 +139,8 @@ pub struct Report {
     pub paper_circle_log_rows: u64,
     /// `None` only in the short runs of the tests.
     pub batch: Option<super::bench_batch::BatchReport>,
+    /// `None` only in the short runs of the tests.
+    pub world: Option<super::bench_batch::WorldFigure>,
 }
 
 pub fn bench(json: bool) -> Result<ExitCode, CliError> {
@@ -141,6 +148,7 @@ pub fn bench(json: bool) -> Result<ExitCode, CliError> {
     let mut report = measure(text, REPEATS)?;
     let s = quatcopter_scenario::parse(text, &format!("{SCENARIO} (built-in)"))?;
     report.batch = Some(super::bench_batch::measure_default(&s)?);
+    report.world = Some(super::bench_batch::measure_world_default()?);
     if json {
         let line =
             serde_json::to_string(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
@@ -202,6 +210,7 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
         paper_circle_real_time_factor: Spread::of(&factors),
         paper_circle_log_rows: rows,
         batch: None,
+        world: None,
     })
 }
 
@@ -379,6 +388,9 @@ fn print_table(r: &Report) {
     if let Some(b) = &r.batch {
         super::bench_batch::print(b);
     }
+    if let Some(w) = &r.world {
+        super::bench_batch::print_world(w);
+    }
 }
 
 #[cfg(test)]
@@ -441,6 +453,7 @@ mod tests {
             "paper_circle_real_time_factor",
             "paper_circle_log_rows",
             "batch",
+            "world",
         ] {
             assert!(json.get(key).is_some(), "missing {key}");
         }

@@ -30,7 +30,9 @@ use std::time::Instant;
 
 use quatcopter_core::batch::{Batch, LANES, VehicleSpec};
 use quatcopter_core::nalgebra::Vector3;
+use quatcopter_core::sim::{Clock, Outcome};
 use quatcopter_scenario::Scenario;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::bench::Spread;
@@ -145,6 +147,133 @@ pub fn measure(
     })
 }
 
+/// The world's scenario of [`measure_world`]: Dryden turbulence, drag,
+/// sensors and the EKF.
+pub const WORLD_SCENARIO: &str = "paper-circle-turbulence-noisy";
+/// Its vehicles.
+pub const WORLD_VEHICLES: usize = 1_000;
+
+/// The world figure: the same vehicles flown by the batch and by
+/// `Simulation::run`, one run per vehicle over the cores.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorldFigure {
+    pub scenario: &'static str,
+    pub vehicles: usize,
+    pub steps: u64,
+    pub batch_vehicle_steps_per_s: Spread,
+    pub single_vehicle_steps_per_s: Spread,
+    pub batch_over_single: f64,
+}
+
+/// `n` vehicles of scenario `s` (as [`specs`]) flown `steps` steps, about
+/// `work / n`, `repeats` timed runs each after a warm-up: by one batch
+/// (continuing its flight from run to run) and by `Simulation::run` of
+/// each vehicle's own simulation ([`VehicleSpec::simulation`], its clock
+/// cut to `steps`), the runs shared over rayon's threads (each run from
+/// the start).
+pub fn measure_world(
+    s: &Scenario,
+    name: &'static str,
+    n: usize,
+    work: u64,
+    repeats: usize,
+) -> Result<WorldFigure, CliError> {
+    let clock = s.simulation().clock();
+    let dt = clock.dt();
+    let steps = (work / n as u64).max(MIN_STEPS);
+    let specs = specs(s, n)?;
+    let vehicle_steps = (n as u64 * steps) as f64;
+
+    let mut batch = Batch::new(dt, &specs).map_err(bench_error)?;
+    let mut batch_rates = Vec::with_capacity(repeats);
+    for i in 0..=repeats {
+        let start = Instant::now();
+        batch.run(black_box(steps));
+        let seconds = start.elapsed().as_secs_f64();
+        if i > 0 {
+            batch_rates.push(vehicle_steps / seconds);
+        }
+    }
+    if let Some(v) = (0..n).find(|&v| !batch.status(v).is_flying()) {
+        return Err(bench_error(format!(
+            "{name}: batch vehicle {v} of {n} stopped: {:?}",
+            batch.status(v)
+        )));
+    }
+
+    let log_rate = 1.0 / (clock.log_every() as f64 * dt);
+    let short = Clock::new(dt, steps as f64 * dt, log_rate, None).map_err(bench_error)?;
+    let simulations = specs
+        .iter()
+        .map(|spec| spec.simulation(short))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(bench_error)?;
+    let fly = || -> Vec<Outcome> {
+        simulations
+            .par_iter()
+            .zip(&specs)
+            .map(|(sim, spec)| sim.run(black_box(spec.initial), &mut ()))
+            .collect()
+    };
+    let mut single_rates = Vec::with_capacity(repeats);
+    for i in 0..=repeats {
+        let start = Instant::now();
+        let outcomes = fly();
+        let seconds = start.elapsed().as_secs_f64();
+        if let Some((v, o)) = outcomes.iter().enumerate().find(|(_, o)| !o.status.is_ok()) {
+            return Err(bench_error(format!(
+                "{name}: run {v} of {n} stopped: {}",
+                o.status.name()
+            )));
+        }
+        black_box(outcomes);
+        if i > 0 {
+            single_rates.push(vehicle_steps / seconds);
+        }
+    }
+    let batch_rate = Spread::of(&batch_rates);
+    let single_rate = Spread::of(&single_rates);
+    Ok(WorldFigure {
+        scenario: name,
+        vehicles: n,
+        steps,
+        batch_over_single: batch_rate.median / single_rate.median,
+        batch_vehicle_steps_per_s: batch_rate,
+        single_vehicle_steps_per_s: single_rate,
+    })
+}
+
+/// The world figure at its defaults: [`WORLD_VEHICLES`] vehicles of
+/// [`WORLD_SCENARIO`].
+pub fn measure_world_default() -> Result<WorldFigure, CliError> {
+    let text = crate::builtin::get(WORLD_SCENARIO).expect("the world scenario is built in");
+    let s = quatcopter_scenario::parse(text, &format!("{WORLD_SCENARIO} (built-in)"))?;
+    measure_world(&s, WORLD_SCENARIO, WORLD_VEHICLES, WORK, REPEATS)
+}
+
+/// Prints the world figure.
+pub fn print_world(w: &WorldFigure) {
+    let line = |name: &str, s: &Spread| {
+        println!(
+            "    {name:<22} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step",
+            s.median / 1e6,
+            s.min / 1e6,
+            s.max / 1e6,
+            1e9 / s.median
+        );
+    };
+    println!(
+        "  {} (Dryden, drag, sensors + EKF), N = {}, {} steps, median of {REPEATS} runs [min, max]:",
+        w.scenario, w.vehicles, w.steps
+    );
+    line("batch (Batch::run)", &w.batch_vehicle_steps_per_s);
+    line("Simulation::run, rayon", &w.single_vehicle_steps_per_s);
+    println!(
+        "    {:<22} {:>7.2}x",
+        "batch over single", w.batch_over_single
+    );
+}
+
 /// CPU time of every thread of this process so far, ns (the first field of
 /// each `/proc/self/task/*/schedstat`, Linux only).
 fn process_cpu_ns() -> Option<u64> {
@@ -201,6 +330,32 @@ pub fn print(b: &BatchReport) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn measures_the_world_both_ways_and_reports_every_key() {
+        let text = crate::builtin::get(WORLD_SCENARIO).unwrap();
+        let s = quatcopter_scenario::parse(text, WORLD_SCENARIO).unwrap();
+        let w = measure_world(&s, WORLD_SCENARIO, 9, 900, 2).unwrap();
+        assert_eq!((w.vehicles, w.steps), (9, 100));
+        for r in [w.batch_vehicle_steps_per_s, w.single_vehicle_steps_per_s] {
+            assert!(
+                r.min > 0.0 && r.min <= r.median && r.median <= r.max,
+                "{r:?}"
+            );
+        }
+        assert!(w.batch_over_single > 0.0 && w.batch_over_single.is_finite());
+        let json = serde_json::to_value(&w).unwrap();
+        for key in [
+            "scenario",
+            "vehicles",
+            "steps",
+            "batch_vehicle_steps_per_s",
+            "single_vehicle_steps_per_s",
+            "batch_over_single",
+        ] {
+            assert!(json.get(key).is_some(), "missing {key}");
+        }
+    }
 
     #[test]
     fn measures_small_batches_and_reports_every_key() {
