@@ -128,21 +128,10 @@ fn a_run_that_goes_non_finite_keeps_its_log_and_says_so() {
     let rows = log.lines().count() - 1;
     assert!(rows > 1 && rows < 10_001, "{rows} rows");
     assert_eq!(summary["log_rows"], rows as u64);
-    // Every state written is finite, and so is every row but the last: the
-    // run ends either in the step after it (the state went non-finite) or
-    // at it, when the controller's output from that finite but extreme state
-    // went non-finite (which of the two comes first in a blow-up is up to
-    // rounding), and that output is shown.
-    let finite = |cell: &str| !cell.contains("NaN") && !cell.contains("inf");
-    let lines: Vec<&str> = log.lines().collect();
-    let (last, before) = lines.split_last().unwrap();
-    assert!(
-        before.iter().all(|l| finite(l)),
-        "a non-finite row before the last"
-    );
-    let header: Vec<&str> = lines[0].split(',').collect();
-    let state = header.iter().position(|c| *c == "u1").unwrap();
-    assert!(last.split(',').take(state).all(finite), "{last}");
+    // Every row written is finite: the run ends at the last finite state,
+    // and a non-finite controller output is never applied nor logged (its
+    // last row shows the control last applied).
+    assert!(!log.contains("NaN") && !log.contains("inf"));
     assert!(!dir.join(".log.csv.partial").exists());
     let _ = std::fs::remove_dir_all(dir);
     let _ = std::fs::remove_file(input);

@@ -1,8 +1,6 @@
 //! `Run`, the simulation stepped by its caller: the same bits as
 //! `Simulation::run`, and the setters a live front end steers it with.
 
-mod common;
-
 use nalgebra::{Vector2, Vector3, Vector4};
 use quatcopter_core::control::{CascadeConfig, Gains};
 use quatcopter_core::dynamics::State;
@@ -10,7 +8,7 @@ use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKin
 use quatcopter_core::sim::{Clock, Sample, Simulation, Status};
 use quatcopter_core::trajectory::{Circle, Hover, Trajectory, Yaw};
 
-use common::{earth, vehicle};
+use crate::common::{earth, vehicle};
 
 const DT: f64 = 1e-3;
 

@@ -5,8 +5,6 @@
 //! that the plant's acceleration is zero), fed through
 //! [`SensingRun::update`] exactly as the simulation loop does.
 
-mod common;
-
 use quatcopter_core::dynamics::{Input, State};
 use quatcopter_core::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
 use quatcopter_core::math::quaternion::geodesic_error;
@@ -36,8 +34,8 @@ fn fly(
     duration: f64,
     settle: f64,
 ) -> (Vec<Vector3<f64>>, f64) {
-    let vehicle = common::vehicle();
-    let env = common::earth();
+    let vehicle = crate::common::vehicle();
+    let env = crate::common::earth();
     let hover = vehicle.hover_speed(env.gravity());
     let clock = Clock::new(DT, duration, 100.0, None).unwrap();
     let sensing = Sensing::new(sensors, EstimatorConfig::default(), 42, &clock).unwrap();
@@ -163,8 +161,8 @@ fn gyro_bias_is_learned() {
         },
         ..gnss(0.02, 0.0)
     };
-    let vehicle = common::vehicle();
-    let env = common::earth();
+    let vehicle = crate::common::vehicle();
+    let env = crate::common::earth();
     let hover = vehicle.hover_speed(env.gravity());
     let clock = Clock::new(DT, 60.0, 100.0, None).unwrap();
     let sensing = Sensing::new(sensors, EstimatorConfig::default(), 9, &clock).unwrap();

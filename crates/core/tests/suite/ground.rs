@@ -1,8 +1,6 @@
 //! The ground plane: resting stays put, drops report sqrt(2 g h), crashes
 //! end the run, friction holds.
 
-mod common;
-
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use quatcopter_core::control::{Cascade, CascadeConfig};
 use quatcopter_core::dynamics::{
@@ -12,7 +10,7 @@ use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKin
 use quatcopter_core::sim::{Clock, Simulation, Status};
 use quatcopter_core::trajectory::{Hover, Trajectory};
 
-use common::{earth, vehicle};
+use crate::common::{earth, vehicle};
 
 const DT: f64 = 1e-3;
 

@@ -1,14 +1,12 @@
 //! The plant against known answers: free fall, hover, torque-free tumbling,
 //! the motor's step response.
 
-mod common;
-
 use approx::assert_relative_eq;
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::vehicle::Motor;
 
-use common::{asymmetric_vehicle, earth, rel, vehicle};
+use crate::common::{asymmetric_vehicle, earth, rel, vehicle};
 
 const DT: f64 = 1e-3;
 

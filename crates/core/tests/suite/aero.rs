@@ -1,13 +1,11 @@
 //! Aerodynamic loads against known answers: terminal velocity, rotor drag,
 //! gyroscopic and reaction torques.
 
-mod common;
-
 use nalgebra::{Vector3, Vector4};
 use quatcopter_core::dynamics::{Aero, Exogenous, Input, State, derivative_with, rk4_step};
 use quatcopter_core::vehicle::RotorGeometry;
 
-use common::{earth, rel, vehicle};
+use crate::common::{earth, rel, vehicle};
 
 const DT: f64 = 1e-3;
 

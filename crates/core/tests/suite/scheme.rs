@@ -1,11 +1,9 @@
 //! The preset cascade drawn as a scheme computes what the cascade computes,
 //! bit for bit: step by step, and over whole runs with every sample.
 
-mod common;
-
 use core::f64::consts::PI;
 
-use common::{earth, vehicle};
+use crate::common::{earth, vehicle};
 use quatcopter_core::control::{
     Allocation, AttitudeError, Cascade, CascadeConfig, ControlOutput, Gains,
 };

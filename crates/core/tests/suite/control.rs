@@ -1,7 +1,5 @@
 //! The control blocks: mixer ∘ eq. (3), thrust and tilt, attitude convergence.
 
-mod common;
-
 use core::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
@@ -14,7 +12,7 @@ use quatcopter_core::dynamics::{OdeState, rk4_step};
 use quatcopter_core::math::quaternion::geodesic_error;
 use quatcopter_core::vehicle::Wrench;
 
-use common::vehicle;
+use crate::common::vehicle;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]

@@ -1,8 +1,6 @@
 //! Wind against known answers: Dryden intensities and spectra, the gust's
 //! shape and its rejection, determinism across seeds.
 
-mod common;
-
 use core::f64::consts::PI;
 
 use nalgebra::Vector3;
@@ -17,7 +15,7 @@ use quatcopter_core::trajectory::{Hover, Trajectory};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
-use common::{earth, vehicle};
+use crate::common::{earth, vehicle};
 
 /// Sampling step of the spectral test, s.
 const H: f64 = 0.01;
