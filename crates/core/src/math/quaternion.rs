@@ -18,7 +18,7 @@ use super::vector::{conjugate, from_rotation_vector, norm_squared, parts, qmul, 
 /// radians (half the rotation angle, along the rotation axis). Computed as
 /// `q_v · atan2(‖q_v‖, q_w)/‖q_v‖`, equal to `acos(q_w)` on unit quaternions
 /// and exact to rounding near `q_w = ±1`, where `acos` loses half its digits
-/// (the project's [`atan2_over`](super::trig::atan2_over), from `‖q_v‖²`,
+/// (the project's [`atan2_over`], from `‖q_v‖²`,
 /// for `f64` and lanes alike).
 ///
 /// ```
