@@ -281,3 +281,62 @@ fn the_stale_claims_are_as_listed() {
         assert_ne!(said, computed, "no longer stale: move it to CLAIMS");
     }
 }
+
+/// The README's robustness sweep, run as the README writes it: the
+/// statistics it prints are the ones the README quotes (the wall time and
+/// the output folder aside). A thousand flights take about 25 s on two
+/// cores, so `cargo test` leaves this out and `.ci/run` runs it:
+/// `cargo test --release --test suite -- --ignored readme_sweep`.
+#[test]
+#[ignore = "1000 flights: .ci/run runs it with --ignored"]
+fn readme_sweep_prints_the_quoted_statistics() {
+    let raw =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    let command = "cargo run --release -- sweep paper-circle-turbulence-noisy --runs 1000 \\\n  \
+                   --vary vehicle.mass=0.8..1.2 --vary 'vehicle.inertia*=0.8..1.2'\n```\n\n```text\n";
+    let at = raw
+        .find(command)
+        .expect("the README shows the sweep command");
+    let block = &raw[at + command.len()..];
+    let quoted: Vec<&str> = block[..block.find("```").unwrap()].lines().collect();
+
+    let out = crate::common::scratch("readme", "sweep");
+    let run = crate::common::quatcopter(&[
+        "sweep",
+        "paper-circle-turbulence-noisy",
+        "--runs",
+        "1000",
+        "--vary",
+        "vehicle.mass=0.8..1.2",
+        "--vary",
+        "vehicle.inertia*=0.8..1.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    crate::common::assert_ok(&run);
+    let _ = std::fs::remove_dir_all(&out);
+    let printed = String::from_utf8(run.stdout).unwrap();
+    let printed: Vec<&str> = printed.lines().collect();
+    assert_eq!(
+        printed.len(),
+        quoted.len(),
+        "printed:\n{}",
+        printed.join("\n")
+    );
+    // The first line without its wall time, the statistics as they are, the
+    // last line up to its folder.
+    let untimed = |l: &str| {
+        let (name, rest) = l.split_once(" runs in ").unwrap();
+        format!("{name} … {}", rest.split_once(" threads").unwrap().1)
+    };
+    assert_eq!(untimed(printed[0]), untimed(quoted[0]));
+    let n = quoted.len();
+    assert_eq!(
+        printed[1..n - 1],
+        quoted[1..n - 1],
+        "the README should quote:\n{}",
+        printed.join("\n")
+    );
+    let folder = |l: &str| l.split_once(" in ").unwrap().0.to_owned();
+    assert_eq!(folder(printed[n - 1]), folder(quoted[n - 1]));
+}
