@@ -7,8 +7,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 
-cargo clippy -q -p quatcopter --features serve,mavlink --all-targets -- -D warnings
-cargo test --release -q -p quatcopter-mavlink
+# The release profile and the CLI in the selection, as in .ci/run's own
+# commands: the same features for every shared crate, so nothing is compiled
+# a second time (a selection without the CLI resolves serde, syn and libc
+# with fewer features and rebuilds the simulator).
+cargo clippy --release -q -p quatcopter --features serve,mavlink --all-targets -- -D warnings
+cargo test --release -q -p quatcopter -p quatcopter-mavlink
 cargo build --release -q -p quatcopter --features serve,mavlink
 
 venv=target/mavlink-venv
