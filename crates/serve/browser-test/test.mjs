@@ -178,7 +178,11 @@ async function runChecks(context, args, base, problems) {
   await sleep(600);
   const t2 = (await state(base)).time;
   check("pause stops the clock", t1 === t2, `${t1} s, then ${t2} s`);
-  const shown = await page.evaluate(() => window.quatcopterLive.snapshot().time);
+  // The page's last snapshot may still be in flight: wait for it (paused, it stops there).
+  const shown = await until(async () => {
+    const t = await page.evaluate(() => window.quatcopterLive.snapshot().time);
+    return t === t2 ? t : null;
+  }, 3000);
   check("the page shows the stopped clock", shown === t2, `${shown} s`);
 
   // Change K_pt in the panel, read it back through the API.
@@ -193,9 +197,13 @@ async function runChecks(context, args, base, problems) {
 
   // A second page sees the same state.
   const second = await openPage(context, base, problems);
-  await sleep(300);
-  const [a, b] = await Promise.all([page, second].map((p) => p.evaluate(() => window.quatcopterLive.snapshot())));
-  check("a second page sees the same state", a.time === b.time && a.session === b.session && JSON.stringify(a.vehicle.position_i) === JSON.stringify(b.vehicle.position_i), `t ${a.time} / ${b.time}`);
+  const same = (a, b) => a && b && a.time === b.time && a.session === b.session && JSON.stringify(a.vehicle.position_i) === JSON.stringify(b.vehicle.position_i);
+  let a, b;
+  await until(async () => {
+    [a, b] = await Promise.all([page, second].map((p) => p.evaluate(() => window.quatcopterLive.snapshot())));
+    return same(a, b);
+  }, 3000);
+  check("a second page sees the same state", Boolean(same(a, b)), `t ${a?.time} / ${b?.time}`);
 
   // Pacing: the clock against wall time while two pages watch (a figure).
   if (args.pacingSeconds > 0) {
@@ -224,9 +232,15 @@ async function runChecks(context, args, base, problems) {
 
   // Switch scenario.
   await page.selectOption("#scenario", "paper-loop");
+  // The server switches first; the page learns of it from the next scene
+  // message on its socket, so wait for both rather than read the page once.
   const switched = await until(async () => (await state(base)).scenario === "paper-loop", 5000);
-  const pageScene = await page.evaluate(() => window.quatcopterLive.scene().scenario);
-  check("the scenario picker switches scenario", Boolean(switched) && pageScene === "paper-loop", pageScene);
+  const pageScene = await until(async () => {
+    const s = await page.evaluate(() => window.quatcopterLive.scene().scenario);
+    return s === "paper-loop" ? s : null;
+  }, 5000);
+  const shownScene = pageScene ?? (await page.evaluate(() => window.quatcopterLive.scene().scenario));
+  check("the scenario picker switches scenario", Boolean(switched) && pageScene === "paper-loop", `server ${switched ? "paper-loop" : "not switched"}, page ${shownScene}`);
 
   // Fly a little of the loop, then download the log and check its columns.
   await page.click("#play");
