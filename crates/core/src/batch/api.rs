@@ -3,7 +3,8 @@
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 
 use super::block::Block;
-use super::kernel::{self, Closed, Kernel, Open, Referenced};
+use super::block::Command;
+use super::kernel::{self, Kernel, Steps};
 use super::spec::VehicleSpec;
 use crate::dynamics::State;
 use crate::math::lanes::LANES;
@@ -276,11 +277,13 @@ impl Batch {
     /// [`Batch::step`], whatever the thread count and the kernel build.
     pub fn run(&mut self, steps: u64) {
         let dt = self.dt;
-        self.each_block(|_, b| {
-            kernel::run(&mut Closed {
+        self.each_block(|k, b| {
+            kernel::run(&mut Steps {
                 blocks: core::slice::from_mut(b),
+                first: k,
                 dt,
                 steps,
+                command: Command::Trajectories,
             });
         });
     }
@@ -291,10 +294,12 @@ impl Batch {
     /// # Errors
     /// [`BatchError::Unavailable`] (nothing run) when this CPU lacks it.
     pub fn run_with_kernel(&mut self, kernel: Kernel, steps: u64) -> Result<(), BatchError> {
-        let mut w = Closed {
+        let mut w = Steps {
             blocks: &mut self.blocks,
+            first: 0,
             dt: self.dt,
             steps,
+            command: Command::Trajectories,
         };
         if kernel::run_with(kernel, &mut w) {
             Ok(())
@@ -318,11 +323,12 @@ impl Batch {
         self.check_len("voltages", voltages.len())?;
         let dt = self.dt;
         self.each_block(|k, b| {
-            let at = k * LANES;
-            kernel::run(&mut Open {
-                block: b,
+            kernel::run(&mut Steps {
+                blocks: core::slice::from_mut(b),
+                first: k,
                 dt,
-                voltages: &voltages[at..(at + LANES).min(voltages.len())],
+                steps: 1,
+                command: Command::Voltages(voltages),
             });
         });
         Ok(())
@@ -340,11 +346,12 @@ impl Batch {
         self.check_len("references", references.len())?;
         let dt = self.dt;
         self.each_block(|k, b| {
-            let at = k * LANES;
-            kernel::run(&mut Referenced {
-                block: b,
+            kernel::run(&mut Steps {
+                blocks: core::slice::from_mut(b),
+                first: k,
                 dt,
-                references: &references[at..(at + LANES).min(references.len())],
+                steps: 1,
+                command: Command::References(references),
             });
         });
         Ok(())

@@ -207,25 +207,73 @@ fn steer_cascade<T: Real>(
     }
 }
 
-/// The cascade on each lane's trajectory: circles sampled over the lanes,
-/// every other trajectory lane by lane (the `f64` code, so the same bits).
-pub(crate) struct Trajectories<'a> {
-    pub law: &'a CascadeLaw<V>,
-    pub circle: &'a Circle<V>,
-    pub circling: M,
-    pub specs: &'a [VehicleSpec; LANES],
+/// What flies a block's vehicles at a step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Command<'a> {
+    /// The cascade on each vehicle's trajectory: circles sampled over the
+    /// lanes, every other trajectory lane by lane (the `f64` code, so the
+    /// same bits).
+    Trajectories,
+    /// The cascade on references given for this step, one per vehicle of
+    /// the batch (in its order).
+    References(&'a [Reference]),
+    /// The motor voltages given for this step, one per vehicle of the
+    /// batch, applied at every tick.
+    Voltages(&'a [Vector4<f64>]),
 }
 
-impl Pilot<V> for Trajectories<'_> {
+impl<'a> Command<'a> {
+    /// The given values of block `k`'s lanes (the lanes past the last
+    /// vehicle repeat it).
+    #[inline(always)]
+    fn lanes<X>(given: &'a [X], k: usize) -> [&'a X; LANES] {
+        core::array::from_fn(|i| &given[(k * LANES + i).min(given.len() - 1)])
+    }
+}
+
+/// The pilot of block `k` of a batch: its cascade, or its voltages, on
+/// `command`. One pilot for every command, so each CPU build of the step
+/// (`kernel.rs`) holds one copy of the flight, not one per command.
+struct Commanded<'a> {
+    law: &'a CascadeLaw<V>,
+    circle: &'a Circle<V>,
+    circling: M,
+    specs: &'a [VehicleSpec; LANES],
+    command: Command<'a>,
+    k: usize,
+}
+
+impl Pilot<V> for Commanded<'_> {
+    #[inline(always)]
+    fn every_tick(&self) -> bool {
+        matches!(self.command, Command::Voltages(_))
+    }
+
     #[inline(always)]
     fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
-        let mut target = circle_target(Some((self.circle, self.circling)), t);
-        for i in 0..LANES {
-            if lanes.lane(i) && !self.circling.lane(i) {
-                let r = self.specs[i].trajectory.reference(t.0[i]);
-                Lanes::repack(&mut target, i, &Target::from(&r));
+        let target = match self.command {
+            Command::Trajectories => {
+                let mut target = circle_target(Some((self.circle, self.circling)), t);
+                for i in 0..LANES {
+                    if lanes.lane(i) && !self.circling.lane(i) {
+                        let r = self.specs[i].trajectory.reference(t.0[i]);
+                        Lanes::repack(&mut target, i, &Target::from(&r));
+                    }
+                }
+                target
             }
-        }
+            Command::References(given) => {
+                let references = Command::lanes(given, self.k);
+                let mut target = circle_target(None, t);
+                for (i, r) in references.iter().enumerate() {
+                    if lanes.lane(i) {
+                        Lanes::repack(&mut target, i, &Target::from(*r));
+                    }
+                }
+                target
+            }
+            Command::Voltages(given) => return voltage_steering(Command::lanes(given, self.k)),
+        };
         steer_cascade(self.law, &target, sensed)
     }
 }
@@ -264,68 +312,31 @@ fn circle_target(circles: Option<(&Circle<V>, M)>, t: V) -> Target<V> {
     }
 }
 
-/// The cascade on references given per vehicle for this step.
-pub(crate) struct Given<'a> {
-    pub law: &'a CascadeLaw<V>,
-    pub references: &'a [Reference],
-}
-
-impl Pilot<V> for Given<'_> {
-    #[inline(always)]
-    fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
-        let mut target = circle_target(None, t);
-        for i in 0..LANES {
-            if lanes.lane(i) {
-                let r = &self.references[i.min(self.references.len() - 1)];
-                Lanes::repack(&mut target, i, &Target::from(r));
-            }
-        }
-        steer_cascade(self.law, &target, sensed)
-    }
-}
-
-/// The motor voltages given per vehicle, at every step.
-pub(crate) struct Voltages<'a> {
-    pub voltages: &'a [Vector4<f64>],
-}
-
-impl Pilot<V> for Voltages<'_> {
-    #[inline(always)]
-    fn every_tick(&self) -> bool {
-        true
-    }
-
-    #[inline(always)]
-    #[allow(clippy::eq_op)] // `x − x`: 0 for finite x, NaN otherwise
-    fn steer(&mut self, _: M, _: V, _: &State<V>, _: &Flight<V>) -> Steering<V> {
-        let n = self.voltages.len();
-        let u: Vector4<V> =
-            Vector4::from_fn(|r, _| V(core::array::from_fn(|i| self.voltages[i.min(n - 1)][r])));
-        let zero = V::splat(0.0);
-        let mut probe = zero;
-        for r in 0..4 {
-            probe += u[r] - u[r];
-        }
-        Steering {
-            voltages: u,
-            saturated: M::splat(false),
-            finite: probe.equals(zero),
-            position_d: Vector3::new(zero, zero, zero),
-            tracked: M::splat(false),
-            bounded: false,
-        }
-    }
-}
-
-/// One step of every vehicle of `block` flown by `pilot`.
+/// The steering of the motor voltages `u` (one per lane), applied as given
+/// (the flight clamps them) unless one is not finite.
 #[inline(always)]
-pub(crate) fn step(block: &mut Block, dt: f64, pilot: &mut impl Pilot<V>) {
-    block.flight.tick(&block.setup, dt, pilot);
+#[allow(clippy::eq_op)] // `x − x`: 0 for finite x, NaN otherwise
+fn voltage_steering(u: [&Vector4<f64>; LANES]) -> Steering<V> {
+    let u: Vector4<V> = Vector4::from_fn(|r, _| V(core::array::from_fn(|i| u[i][r])));
+    let zero = V::splat(0.0);
+    let mut probe = zero;
+    for r in 0..4 {
+        probe += u[r] - u[r];
+    }
+    Steering {
+        voltages: u,
+        saturated: M::splat(false),
+        finite: probe.equals(zero),
+        position_d: Vector3::new(zero, zero, zero),
+        tracked: M::splat(false),
+        bounded: false,
+    }
 }
 
-/// One closed-loop step of `block` (each vehicle on its trajectory).
+/// One step of every vehicle of `block`, block `k` of its batch, flown on
+/// `command`.
 #[inline(always)]
-pub(crate) fn step_closed(block: &mut Block, dt: f64) {
+pub(crate) fn step(block: &mut Block, k: usize, dt: f64, command: Command<'_>) {
     let Block {
         flight,
         setup,
@@ -334,11 +345,13 @@ pub(crate) fn step_closed(block: &mut Block, dt: f64) {
         circling,
         specs,
     } = block;
-    let mut pilot = Trajectories {
+    let mut pilot = Commanded {
         law,
         circle,
         circling: *circling,
         specs,
+        command,
+        k,
     };
     flight.tick(setup, dt, &mut pilot);
 }

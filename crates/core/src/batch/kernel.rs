@@ -8,9 +8,7 @@
 //! fused multiply-add: the target features enable wider registers, not
 //! other arithmetic).
 
-use super::block::{self, Block, Given, Voltages};
-use crate::nalgebra::Vector4;
-use crate::trajectory::Reference;
+use super::block::{self, Block, Command};
 
 /// A build of the batch's step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -69,87 +67,47 @@ impl core::fmt::Display for Kernel {
     }
 }
 
-/// Work on blocks, inlined into each build.
-pub(crate) trait Work {
-    fn work(&mut self);
-}
-
-/// `steps` closed-loop steps of each block (one block at a time: its data
-/// stays in cache over the steps).
-pub(crate) struct Closed<'a> {
+/// `steps` steps of each of `blocks`, blocks `first..` of their batch, on
+/// `command` (one block at a time: its data stays in cache over the
+/// steps). Inlined into each build: one copy of the flight per build.
+pub(crate) struct Steps<'a> {
     pub blocks: &'a mut [Block],
+    pub first: usize,
     pub dt: f64,
     pub steps: u64,
+    pub command: Command<'a>,
 }
 
-impl Work for Closed<'_> {
+impl Steps<'_> {
     #[inline(always)]
     fn work(&mut self) {
-        for b in self.blocks.iter_mut() {
+        for (j, b) in self.blocks.iter_mut().enumerate() {
             for _ in 0..self.steps {
-                block::step_closed(b, self.dt);
+                block::step(b, self.first + j, self.dt, self.command);
             }
         }
     }
 }
 
-/// One step of a block on given voltages.
-pub(crate) struct Open<'a> {
-    pub block: &'a mut Block,
-    pub dt: f64,
-    pub voltages: &'a [Vector4<f64>],
-}
-
-impl Work for Open<'_> {
-    #[inline(always)]
-    fn work(&mut self) {
-        let mut pilot = Voltages {
-            voltages: self.voltages,
-        };
-        block::step(self.block, self.dt, &mut pilot);
-    }
-}
-
-/// One step of a block on given references.
-pub(crate) struct Referenced<'a> {
-    pub block: &'a mut Block,
-    pub dt: f64,
-    pub references: &'a [Reference],
-}
-
-impl Work for Referenced<'_> {
-    #[inline(always)]
-    fn work(&mut self) {
-        let Block {
-            flight, setup, law, ..
-        } = &mut *self.block;
-        let mut pilot = Given {
-            law,
-            references: self.references,
-        };
-        flight.tick(setup, self.dt, &mut pilot);
-    }
-}
-
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn avx512<W: Work>(w: &mut W) {
+fn avx512(w: &mut Steps<'_>) {
     w.work();
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn avx2<W: Work>(w: &mut W) {
+fn avx2(w: &mut Steps<'_>) {
     w.work();
 }
 
-fn baseline<W: Work>(w: &mut W) {
+fn baseline(w: &mut Steps<'_>) {
     w.work();
 }
 
 /// Does `w` with the build `kernel`, or returns `false` (doing nothing)
 /// when this CPU lacks it.
-pub(crate) fn run_with<W: Work>(kernel: Kernel, w: &mut W) -> bool {
+pub(crate) fn run_with(kernel: Kernel, w: &mut Steps<'_>) -> bool {
     if !kernel.is_available() {
         return false;
     }
@@ -166,6 +124,6 @@ pub(crate) fn run_with<W: Work>(kernel: Kernel, w: &mut W) -> bool {
 }
 
 /// Does `w` with the widest build this CPU runs.
-pub(crate) fn run<W: Work>(w: &mut W) {
+pub(crate) fn run(w: &mut Steps<'_>) {
     run_with(Kernel::detect(), w);
 }
