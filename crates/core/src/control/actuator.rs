@@ -45,7 +45,7 @@ pub(crate) fn motor_voltages<T: Real>(
     speeds_d: &Vector4<T>,
 ) -> Vector4<T> {
     let (zero, one) = (T::splat(0.0), T::splat(1.0));
-    Vector4::from_fn(|i, _| {
+    crate::math::real::matrix(|i, _| {
         (((one - tk) * speeds[i] + tk * speeds_d[i]) * inverse_idle).clamp(zero, one)
     })
 }

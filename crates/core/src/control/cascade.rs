@@ -236,57 +236,21 @@ impl<T: Real> CascadeLaw<T> {
         let zero = T::splat(0.0);
         let zero3 = Vector3::new(zero, zero, zero);
         let tracks = target.path | target.velocity_only;
-        // A schedule (attitude or rates): its thrust, attitude and rates.
-        let schedule = || Demand {
-            acceleration_d: zero3,
-            tilt: Tilt::level(target.thrust_to_weight * self.mass * self.gravity),
-            attitude_d: select(target.rates, state.attitude_ib, target.attitude_d),
-            rates_d: target.rates_d,
-        };
-        // A path or a velocity: eq. (9) (its velocity term alone for a
-        // velocity), then eqs. (10)–(12) and (7).
-        let path = || {
-            let p = &target.point;
-            let mut a = acceleration_command(
-                &self.position_gains,
-                &state.position_i,
-                &state.velocity_i,
-                p,
-                self.feedforward,
-            );
-            if target.velocity_only.any() {
-                let v = VelocityPoint {
-                    velocity: p.velocity,
-                    acceleration: p.acceleration,
-                    yaw: p.yaw,
-                };
-                let only = velocity_command(
-                    &self.position_gains,
-                    &state.velocity_i,
-                    &v,
-                    self.feedforward,
-                );
-                a = select(target.velocity_only, only, a);
-            }
-            let (tilt, q) = tilt_attitude(&a, p.yaw, self.mass, self.gravity);
-            Demand {
-                acceleration_d: a,
-                tilt,
-                attitude_d: q,
-                rates_d: zero3,
-            }
-        };
         let Demand {
             acceleration_d,
             tilt,
             attitude_d,
             rates_d,
         } = if tracks.all() {
-            path()
+            self.path_demand(target, state)
         } else if !tracks.any() {
-            schedule()
+            self.schedule_demand(target, state)
         } else {
-            select(tracks, path(), schedule())
+            select(
+                tracks,
+                self.path_demand(target, state),
+                self.schedule_demand(target, state),
+            )
         };
         // Eq. (8); body rates alone hold no attitude (e = 0).
         let attitude_error = if target.rates.all() {
@@ -323,6 +287,57 @@ impl<T: Real> CascadeLaw<T> {
             rotor_speeds_d: mixed.rotor_speeds_d,
             saturated: mixed.saturated,
             voltages,
+        }
+    }
+
+    /// A schedule (attitude or rates): its thrust, attitude and rates.
+    #[inline(always)]
+    fn schedule_demand(&self, target: &Target<T>, state: &State<T>) -> Demand<T> {
+        let zero = T::splat(0.0);
+        Demand {
+            acceleration_d: Vector3::new(zero, zero, zero),
+            tilt: Tilt::level(target.thrust_to_weight * self.mass * self.gravity),
+            attitude_d: select(target.rates, state.attitude_ib, target.attitude_d),
+            rates_d: target.rates_d,
+        }
+    }
+
+    /// A path or a velocity: eq. (9) (its velocity term alone for a
+    /// velocity), then eqs. (10)–(12) and (7).
+    ///
+    /// (A method, not a closure: a closure called twice may be left out of
+    /// line, and out of line it runs outside the batch's vector build.)
+    #[inline(always)]
+    fn path_demand(&self, target: &Target<T>, state: &State<T>) -> Demand<T> {
+        let zero = T::splat(0.0);
+        let p = &target.point;
+        let mut a = acceleration_command(
+            &self.position_gains,
+            &state.position_i,
+            &state.velocity_i,
+            p,
+            self.feedforward,
+        );
+        if target.velocity_only.any() {
+            let v = VelocityPoint {
+                velocity: p.velocity,
+                acceleration: p.acceleration,
+                yaw: p.yaw,
+            };
+            let only = velocity_command(
+                &self.position_gains,
+                &state.velocity_i,
+                &v,
+                self.feedforward,
+            );
+            a = select(target.velocity_only, only, a);
+        }
+        let (tilt, q) = tilt_attitude(&a, p.yaw, self.mass, self.gravity);
+        Demand {
+            acceleration_d: a,
+            tilt,
+            attitude_d: q,
+            rates_d: Vector3::new(zero, zero, zero),
         }
     }
 }

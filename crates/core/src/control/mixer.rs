@@ -149,7 +149,7 @@ impl<T: Real> Mixer<T> {
             yaw_share = yaw_share.min(bound);
         }
         let yaw_share = yaw_share.max(zero);
-        Vector4::from_fn(|i, _| (t + rp[i] + yaw_share * d * c(YAW[i])).clamp(zero, m))
+        crate::math::real::matrix(|i, _| (t + rp[i] + yaw_share * d * c(YAW[i])).clamp(zero, m))
     }
 }
 

@@ -93,7 +93,7 @@ impl<T: Real> Plant<T> {
             qd.coords.z * half,
         );
 
-        let rotor_accelerations = Vector4::from_fn(|i, _| {
+        let rotor_accelerations = crate::math::real::matrix(|i, _| {
             (self.idle * voltages[i] - speeds[i]) * self.inverse_time_constant
         });
 

@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, SMatrix};
 
 use crate::math::lanes::Lanes;
-use crate::math::real::{Real, select};
+use crate::math::real::{Real, matrix, select};
 use crate::math::vector::{mat3_mul, mat3_mul_t, mat3_t};
 
 /// Error-state groups.
@@ -54,8 +54,10 @@ impl<T: Real> Covariance<T> {
         self.blocks[slot(r / 3, c / 3)][(r % 3, c % 3)]
     }
 
-    /// `Φ P Φᵀ` for the prediction's transition (rows and columns in the
-    /// order `δr, δv, δθ, δb_a, δb_g`):
+    /// `P ← Φ P Φᵀ + diag(q)` in the lanes `m` (the others unchanged), in
+    /// place, for the prediction's transition (rows and columns in the
+    /// order `δr, δv, δθ, δb_a, δb_g`) and the noise `q[g]` added to the
+    /// diagonal of group `g`:
     ///
     /// ```text
     /// Φ = [ I  I·dt  0   0   0    ]
@@ -69,84 +71,164 @@ impl<T: Real> Covariance<T> {
     /// `M₁ⱼ = P₁ⱼ + A P₂ⱼ + B P₃ⱼ`, `M₂ⱼ = C P₂ⱼ − dt P₄ⱼ`, `M₃ⱼ = P₃ⱼ`,
     /// `M₄ⱼ = P₄ⱼ`), the upper blocks of `M Φᵀ` are `P'ᵢ₀ = Mᵢ₀ + dt Mᵢ₁`,
     /// `P'ᵢ₁ = Mᵢ₁ + Mᵢ₂ Aᵀ + Mᵢ₃ Bᵀ`, `P'ᵢ₂ = Mᵢ₂ Cᵀ − dt Mᵢ₄`, `P'ᵢ₃ = Mᵢ₃`,
-    /// `P'ᵢ₄ = Mᵢ₄`; the diagonal blocks are made symmetric.
+    /// `P'ᵢ₄ = Mᵢ₄`; the diagonal blocks are made symmetric. Every new block
+    /// is a function of `M` alone, so `M` is formed first and the blocks
+    /// are then overwritten where they stand (no copy of `P`).
     #[inline(always)]
-    pub fn propagated(&self, a: &Matrix3<T>, b: &Matrix3<T>, c: &Matrix3<T>, dt: T) -> Self {
-        let p = |i, j| self.block(i, j);
-        let m0: [Matrix3<T>; 5] = core::array::from_fn(|j| p(0, j) + p(1, j) * dt);
-        let m1 = |j| p(1, j) + mat3_mul(a, &p(2, j)) + mat3_mul(b, &p(3, j));
-        let (m11, m12, m13, m14) = (m1(1), m1(2), m1(3), m1(4));
-        let m2 = |j| mat3_mul(c, &p(2, j)) - p(4, j) * dt;
-        let (m22, m23, m24) = (m2(2), m2(3), m2(4));
-        let sym = |x: Matrix3<T>| (x + mat3_t(&x)) * T::splat(0.5);
-        let mut blocks = self.blocks;
-        blocks[slot(0, 0)] = sym(m0[0] + m0[1] * dt);
-        blocks[slot(0, 1)] = m0[1] + mat3_mul_t(&m0[2], a) + mat3_mul_t(&m0[3], b);
-        blocks[slot(1, 1)] = sym(m11 + mat3_mul_t(&m12, a) + mat3_mul_t(&m13, b));
-        blocks[slot(0, 2)] = mat3_mul_t(&m0[2], c) - m0[4] * dt;
-        blocks[slot(1, 2)] = mat3_mul_t(&m12, c) - m14 * dt;
-        blocks[slot(2, 2)] = sym(mat3_mul_t(&m22, c) - m24 * dt);
-        blocks[slot(0, 3)] = m0[3];
-        blocks[slot(1, 3)] = m13;
-        blocks[slot(2, 3)] = m23;
-        blocks[slot(0, 4)] = m0[4];
-        blocks[slot(1, 4)] = m14;
-        blocks[slot(2, 4)] = m24;
+    pub fn propagate_in(
+        &mut self,
+        m: T::Mask,
+        a: &Matrix3<T>,
+        b: &Matrix3<T>,
+        c: &Matrix3<T>,
+        dt: T,
+        q: [T; GROUPS],
+    ) {
+        // Named functions, not closures: the batch needs all of this inlined
+        // (see `math::real::matrix`), and closures used many times are not.
+        let (m00, m01, m02, m03, m04) = (
+            self.m0(dt, 0),
+            self.m0(dt, 1),
+            self.m0(dt, 2),
+            self.m0(dt, 3),
+            self.m0(dt, 4),
+        );
+        let (m11, m12, m13, m14) = (
+            self.m1(a, b, 1),
+            self.m1(a, b, 2),
+            self.m1(a, b, 3),
+            self.m1(a, b, 4),
+        );
+        let (m22, m23, m24) = (self.m2(c, dt, 2), self.m2(c, dt, 3), self.m2(c, dt, 4));
+        self.put(m, 0, 0, sym(&plus(&m00, &scaled(&m01, dt))));
+        self.put(
+            m,
+            0,
+            1,
+            plus(&plus(&m01, &mat3_mul_t(&m02, a)), &mat3_mul_t(&m03, b)),
+        );
+        self.put(
+            m,
+            1,
+            1,
+            sym(&plus(
+                &plus(&m11, &mat3_mul_t(&m12, a)),
+                &mat3_mul_t(&m13, b),
+            )),
+        );
+        self.put(m, 0, 2, minus(&mat3_mul_t(&m02, c), &scaled(&m04, dt)));
+        self.put(m, 1, 2, minus(&mat3_mul_t(&m12, c), &scaled(&m14, dt)));
+        self.put(
+            m,
+            2,
+            2,
+            sym(&minus(&mat3_mul_t(&m22, c), &scaled(&m24, dt))),
+        );
+        self.put(m, 0, 3, m03);
+        self.put(m, 1, 3, m13);
+        self.put(m, 2, 3, m23);
+        self.put(m, 0, 4, m04);
+        self.put(m, 1, 4, m14);
+        self.put(m, 2, 4, m24);
         // P₃₃, P₃₄, P₄₄ are unchanged (M₃ⱼ = P₃ⱼ, M₄ⱼ = P₄ⱼ).
-        Self { blocks }
-    }
-
-    /// Adds `q[g]` to the diagonal of group `g`.
-    #[inline(always)]
-    pub fn add_diagonal(&mut self, q: [T; GROUPS]) {
         for (g, v) in q.iter().enumerate() {
-            let b = &mut self.blocks[slot(g, g)];
+            let block = &mut self.blocks[slot(g, g)];
             for i in 0..3 {
-                b[(i, i)] += *v;
+                let x = block[(i, i)];
+                block[(i, i)] = T::select(m, x + *v, x);
             }
         }
+    }
+
+    /// `M₀ⱼ = P₀ⱼ + dt P₁ⱼ`.
+    #[inline(always)]
+    fn m0(&self, dt: T, j: usize) -> Matrix3<T> {
+        plus(&self.block(0, j), &scaled(&self.block(1, j), dt))
+    }
+
+    /// `M₁ⱼ = P₁ⱼ + A P₂ⱼ + B P₃ⱼ`.
+    #[inline(always)]
+    fn m1(&self, a: &Matrix3<T>, b: &Matrix3<T>, j: usize) -> Matrix3<T> {
+        let ap = mat3_mul(a, &self.block(2, j));
+        plus(
+            &plus(&self.block(1, j), &ap),
+            &mat3_mul(b, &self.block(3, j)),
+        )
+    }
+
+    /// `M₂ⱼ = C P₂ⱼ − dt P₄ⱼ`.
+    #[inline(always)]
+    fn m2(&self, c: &Matrix3<T>, dt: T, j: usize) -> Matrix3<T> {
+        minus(
+            &mat3_mul(c, &self.block(2, j)),
+            &scaled(&self.block(4, j), dt),
+        )
+    }
+
+    /// Block `(i, j)`, `i ≤ j`, set to `x` in the lanes `m`.
+    #[inline(always)]
+    fn put(&mut self, m: T::Mask, i: usize, j: usize, x: Matrix3<T>) {
+        let block = &mut self.blocks[slot(i, j)];
+        *block = select(m, x, *block);
     }
 
     /// `P h` for a measurement row `h` with the entries `h[k]` at the
     /// indices `at[k]` (zero elsewhere).
     #[inline(always)]
     pub fn times_sparse<const K: usize>(&self, at: [usize; K], h: [T; K]) -> [T; 15] {
-        core::array::from_fn(|r| {
+        let mut out = [T::splat(0.0); 15];
+        for (r, x) in out.iter_mut().enumerate() {
             let mut s = self.get(r, at[0]) * h[0];
             for k in 1..K {
                 s += self.get(r, at[k]) * h[k];
             }
-            s
-        })
+            *x = s;
+        }
+        out
     }
 
-    /// `(P − k phᵀ + (P − k phᵀ)ᵀ)/2`, entry by entry: the scalar update's
-    /// covariance, kept symmetric.
+    /// `P ← (P − k phᵀ + (P − k phᵀ)ᵀ)/2` in the lanes `m`, entry by entry,
+    /// in place: the scalar update's covariance, kept symmetric.
     #[inline(always)]
-    pub fn updated(&self, k: &[T; 15], ph: &[T; 15]) -> Self {
-        let mut blocks = self.blocks;
+    pub fn update_in(&mut self, m: T::Mask, k: &[T; 15], ph: &[T; 15]) {
         for i in 0..GROUPS {
             for j in i..GROUPS {
-                let b = &mut blocks[slot(i, j)];
+                let b = &mut self.blocks[slot(i, j)];
                 for a in 0..3 {
                     for c in 0..3 {
                         let (r, col) = (3 * i + a, 3 * j + c);
                         let x = b[(a, c)];
-                        b[(a, c)] = ((x - k[r] * ph[col]) + (x - k[col] * ph[r])) * T::splat(0.5);
+                        let y = ((x - k[r] * ph[col]) + (x - k[col] * ph[r])) * T::splat(0.5);
+                        b[(a, c)] = T::select(m, y, x);
                     }
                 }
             }
         }
-        Self { blocks }
     }
+}
 
-    /// `a` in the lanes `m` sets, `b` in the others.
-    #[inline(always)]
-    pub fn select(m: T::Mask, a: &Self, b: &Self) -> Self {
-        Self {
-            blocks: core::array::from_fn(|k| select(m, a.blocks[k], b.blocks[k])),
-        }
-    }
+/// `x + y`, entry by entry.
+#[inline(always)]
+fn plus<T: Real>(x: &Matrix3<T>, y: &Matrix3<T>) -> Matrix3<T> {
+    matrix(|r, c| x[(r, c)] + y[(r, c)])
+}
+
+/// `x − y`, entry by entry.
+#[inline(always)]
+fn minus<T: Real>(x: &Matrix3<T>, y: &Matrix3<T>) -> Matrix3<T> {
+    matrix(|r, c| x[(r, c)] - y[(r, c)])
+}
+
+/// `x s`.
+#[inline(always)]
+fn scaled<T: Real>(x: &Matrix3<T>, s: T) -> Matrix3<T> {
+    matrix(|r, c| x[(r, c)] * s)
+}
+
+/// `(x + xᵀ)/2`.
+#[inline(always)]
+fn sym<T: Real>(x: &Matrix3<T>) -> Matrix3<T> {
+    matrix(|r, c| (x[(r, c)] + x[(c, r)]) * T::splat(0.5))
 }
 
 impl Covariance<f64> {

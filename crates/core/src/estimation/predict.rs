@@ -3,7 +3,6 @@
 use nalgebra::Vector3;
 
 use super::Ekf;
-use super::covariance::Covariance;
 use crate::math::real::{Real, select};
 use crate::math::vector::{
     from_rotation_vector, mat3_mul, mat3_t, mat3_vec, normalize, qmul, rotation_matrix, skew,
@@ -52,21 +51,20 @@ impl<T: Real> Ekf<T> {
         let a = -mat3_mul(&r, &skew(&a_b)) * dt;
         let b = -r * dt;
         let c = mat3_t(&rotation_matrix(&turn));
-        let mut p = self.covariance.propagated(&a, &b, &c, dt);
         let n = &self.noise;
         let q = |density: T| density * density * dt;
-        p.add_diagonal([
+        let noise = [
             zero,
             q(n.accelerometer_noise_density),
             q(n.gyro_noise_density),
             q(n.accelerometer_bias_random_walk),
             q(n.gyro_bias_random_walk),
-        ]);
+        ];
+        self.covariance.propagate_in(m, &a, &b, &c, dt, noise);
 
         self.position_i = select(m, position, self.position_i);
         self.velocity_i = select(m, velocity, self.velocity_i);
         self.attitude_ib = select(m, attitude, self.attitude_ib);
         self.rates_b = select(m, w, self.rates_b);
-        self.covariance = Covariance::select(m, &p, &self.covariance);
     }
 }

@@ -73,13 +73,15 @@ impl<T: Real> Ekf<T> {
         if !ok.any() {
             return;
         }
-        let gain: [T; ERROR_STATES] = core::array::from_fn(|i| ph[i] / s);
+        let mut gain = ph;
+        for g in &mut gain {
+            *g /= s;
+        }
         let innovation = y - hdx;
         for i in 0..ERROR_STATES {
             dx[i] = T::select(ok, dx[i] + gain[i] * innovation, dx[i]);
         }
-        let updated = self.covariance.updated(&gain, &ph);
-        self.covariance = super::covariance::Covariance::select(ok, &updated, &self.covariance);
+        self.covariance.update_in(ok, &gain, &ph);
     }
 
     /// [`Ekf::fuse_position`] in the lanes `m`.

@@ -265,6 +265,28 @@ pub fn choose<T: Real, S: Select<T>>(m: T::Mask, a: S, b: S) -> S {
     }
 }
 
+/// `SMatrix::from_fn`, always inlined: entry `(r, c)` is `f(r, c)`.
+///
+/// nalgebra's `from_fn` (and `core::array::from_fn`) is only an inlining
+/// hint, which LLVM declines for matrices of lanes; a function called from
+/// the batch's AVX-512 build but left out of line is compiled for the
+/// baseline, so each of its lane operations takes four instructions and the
+/// matrix goes through memory. The laws build their matrices with this.
+#[inline(always)]
+#[must_use]
+pub fn matrix<T: Real, const R: usize, const C: usize>(
+    mut f: impl FnMut(usize, usize) -> T,
+) -> nalgebra::SMatrix<T, R, C> {
+    // Zeros overwritten entry by entry: the loops unroll, the zeros are dead.
+    let mut columns = [[T::splat(0.0); R]; C];
+    for (c, column) in columns.iter_mut().enumerate() {
+        for (r, x) in column.iter_mut().enumerate() {
+            *x = f(r, c);
+        }
+    }
+    nalgebra::SMatrix::from_data(nalgebra::ArrayStorage(columns))
+}
+
 /// Values that can be chosen lane by lane: numbers, and the vectors,
 /// quaternions and states built from them.
 pub trait Select<T: Real>: Sized {
@@ -282,7 +304,7 @@ impl<T: Real> Select<T> for T {
 impl<T: Real, const R: usize, const C: usize> Select<T> for nalgebra::SMatrix<T, R, C> {
     #[inline(always)]
     fn select(m: T::Mask, a: Self, b: Self) -> Self {
-        Self::from_fn(|r, c| T::select(m, a[(r, c)], b[(r, c)]))
+        matrix(|r, c| T::select(m, a[(r, c)], b[(r, c)]))
     }
 }
 
@@ -346,7 +368,7 @@ impl<T: Real, const R: usize, const C: usize> PerLane<T> for nalgebra::SMatrix<T
     type One = nalgebra::SMatrix<f64, R, C>;
     #[inline(always)]
     fn pick(&self, i: usize) -> Self::One {
-        Self::One::from_fn(|r, c| self[(r, c)].lane(i))
+        matrix(|r, c| self[(r, c)].lane(i))
     }
     #[inline(always)]
     fn place(&mut self, i: usize, v: &Self::One) {

@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
 
-use super::real::{Mask, Real};
+use super::real::{Mask, Real, matrix};
 use super::trig::sin_cos;
 
 /// `Σ vᵢ²`, summed in index order.
@@ -207,28 +207,28 @@ pub fn up_component<T: Real>(q: &UnitQuaternion<T>) -> T {
 #[inline(always)]
 #[must_use]
 pub fn mat3_mul<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
-    Matrix3::from_fn(|r, c| a[(r, 0)] * b[(0, c)] + a[(r, 1)] * b[(1, c)] + a[(r, 2)] * b[(2, c)])
+    matrix(|r, c| a[(r, 0)] * b[(0, c)] + a[(r, 1)] * b[(1, c)] + a[(r, 2)] * b[(2, c)])
 }
 
 /// `a bᵀ` for 3 × 3 matrices.
 #[inline(always)]
 #[must_use]
 pub fn mat3_mul_t<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
-    Matrix3::from_fn(|r, c| a[(r, 0)] * b[(c, 0)] + a[(r, 1)] * b[(c, 1)] + a[(r, 2)] * b[(c, 2)])
+    matrix(|r, c| a[(r, 0)] * b[(c, 0)] + a[(r, 1)] * b[(c, 1)] + a[(r, 2)] * b[(c, 2)])
 }
 
 /// `aᵀ`.
 #[inline(always)]
 #[must_use]
 pub fn mat3_t<T: Real>(a: &Matrix3<T>) -> Matrix3<T> {
-    Matrix3::from_fn(|r, c| a[(c, r)])
+    matrix(|r, c| a[(c, r)])
 }
 
 /// `a v`.
 #[inline(always)]
 #[must_use]
 pub fn mat3_vec<T: Real>(a: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
-    Vector3::from_fn(|r, _| a[(r, 0)] * v[0] + a[(r, 1)] * v[1] + a[(r, 2)] * v[2])
+    matrix(|r, _| a[(r, 0)] * v[0] + a[(r, 1)] * v[1] + a[(r, 2)] * v[2])
 }
 
 /// `[v]×`, the cross-product matrix: `[v]× w = v × w`.
