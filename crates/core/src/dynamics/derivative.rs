@@ -58,6 +58,22 @@ impl<T: Real> Plant<T> {
         voltages: &Vector4<T>,
         exogenous: Option<(&Exogenous<T>, T::Mask)>,
     ) -> StateDot<T> {
+        self.derivative_loaded(state, voltages, exogenous, true)
+    }
+
+    /// [`Plant::derivative`], told whether any lane's `exogenous.loads` may
+    /// be non-zero: where none is (`loaded` false, e.g. wind and drag
+    /// without disturbances), resolving them (two rotations per RK4 stage)
+    /// is skipped. The same bits either way: zero loads resolve to `+0`.
+    #[must_use]
+    #[inline(always)]
+    pub(crate) fn derivative_loaded(
+        &self,
+        state: &State<T>,
+        voltages: &Vector4<T>,
+        exogenous: Option<(&Exogenous<T>, T::Mask)>,
+        loaded: bool,
+    ) -> StateDot<T> {
         let speeds = &state.rotor_speeds;
         let wrench = rotor_wrench(
             self.k,
@@ -100,7 +116,12 @@ impl<T: Real> Plant<T> {
         if let Some((x, on)) = exogenous
             && crate::math::Mask::any(on)
         {
-            let (mut force_i, mut torque_b) = x.loads.resolved(q);
+            let (mut force_i, mut torque_b) = if loaded {
+                x.loads.resolved(q)
+            } else {
+                let zero3 = Vector3::new(zero, zero, zero);
+                (zero3, zero3)
+            };
             if self.any_aero() {
                 let air_b = crate::math::vector::rotate_back(q, &(state.velocity_i - x.wind_i));
                 let (f_b, t_b) = self.aero_wrench_b(state, &air_b, &rotor_accelerations);
@@ -135,12 +156,15 @@ pub(crate) struct Held<'a, T: Real> {
     pub plant: &'a Plant<T>,
     pub voltages: &'a Vector4<T>,
     pub exogenous: Option<(&'a Exogenous<T>, T::Mask)>,
+    /// Whether any lane has loads ([`Plant::derivative_loaded`]).
+    pub loaded: bool,
 }
 
 impl<T: Real> VectorField<State<T>> for Held<'_, T> {
     #[inline(always)]
     fn at(&mut self, x: &State<T>) -> StateDot<T> {
-        self.plant.derivative(x, self.voltages, self.exogenous)
+        self.plant
+            .derivative_loaded(x, self.voltages, self.exogenous, self.loaded)
     }
 }
 

@@ -323,6 +323,7 @@ impl<T: Real> Flight<T> {
             plant: &setup.plant,
             voltages: &voltages,
             exogenous: world,
+            loaded: loaded.any(),
         };
         let mut next = rk4(&self.state, dt, held);
         if self.windy.any() {
