@@ -8,11 +8,13 @@
 //! unpacks its lane. The controllers that fly a block ([`Pilot`]s) only
 //! gather each lane's reference into the lanes and call the cascade's law.
 
+use core::marker::PhantomData;
+
 use nalgebra::{Vector2, Vector3, Vector4};
 
 use super::spec::VehicleSpec;
 use crate::control::{Cascade, CascadeLaw};
-use crate::dynamics::{Plant, State};
+use crate::dynamics::{Exogenous, Plant, State};
 use crate::environment::wind::Wind;
 use crate::math::lanes::{LANES, Lanes, M, V};
 use crate::math::real::{Mask, PerLane, Real};
@@ -231,19 +233,50 @@ impl<'a> Command<'a> {
     }
 }
 
-/// The pilot of block `k` of a batch: its cascade, or its voltages, on
-/// `command`. One pilot for every command, so each CPU build of the step
-/// (`kernel.rs`) holds one copy of the flight, not one per command.
-struct Commanded<'a> {
+/// Where a CPU build of the batch's step (`kernel.rs`) runs the sensors
+/// and the estimator.
+pub(crate) trait Build {
+    /// [`SensingRun::update_in`] in a function of this build.
+    #[allow(clippy::too_many_arguments)]
+    fn sense(
+        sensing: &mut SensingRun<V>,
+        lanes: M,
+        ticks: &[u64],
+        state: &State<V>,
+        voltages: &Vector4<V>,
+        plant: &Plant<V>,
+        exogenous: Option<(&Exogenous<V>, M)>,
+    );
+}
+
+/// The pilot of block `k` of a batch in the CPU build `B`: its cascade, or
+/// its voltages, on `command`. One pilot for every command, so each build
+/// holds one copy of the flight, not one per command.
+struct Commanded<'a, B> {
     law: &'a CascadeLaw<V>,
     circle: &'a Circle<V>,
     circling: M,
     specs: &'a [VehicleSpec; LANES],
     command: Command<'a>,
     k: usize,
+    build: PhantomData<B>,
 }
 
-impl Pilot<V> for Commanded<'_> {
+impl<B: Build> Pilot<V> for Commanded<'_, B> {
+    #[inline(always)]
+    fn sense(
+        &mut self,
+        sensing: &mut SensingRun<V>,
+        lanes: M,
+        ticks: &[u64],
+        state: &State<V>,
+        voltages: &Vector4<V>,
+        plant: &Plant<V>,
+        exogenous: Option<(&Exogenous<V>, M)>,
+    ) {
+        B::sense(sensing, lanes, ticks, state, voltages, plant, exogenous);
+    }
+
     #[inline(always)]
     fn every_tick(&self) -> bool {
         matches!(self.command, Command::Voltages(_))
@@ -334,9 +367,9 @@ fn voltage_steering(u: [&Vector4<f64>; LANES]) -> Steering<V> {
 }
 
 /// One step of every vehicle of `block`, block `k` of its batch, flown on
-/// `command`.
+/// `command`, in the CPU build `B`.
 #[inline(always)]
-pub(crate) fn step(block: &mut Block, k: usize, dt: f64, command: Command<'_>) {
+pub(crate) fn step<B: Build>(block: &mut Block, k: usize, dt: f64, command: Command<'_>) {
     let Block {
         flight,
         setup,
@@ -352,6 +385,7 @@ pub(crate) fn step(block: &mut Block, k: usize, dt: f64, command: Command<'_>) {
         specs,
         command,
         k,
+        build: PhantomData::<B>,
     };
     flight.tick(setup, dt, &mut pilot);
 }

@@ -8,7 +8,12 @@
 //! fused multiply-add: the target features enable wider registers, not
 //! other arithmetic).
 
-use super::block::{self, Block, Command};
+use nalgebra::Vector4;
+
+use super::block::{self, Block, Build, Command};
+use crate::dynamics::{Exogenous, Plant, State};
+use crate::math::lanes::{M, V};
+use crate::sim::SensingRun;
 
 /// A build of the batch's step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -69,7 +74,7 @@ impl core::fmt::Display for Kernel {
 
 /// `steps` steps of each of `blocks`, blocks `first..` of their batch, on
 /// `command` (one block at a time: its data stays in cache over the
-/// steps). Inlined into each build: one copy of the flight per build.
+/// steps).
 pub(crate) struct Steps<'a> {
     pub blocks: &'a mut [Block],
     pub first: usize,
@@ -79,31 +84,77 @@ pub(crate) struct Steps<'a> {
 }
 
 impl Steps<'_> {
+    /// The steps, inlined into the build `B`.
     #[inline(always)]
-    fn work(&mut self) {
+    fn work<B: Build>(&mut self) {
         for (j, b) in self.blocks.iter_mut().enumerate() {
             for _ in 0..self.steps {
-                block::step(b, self.first + j, self.dt, self.command);
+                block::step::<B>(b, self.first + j, self.dt, self.command);
             }
         }
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn avx512(w: &mut Steps<'_>) {
-    w.work();
+/// A build: the module `$name` with its `steps` (the flight inlined, bar
+/// the sensing) and `sense` (the sensors and the estimator inlined), both
+/// compiled with the target features `$($feature)?`. One function holding
+/// both made the optimisation of a build take minutes.
+macro_rules! build {
+    ($name:ident $(, $feature:literal)?) => {
+        mod $name {
+            use super::*;
+
+            $(#[target_feature(enable = $feature)])?
+            pub(super) fn steps(w: &mut Steps<'_>) {
+                w.work::<This>();
+            }
+
+            $(#[target_feature(enable = $feature)])?
+            #[inline(never)]
+            #[allow(clippy::too_many_arguments)]
+            fn sense(
+                sensing: &mut SensingRun<V>,
+                lanes: M,
+                ticks: &[u64],
+                state: &State<V>,
+                voltages: &Vector4<V>,
+                plant: &Plant<V>,
+                exogenous: Option<(&Exogenous<V>, M)>,
+            ) {
+                sensing.update_in(lanes, ticks, state, voltages, plant, exogenous);
+            }
+
+            /// This build, for [`Steps::work`].
+            struct This;
+
+            impl Build for This {
+                #[inline(always)]
+                fn sense(
+                    sensing: &mut SensingRun<V>,
+                    lanes: M,
+                    ticks: &[u64],
+                    state: &State<V>,
+                    voltages: &Vector4<V>,
+                    plant: &Plant<V>,
+                    exogenous: Option<(&Exogenous<V>, M)>,
+                ) {
+                    #[allow(unused_unsafe)]
+                    // SAFETY: `This` is used only by `steps`, which runs
+                    // only where the CPU has the build's features.
+                    unsafe {
+                        sense(sensing, lanes, ticks, state, voltages, plant, exogenous)
+                    }
+                }
+            }
+        }
+    };
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn avx2(w: &mut Steps<'_>) {
-    w.work();
-}
-
-fn baseline(w: &mut Steps<'_>) {
-    w.work();
-}
+build!(avx512, "avx512f");
+#[cfg(target_arch = "x86_64")]
+build!(avx2, "avx2");
+build!(baseline);
 
 /// Does `w` with the build `kernel`, or returns `false` (doing nothing)
 /// when this CPU lacks it.
@@ -114,11 +165,11 @@ pub(crate) fn run_with(kernel: Kernel, w: &mut Steps<'_>) -> bool {
     match kernel {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the CPU has AVX-512F (`is_available` checked it).
-        Kernel::Avx512 => unsafe { avx512(w) },
+        Kernel::Avx512 => unsafe { avx512::steps(w) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the CPU has AVX2 (`is_available` checked it).
-        Kernel::Avx2 => unsafe { avx2(w) },
-        _ => baseline(w),
+        Kernel::Avx2 => unsafe { avx2::steps(w) },
+        _ => baseline::steps(w),
     }
     true
 }

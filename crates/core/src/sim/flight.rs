@@ -132,6 +132,25 @@ pub(crate) trait Pilot<T: Real> {
 
     /// The flight at a tick, before its step: `last` the lanes ending here.
     fn show(&mut self, _flight: &Flight<T>, _last: T::Mask) {}
+
+    /// The sensors and the estimator at a tick: [`SensingRun::update_in`],
+    /// inlined. The batch's CPU builds run it in a function of each build
+    /// instead (`batch/kernel.rs`), so that no build is one function large
+    /// enough to make the compiler's optimisation slow.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn sense(
+        &mut self,
+        sensing: &mut SensingRun<T>,
+        lanes: T::Mask,
+        ticks: &[u64],
+        state: &State<T>,
+        voltages: &Vector4<T>,
+        plant: &Plant<T>,
+        exogenous: Option<(&Exogenous<T>, T::Mask)>,
+    ) {
+        sensing.update_in(lanes, ticks, state, voltages, plant, exogenous);
+    }
 }
 
 /// A flight in progress: one vehicle, or the lanes of a batch block.
@@ -240,7 +259,8 @@ impl<T: Real> Flight<T> {
 
         // 2. Sensors and estimator.
         if let Some(s) = &mut self.sensing {
-            s.update_in(
+            pilot.sense(
+                s,
                 active,
                 ticks.as_ref(),
                 &self.state,
