@@ -12,6 +12,7 @@ use std::collections::VecDeque;
 
 use nalgebra::{Vector3, Vector4};
 
+use super::flight::every;
 use crate::dynamics::{Exogenous, Input, Plant, State};
 use crate::environment::Environment;
 use crate::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
@@ -495,19 +496,21 @@ fn lanes_ref(lanes: &[Option<SensorLane>], i: usize) -> Option<&SensorLane> {
     lanes[i].as_ref()
 }
 
-/// The lanes of `on` whose sensor `every` (ticks; 0: none) samples at their tick.
+/// The lanes of `on` whose sensor, sampling every `period` ticks (0: none),
+/// samples at their tick.
 #[inline(always)]
 fn due<T: Real>(
     on: T::Mask,
     lanes: &[Option<SensorLane>],
     ticks: &[u64],
-    every: fn(&SensorTicks) -> u64,
+    period: fn(&SensorTicks) -> u64,
 ) -> T::Mask {
     T::Mask::from_fn(|i| {
         on.lane(i)
             && lanes[i].as_ref().is_some_and(|l| {
-                let e = every(&l.config.ticks);
-                e > 0 && ticks[i].is_multiple_of(e)
+                let e = period(&l.config.ticks);
+                // `every`: no division for the sensors sampled at each tick.
+                e > 0 && every(ticks[i], e)
             })
     })
 }
