@@ -284,7 +284,7 @@ fn the_stale_claims_are_as_listed() {
 
 /// The README's robustness sweep, run as the README writes it: the
 /// statistics it prints are the ones the README quotes (the wall time and
-/// the output folder aside). A thousand flights take about 25 s on two
+/// the output folder aside). A thousand flights take about 12 s on two
 /// cores, so `cargo test` leaves this out and `.ci/run` runs it:
 /// `cargo test --release --test suite -- --ignored readme_sweep`.
 #[test]

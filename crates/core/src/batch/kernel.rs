@@ -3,10 +3,13 @@
 //!
 //! The lane type's plain loops ([`V`](crate::math::V)) become one AVX-512
 //! instruction (or two AVX2 ones) where the work is inlined into a function
-//! compiled with that feature: each build below is such a function, and
-//! [`Work::work`] is inlined into it. All builds compute the same bits (no
-//! fused multiply-add: the target features enable wider registers, not
-//! other arithmetic).
+//! compiled with that feature. Each build is two such functions: `steps`,
+//! the flight ([`Steps`], whatever the [`Command`]: one copy of the flight
+//! per build), and `sense`, the sensors and the EKF it calls. Kept apart,
+//! each build's optimisation stays quick (one function holding both took
+//! minutes to compile). All builds compute the same bits (no fused
+//! multiply-add: the target features enable wider registers, not other
+//! arithmetic).
 
 use nalgebra::Vector4;
 
