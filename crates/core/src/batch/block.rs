@@ -235,6 +235,12 @@ impl<'a> Command<'a> {
 
 /// Where a CPU build of the batch's step (`kernel.rs`) runs the sensors
 /// and the estimator.
+///
+/// The arguments of [`SensingRun::update_in`] are spelled out here, in
+/// [`Pilot::sense`] and in each build rather than gathered in a struct: as
+/// function parameters the references keep their no-alias information, and
+/// behind a struct the AVX2 sensing ran 1.4× the instructions (callgrind,
+/// a 16-run turbulent sweep: 3.98 G against 3.52 G in all).
 pub(crate) trait Build {
     /// [`SensingRun::update_in`] in a function of this build.
     #[allow(clippy::too_many_arguments)]
