@@ -194,13 +194,14 @@ pub(crate) fn tilt_attitude<T: Real>(
     let free = n.equals(zero);
     let flat = h.equals(zero);
     let nh = n + h;
-    let d_roll = T::select(free, one, (two * n * nh).sqrt());
-    let cr = T::select(free, one, nh / d_roll);
-    let sr = T::select(free, zero, e / d_roll);
+    // One division for each pair (the reciprocal, then two products).
+    let d_roll = one / T::select(free, one, (two * n * nh).sqrt());
+    let cr = T::select(free, one, nh * d_roll);
+    let sr = T::select(free, zero, e * d_roll);
     let ahead = w.ge(zero);
     let hw = h + w.abs();
-    let d_pitch = T::select(flat, one, (two * h * hw).sqrt());
-    let (cp_up, sp_up) = (hw / d_pitch, u / d_pitch);
+    let d_pitch = one / T::select(flat, one, (two * h * hw).sqrt());
+    let (cp_up, sp_up) = (hw * d_pitch, u * d_pitch);
     let sp = T::select(ahead, sp_up, cp_up.copysign(u));
     let cp = T::select(ahead, cp_up, sp_up.abs());
     let sp = T::select(flat, zero, sp);

@@ -7,13 +7,28 @@ pub trait OdeState: Sized {
     /// The time derivative, a vector space over `f64`.
     type Derivative: Copy + Add<Output = Self::Derivative> + Mul<f64, Output = Self::Derivative>;
 
-    /// `x + h·d` (a manifold state may project back onto its manifold here).
+    /// `x + h·d`, the plain Euler update of the stages and of the step.
     #[must_use]
     fn advanced(&self, d: &Self::Derivative, h: f64) -> Self;
+
+    /// The step's result back on the state's manifold (a unit quaternion
+    /// renormalised, say); the identity by default.
+    ///
+    /// [`rk4`] projects once, at the end of the step: the stages stay the
+    /// plain `x + h·k` of the classical method, so a steady spin lags by
+    /// exactly RK4's own phase error (`tests/suite/physics.rs`), and the
+    /// three stages pay no projection.
+    #[must_use]
+    #[inline(always)]
+    fn projected(self) -> Self {
+        self
+    }
 }
 
 /// One classical RK4 step of size `h` for `ẋ = f(x)`:
-/// `x₁ = x + h/6 (k₁ + 2k₂ + 2k₃ + k₄)`.
+/// `x₁ = P(x + h/6 (k₁ + 2k₂ + 2k₃ + k₄))`, with the stages
+/// `k₁ = f(x)`, `k₂ = f(x + h/2 k₁)`, `k₃ = f(x + h/2 k₂)`, `k₄ = f(x + h k₃)`
+/// and `P` the projection [`OdeState::projected`] (once per step).
 ///
 /// Inputs held over the step (zero-order hold) are captured by `f`. Local
 /// error `O(h⁵)`, no allocation.
@@ -47,7 +62,7 @@ pub fn rk4<S: OdeState>(x: &S, h: f64, mut f: impl VectorField<S>) -> S {
     let k3 = f.at(&x.advanced(&k2, 0.5 * h));
     let k4 = f.at(&x.advanced(&k3, h));
     let k = (k1 + k4 + (k2 + k3) * 2.0) * (1.0 / 6.0);
-    x.advanced(&k, h)
+    x.advanced(&k, h).projected()
 }
 
 /// `f` of `ẋ = f(x)`, for [`rk4`].

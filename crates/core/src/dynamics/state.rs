@@ -152,8 +152,10 @@ impl<T: Real> Mul<f64> for StateDot<T> {
 impl<T: Real> OdeState for State<T> {
     type Derivative = StateDot<T>;
 
-    /// `x + h ẋ`, with the quaternion renormalised (the derivative is always
-    /// evaluated at a unit attitude).
+    /// `x + h ẋ`. Within an RK4 step (the stages) the attitude is then off
+    /// unit by `O((h|ω|)²)`, as in the classical method on `q̇ = ½ q ⊗ (0, ω)`:
+    /// [`projected`](OdeState::projected) renormalises it once the step is
+    /// taken.
     #[inline(always)]
     fn advanced(&self, d: &StateDot<T>, h: f64) -> Self {
         let k = T::splat(h);
@@ -161,9 +163,17 @@ impl<T: Real> OdeState for State<T> {
         Self {
             position_i: self.position_i + d.velocity_i * k,
             velocity_i: self.velocity_i + d.acceleration_i * k,
-            attitude_ib: normalize(&Quaternion::from(q)),
+            attitude_ib: UnitQuaternion::new_unchecked(Quaternion::from(q)),
             rates_b: self.rates_b + d.angular_acceleration_b * k,
             rotor_speeds: self.rotor_speeds + d.rotor_accelerations * k,
         }
+    }
+
+    /// The attitude renormalised: "the quaternion renormalised after every
+    /// step" (`docs/conventions.md`).
+    #[inline(always)]
+    fn projected(mut self) -> Self {
+        self.attitude_ib = normalize(self.attitude_ib.as_ref());
+        self
     }
 }

@@ -129,15 +129,21 @@ fn atan_rational<T: Real>(z: T) -> (T, T) {
 /// `atan2(y, x)/y` for `y ≥ 0` from `y²` (`y = √y2`), `x ≠ 0` or `y > 0`:
 /// what a log map multiplies a vector part of norm `y` by.
 ///
-/// Where `0 < x` and `y ≤ 0.66 x` (`z = y²/x² ≤ 0.4356`: the rational's
-/// range, no reduction), `atan(y/x)/y = (1 + z P(z)/Q(z))/x`, computed as
-/// `(Q + z P)/(Q x)`: no square root and two divisions (one from `y` = 0
-/// on, where it is `1/x`); elsewhere [`atan2`]`(y, x)/y`. Equal to
-/// `atan2(y, x)/y` to a few ulp.
+/// With `z = y²/x²` and `0 < x`:
+/// - `z ≤ 10⁻³` (a rotation of under 3.6° in the log map of a unit
+///   quaternion, where a tracking controller's error lives):
+///   `atan(y/x)/y = (1 − z/3 + z²/5 − z³/7 + z⁴/9 − z⁵/11)/x`, the series
+///   cut where its rest (`< z⁶/13 ≤ 8·10⁻²⁰`) is below rounding: one
+///   division (`1/x`), no square root;
+/// - `z ≤ 0.4356` (`y ≤ 0.66 x`, the rational's range, no reduction):
+///   `(1 + z P(z)/Q(z))/x`, computed as `(Q + z P)/(Q x)`: no square root;
+///
+/// elsewhere [`atan2`]`(y, x)/y`. Equal to `atan2(y, x)/y` to a few ulp.
 ///
 /// ```
 /// # use quatcopter_core::math::trig::atan2_over;
-/// for (y, x) in [(0.0_f64, 1.0), (0.3, 0.95), (0.9, 0.4), (0.6, -0.8)] {
+/// let cases = [(0.0_f64, 1.0), (1e-3, 0.99), (0.03, 0.9995), (0.3, 0.95), (0.9, 0.4), (0.6, -0.8)];
+/// for (y, x) in cases {
 ///     let want = if y == 0.0 { 1.0 / x } else { y.atan2(x) / y };
 ///     assert!((atan2_over(y * y, x) - want).abs() < 8.0 * f64::EPSILON * want.abs());
 /// }
@@ -146,16 +152,24 @@ fn atan_rational<T: Real>(z: T) -> (T, T) {
 #[must_use]
 pub fn atan2_over<T: Real>(y2: T, x: T) -> T {
     let c = T::splat;
-    let z = y2 / (x * x);
-    let near = z.le(c(0.4356)) & x.gt(c(0.0));
+    let positive = x.gt(c(0.0));
+    let r = c(1.0) / x;
+    let z = y2 * (r * r);
+    let small = z.le(c(1e-3)) & positive;
+    let series = (((((c(-1.0 / 11.0) * z + c(1.0 / 9.0)) * z - c(1.0 / 7.0)) * z + c(0.2)) * z
+        - c(1.0 / 3.0))
+        * z
+        + c(1.0))
+        * r;
+    if small.all() {
+        return series;
+    }
+    let near = z.le(c(0.4356)) & positive;
     let (p, q) = atan_rational(T::select(near, z, c(0.0)));
     let fast = (q + z * p) / (q * x);
-    if near.all() {
-        return fast;
-    }
     let y = y2.sqrt();
     let far = atan2(y, x) / T::select(y.equals(c(0.0)), c(1.0), y);
-    T::select(near, fast, far)
+    T::select(small, series, T::select(near, fast, far))
 }
 
 /// `atan2(y, x)`: the angle of `(x, y)`, in `[−π, π]`, signed as `y` (`±0`
@@ -246,6 +260,33 @@ mod tests {
         }
         assert!(worst < 4.0 * f64::EPSILON, "worst error {worst:e}");
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn atan2_over_matches_libm_across_its_three_branches() {
+        // The log map's factor atan2(y, x)/y at unit (x, y) = (cos a, sin a):
+        // the series (a below 1.8°, z ≤ 1e-3, both sides of the cut), the
+        // rational (to 33°) and atan2 beyond, on both sides of x = 0.
+        let mut worst: f64 = 0.0;
+        let mut branches = [0; 3];
+        for k in 1..=40_000 {
+            let a = PI * f64::from(k) / 40_001.0 * if k % 2 == 0 { 1.0 } else { 1e-3 };
+            let (y, x) = (a.sin(), a.cos());
+            let z = (y / x).powi(2);
+            branches[usize::from(z > 1e-3 || x <= 0.0) + usize::from(z > 0.4356 || x <= 0.0)] += 1;
+            let want = y.atan2(x) / y;
+            worst = worst.max((atan2_over(y * y, x) - want).abs() / want.abs());
+        }
+        assert!(branches.iter().all(|&n| n > 1000), "{branches:?}");
+        assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst:e}");
+        assert_eq!(atan2_over(0.0, 0.5), 2.0);
+        // Lanes on different branches give each lane's f64 bits.
+        let xs = [1.0, 0.999_999, 0.99, 0.9, 0.5, 0.1, -0.3, -0.9];
+        let y2 = xs.map(|x: f64| (1.0 - x * x).max(0.0));
+        let v = atan2_over(V(y2), V(xs));
+        for i in 0..LANES {
+            assert_eq!(v.0[i].to_bits(), atan2_over(y2[i], xs[i]).to_bits());
+        }
     }
 
     #[test]

@@ -94,6 +94,12 @@ pub struct Sample<'a> {
 pub trait Observer {
     /// Called at each log tick, in order, from `t = 0` to the last tick.
     fn sample(&mut self, sample: &Sample<'_>);
+
+    /// Whether [`sample`](Self::sample) looks at its samples at all; `false`
+    /// (the `()` observer) lets the run skip assembling them.
+    fn observes(&self) -> bool {
+        true
+    }
 }
 
 impl<F: FnMut(&Sample<'_>)> Observer for F {
@@ -105,6 +111,10 @@ impl<F: FnMut(&Sample<'_>)> Observer for F {
 /// An observer that records nothing.
 impl Observer for () {
     fn sample(&mut self, _: &Sample<'_>) {}
+
+    fn observes(&self) -> bool {
+        false
+    }
 }
 
 /// The result of a run.

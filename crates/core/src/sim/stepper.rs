@@ -115,7 +115,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     fn show(&mut self, flight: &Flight<f64>, last: bool) {
         let book = &flight.books[0];
         let clock = self.sim.clock;
-        if !(last || every(book.tick, clock.log_every())) {
+        if !(self.observer.observes() && (last || every(book.tick, clock.log_every()))) {
             return;
         }
         // The voltages as applied (clamped, and scaled by the rotors' health).

@@ -112,6 +112,55 @@ fn torque_free_tumbling_conserves_momentum_and_energy() {
     assert!(min_wy < -1.0, "no flip: min ω_y = {min_wy}");
 }
 
+/// The attitude error after `seconds` of a steady spin at `rate` rad/s
+/// about the body z axis (a principal axis, so ω stays put), in steps of
+/// `h`, against `q₀ ⊗ (cos ½ωt, 0, 0, sin ½ωt)`: the angle of
+/// `q_exact* ⊗ q`, rad.
+fn spin_error(rate: f64, h: f64, seconds: f64) -> f64 {
+    let v = asymmetric_vehicle();
+    let env = earth();
+    let input = Input {
+        voltages: Vector4::zeros(),
+    };
+    let q0 = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
+    let mut s = State::at_rest(Vector3::zeros(), 0.0);
+    s.attitude_ib = q0;
+    s.rates_b = Vector3::new(0.0, 0.0, rate);
+    let n = (seconds / h).round() as usize;
+    for _ in 0..n {
+        s = rk4_step(&s, h, |x| derivative(x, &input, &v, &env));
+    }
+    let exact = q0 * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rate * n as f64 * h);
+    let norm = s.attitude_ib.norm();
+    assert!((norm - 1.0).abs() < 1e-15, "|q| = {norm}");
+    exact.angle_to(&s.attitude_ib)
+}
+
+#[test]
+fn a_steady_spin_lags_by_rk4s_own_phase_error() {
+    // q̇ = ½ q ⊗ (0, ω) with ω fixed is linear, q(t) = q₀ ⊗ exp(½ωt ẑ): one
+    // classical RK4 step multiplies q by R(iθ) = 1 + iθ − θ²/2 − iθ³/6 +
+    // θ⁴/24 (θ = ½ωh). Renormalised once per step, only its phase stays, so
+    // after n steps the attitude trails the exact spin by exactly
+    // 2n (θ − arg R(iθ)) ≈ n θ⁵/60: fourth order, with RK4's own constant.
+    let lag = |rate: f64, h: f64, seconds: f64| {
+        let theta = 0.5 * rate * h;
+        let (t2, t3, t4) = (theta * theta, theta.powi(3), theta.powi(4));
+        let arg = (theta - t3 / 6.0).atan2(1.0 - t2 / 2.0 + t4 / 24.0);
+        2.0 * (seconds / h).round() * (theta - arg)
+    };
+    for (h, seconds, tolerance) in [(0.02, 1.0, 1e-6), (0.01, 1.0, 1e-6), (1e-3, 10.0, 1e-2)] {
+        let error = spin_error(10.0, h, seconds);
+        let expected = lag(10.0, h, seconds);
+        assert!(
+            rel(error, expected) < tolerance,
+            "h = {h}: {error:e} rad, RK4 lags by {expected:e}"
+        );
+    }
+    // At the paper's 1 ms a 10 rad/s spin is off by 5.2e-10 rad after 10 s.
+    assert!(spin_error(10.0, 1e-3, 10.0) < 6e-10);
+}
+
 #[test]
 fn motor_step_response_is_first_order() {
     // t_c Ω̇ = Ω_idle U − Ω from Ω₀: Ω(t) = Ω_idle U + (Ω₀ − Ω_idle U) e^{−t/t_c}.
