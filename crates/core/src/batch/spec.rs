@@ -1,7 +1,7 @@
 //! What one vehicle of a batch is made of, and what the batch can fly.
 
 use super::BatchError;
-use crate::control::CascadeConfig;
+use crate::control::{Cascade, CascadeConfig};
 use crate::dynamics::State;
 use crate::environment::Environment;
 use crate::params::ParamError;
@@ -20,8 +20,13 @@ use crate::vehicle::Vehicle;
 /// # Errors
 /// [`BatchError::Unsupported`] (vehicle 0) for a scheme.
 pub fn flies(simulation: &Simulation) -> Result<(), BatchError> {
+    preset(simulation).map(|_| ())
+}
+
+/// The cascade `simulation` flies, or why the batch cannot fly it ([`flies`]).
+fn preset(simulation: &Simulation) -> Result<&Cascade, BatchError> {
     match simulation.controller() {
-        Controller::Preset(_) => Ok(()),
+        Controller::Preset(cascade) => Ok(cascade),
         Controller::Scheme(_) => Err(BatchError::Unsupported {
             vehicle: 0,
             what: "a block-diagram scheme (schemes fly one vehicle at a time: Simulation::run)",
@@ -69,10 +74,7 @@ impl VehicleSpec {
         initial: State,
         seed: u64,
     ) -> Result<Self, BatchError> {
-        flies(simulation)?;
-        let Controller::Preset(cascade) = simulation.controller() else {
-            unreachable!("flies refuses schemes");
-        };
+        let cascade = preset(simulation)?;
         Ok(Self {
             vehicle: simulation.vehicle().clone(),
             environment: simulation.environment().with_seed(seed),
