@@ -341,5 +341,5 @@ fn batch_steps_do_not_allocate() {
         count, 0,
         "1 000 steps of 20 vehicles allocated {count} times"
     );
-    assert!(batch.status(19).is_flying());
+    assert!(batch.status(19).is_ok());
 }

@@ -1,14 +1,15 @@
-//! `log.csv`: one row per log sample, columns named as `DESIGN.md` fixes them.
+//! `log.csv`: one row per log sample.
 //!
-//! Columns (stable; `docs/files.md` documents each):
-//! `t, x, y, z, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz, omega1..omega4,
-//! u1..u4, x_d, y_d, z_d, yaw_d`, then every stage of the cascade:
+//! Columns (stable; `docs/files.md` documents each): `t` and the state row
+//! (`x, y, z, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz, omega1..omega4`, the
+//! core's [`State::COLUMNS`], written by [`State::to_row`]), then
+//! `u1..u4, x_d, y_d, z_d, yaw_d` and every stage of the cascade:
 //! `vx_d, vy_d, vz_d, ax_d, ay_d, az_d, thrust_d, roll_d, pitch_d,
 //! qw_d, qx_d, qy_d, qz_d, wx_d, wy_d, wz_d, ex, ey, ez, tau_x, tau_y, tau_z,
 //! omega1_d..omega4_d, saturated`; then, when the scenario has `[wind]`,
 //! `wind_x, wind_y, wind_z` ([`WIND_COLUMNS`]); then, when sensors fly, the
-//! estimated state the controller read: `x_est .. wz_est`
-//! ([`ESTIMATE_COLUMNS`]); then the probes of a scheme (`block.port`, with
+//! estimated state the controller read: `x_est .. wz_est` (the rigid body's
+//! state columns with [`ESTIMATE_SUFFIX`]); then the probes of a scheme (`block.port`, with
 //! `.x .y .z` / `.1 .. .4` / `.w .x .y .z` per component). [`columns`] lists
 //! them for a simulation. A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
@@ -21,30 +22,15 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
+use quatcopter_core::dynamics::{State, join_columns};
 use quatcopter_core::sim::{Sample, Simulation};
 
 use crate::error::FilesError;
 
-/// The column names, in order.
-pub const COLUMNS: [&str; 53] = [
-    "t",
-    "x",
-    "y",
-    "z",
-    "vx",
-    "vy",
-    "vz",
-    "qw",
-    "qx",
-    "qy",
-    "qz",
-    "wx",
-    "wy",
-    "wz", //
-    "omega1",
-    "omega2",
-    "omega3",
-    "omega4",
+/// The columns after the state (`t` and [`State::COLUMNS`] come first):
+/// the voltages, the reference the controller read and every stage of the
+/// cascade, in order.
+pub const CONTROL_COLUMNS: [&str; 35] = [
     "u1",
     "u2",
     "u3",
@@ -82,20 +68,22 @@ pub const COLUMNS: [&str; 53] = [
     "saturated",
 ];
 
+/// The columns every log has, in order: [`State::TIMED_COLUMNS`] (`t`,
+/// the state), then the [`CONTROL_COLUMNS`].
+pub const COLUMNS: [&str; 53] = join_columns(State::TIMED_COLUMNS, CONTROL_COLUMNS);
+
 /// The wind columns, present when the scenario has wind: the wind at the
 /// vehicle held over the step, m/s, inertial.
 pub const WIND_COLUMNS: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
 
-/// The columns of the estimated state, present when sensors fly
-/// (`docs/files.md`).
-pub const ESTIMATE_COLUMNS: [&str; 13] = [
-    "x_est", "y_est", "z_est", "vx_est", "vy_est", "vz_est", "qw_est", "qx_est", "qy_est",
-    "qz_est", "wx_est", "wy_est", "wz_est",
-];
+/// The suffix of the estimated state's columns, present when sensors fly:
+/// the rigid body's columns of the state ([`State::BODY_COLUMNS`] of
+/// [`State::COLUMNS`]: `x_est` .. `wz_est`, `docs/files.md`).
+pub const ESTIMATE_SUFFIX: &str = "_est";
 
 /// The columns of `simulation`'s log, in order: [`COLUMNS`], the
-/// [`WIND_COLUMNS`] when it has wind, the [`ESTIMATE_COLUMNS`] when it has
-/// sensors, its scheme's probes.
+/// [`WIND_COLUMNS`] when it has wind, the estimate's (`x_est` ..
+/// [`ESTIMATE_SUFFIX`]) when it has sensors, its scheme's probes.
 #[must_use]
 pub fn columns(simulation: &Simulation) -> Vec<String> {
     let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
@@ -103,7 +91,11 @@ pub fn columns(simulation: &Simulation) -> Vec<String> {
         names.extend(WIND_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
     if simulation.sensing().is_some() {
-        names.extend(ESTIMATE_COLUMNS.iter().map(|c| (*c).to_owned()));
+        names.extend(
+            State::COLUMNS[..State::BODY_COLUMNS]
+                .iter()
+                .map(|c| format!("{c}{ESTIMATE_SUFFIX}")),
+        );
     }
     names.extend(simulation.controller().probe_names().iter().cloned());
     names
@@ -111,15 +103,9 @@ pub fn columns(simulation: &Simulation) -> Vec<String> {
 
 /// Appends the values of one row to `out`, `None` for an empty field.
 pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
-    let st = s.state;
     let c = s.control;
-    let q = st.attitude_ib.quaternion();
     out.push(Some(s.time));
-    out.extend(st.position_i.iter().map(|v| Some(*v)));
-    out.extend(st.velocity_i.iter().map(|v| Some(*v)));
-    out.extend([q.w, q.i, q.j, q.k].map(Some));
-    out.extend(st.rates_b.iter().map(|v| Some(*v)));
-    out.extend(st.rotor_speeds.iter().map(|v| Some(*v)));
+    out.extend(s.state.to_row().map(Some));
     out.extend(c.voltages.iter().map(|v| Some(*v)));
     let r = s.reference;
     let (pos, vel, yaw) = (r.position().copied(), r.velocity().copied(), r.yaw());
@@ -141,11 +127,7 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
         out.extend(w.iter().map(|v| Some(*v)));
     }
     if let Some(e) = s.estimate {
-        let q = e.attitude_ib.quaternion();
-        out.extend(e.position_i.iter().map(|v| Some(*v)));
-        out.extend(e.velocity_i.iter().map(|v| Some(*v)));
-        out.extend([q.w, q.i, q.j, q.k].map(Some));
-        out.extend(e.rates_b.iter().map(|v| Some(*v)));
+        out.extend(e.to_row()[..State::BODY_COLUMNS].iter().map(|v| Some(*v)));
     }
     out.extend(s.probes.iter().map(|v| Some(*v)));
 }

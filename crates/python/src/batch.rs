@@ -1,74 +1,33 @@
 //! `quatcopter.Batch`: the batch engine with numpy in and out.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::Vector4;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use quatcopter_core::batch::{Batch, VehicleSpec, VehicleStatus};
-use quatcopter_core::dynamics::State;
-use quatcopter_core::trajectory::{Reference, Trajectory};
+use quatcopter_core::batch::{Batch, VehicleSpec};
+use quatcopter_core::dynamics::{STATE_ROW, State};
+use quatcopter_core::sim::Status;
+use quatcopter_core::trajectory::{PathPoint, Reference, Trajectory};
 
 use crate::arrays::{indices, matrix};
 use crate::scenario::PyScenario;
 use crate::setpoint::{Scales, Setpoints};
 
-/// The columns of a state row, in order: position `r` (m, inertial), velocity
-/// `v` (m/s, inertial), attitude `q = (qw, qx, qy, qz)` (body to inertial),
-/// body rates `ω` (rad/s, body), rotor speeds `Ω1..Ω4` (rad/s). The names
-/// are log.csv's.
-pub const STATE_COLUMNS: [&str; 17] = [
-    "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "omega1", "omega2",
-    "omega3", "omega4",
-];
-
-/// The columns of [`PyBatch::references`] (log.csv's names).
-pub const REFERENCE_COLUMNS: [&str; 10] = [
-    "x_d", "y_d", "z_d", "vx_d", "vy_d", "vz_d", "ax_d", "ay_d", "az_d", "yaw_d",
-];
+/// The columns of a state row (the core's [`State::COLUMNS`], log.csv's
+/// names).
+pub const STATE_COLUMNS: [&str; STATE_ROW] = State::COLUMNS;
 
 /// Number of [`STATE_COLUMNS`].
-pub const STATE_DIM: usize = STATE_COLUMNS.len();
+pub const STATE_DIM: usize = STATE_ROW;
 
-/// The names of the status codes [`PyBatch::statuses`] returns.
-pub const STATUS_NAMES: [&str; 4] = ["ok", "nonfinite", "diverged", "crashed"];
-
-/// Writes `s` as a row of [`STATE_COLUMNS`].
-pub fn write_row(s: &State, row: &mut [f64]) {
-    let q = s.attitude_ib.quaternion();
-    row[0..3].copy_from_slice(s.position_i.as_slice());
-    row[3..6].copy_from_slice(s.velocity_i.as_slice());
-    row[6..10].copy_from_slice(&[q.w, q.i, q.j, q.k]);
-    row[10..13].copy_from_slice(s.rates_b.as_slice());
-    row[13..17].copy_from_slice(s.rotor_speeds.as_slice());
-}
-
-/// A row of [`STATE_COLUMNS`] as a state (`row` finite; the quaternion is
-/// normalised).
+/// A row of [`STATE_COLUMNS`] as a state ([`State::from_row`]: finite, the
+/// quaternion normalised).
 ///
 /// # Errors
-/// A zero quaternion, or a negative rotor speed.
-pub fn read_row(row: &[f64], name: &str, index: usize) -> PyResult<State> {
-    let q = Quaternion::new(row[6], row[7], row[8], row[9]);
-    if q.norm() < 1e-9 {
-        return Err(PyValueError::new_err(format!(
-            "`{name}`[{index}]: the attitude (qw, qx, qy, qz) = ({}, {}, {}, {}) is not a rotation (norm 0)",
-            row[6], row[7], row[8], row[9]
-        )));
-    }
-    if let Some(r) = (13..17).find(|&c| row[c] < 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "`{name}`[{index}]: rotor speed {} = {} must be >= 0 rad/s",
-            STATE_COLUMNS[r], row[r]
-        )));
-    }
-    Ok(State {
-        position_i: Vector3::new(row[0], row[1], row[2]),
-        velocity_i: Vector3::new(row[3], row[4], row[5]),
-        attitude_ib: UnitQuaternion::from_quaternion(q),
-        rates_b: Vector3::new(row[10], row[11], row[12]),
-        rotor_speeds: Vector4::new(row[13], row[14], row[15], row[16]),
-    })
+/// `ValueError` naming `name`[`index`] and the column.
+pub fn read_row(row: &[f64; STATE_ROW], name: &str, index: usize) -> PyResult<State> {
+    State::from_row(row).map_err(|e| PyValueError::new_err(format!("`{name}`[{index}]: {e}")))
 }
 
 /// The rows of `states` (a `(rows, 17)` float64 array of
@@ -80,8 +39,25 @@ pub fn read_rows(states: &Bound<'_, PyAny>, name: &str, rows: usize) -> PyResult
     let a = matrix(states, name, rows, STATE_DIM)?;
     let a = a.as_array();
     (0..rows)
-        .map(|k| read_row(&a.row(k).to_vec(), name, k))
+        .map(|k| {
+            let mut row = [0.0; STATE_ROW];
+            row.iter_mut().zip(a.row(k)).for_each(|(r, x)| *r = *x);
+            read_row(&row, name, k)
+        })
         .collect()
+}
+
+/// `states` as one new `(N, 17)` float64 array, a row of
+/// [`STATE_COLUMNS`] each.
+pub fn state_array<'py>(
+    py: Python<'py>,
+    states: impl ExactSizeIterator<Item = State>,
+) -> Bound<'py, PyArray2<f64>> {
+    let n = states.len();
+    let flat: Vec<f64> = states.flat_map(|s| s.to_row()).collect();
+    PyArray1::from_vec(py, flat)
+        .reshape([n, STATE_DIM])
+        .expect("n * 17 elements")
 }
 
 /// That `seeds` (and `scenarios`, when given) have one entry per id.
@@ -102,16 +78,6 @@ pub fn check_lengths(ids: usize, seeds: usize, scenarios: Option<usize>) -> PyRe
         )));
     }
     Ok(())
-}
-
-/// The status code of [`STATUS_NAMES`].
-fn code(s: VehicleStatus) -> u8 {
-    match s {
-        VehicleStatus::Flying => 0,
-        VehicleStatus::NonFinite { .. } => 1,
-        VehicleStatus::Diverged { .. } => 2,
-        VehicleStatus::Crashed { .. } => 3,
-    }
 }
 
 /// Steps per GIL-free slice of a long `run` (signals are checked between).
@@ -192,19 +158,7 @@ impl PyBatch {
         let s = &*scenario;
         let initial: Vec<State> = match states {
             None => vec![s.scenario.initial(); n],
-            Some(obj) => {
-                let a = matrix(obj, "states", n, STATE_DIM)?;
-                let a = a.as_array();
-                (0..n)
-                    .map(|i| {
-                        read_row(
-                            a.row(i).as_slice().unwrap_or(&a.row(i).to_vec()),
-                            "states",
-                            i,
-                        )
-                    })
-                    .collect::<PyResult<_>>()?
-            }
+            Some(obj) => read_rows(obj, "states", n)?,
         };
         let specs = initial
             .into_iter()
@@ -464,40 +418,31 @@ impl PyBatch {
     /// Every vehicle's state: a new ``(N, 17)`` float64 array, columns
     /// :data:`STATE_COLUMNS`.
     fn states<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let n = self.inner.len();
-        let mut flat = vec![0.0; n * STATE_DIM];
-        for (i, row) in flat.chunks_exact_mut(STATE_DIM).enumerate() {
-            write_row(&self.inner.state(i), row);
-        }
-        PyArray1::from_vec(py, flat)
-            .reshape([n, STATE_DIM])
-            .expect("n * 17 elements")
+        state_array(py, (0..self.inner.len()).map(|i| self.inner.state(i)))
     }
 
     /// Each vehicle's reference at its current time: a new ``(N, 10)``
     /// float64 array, columns :data:`REFERENCE_COLUMNS` (``x_d, y_d, z_d``
-    /// m, ``vx_d, vy_d, vz_d`` m/s, ``ax_d, ay_d, az_d`` m/s², ``yaw_d``
-    /// rad), as log.csv names them.
+    /// m, ``vx_d, vy_d, vz_d`` m/s, ``ax_d, ay_d, az_d`` m/s² (the path's
+    /// feedforward acceleration; log.csv's columns of those names hold the
+    /// cascade's commanded acceleration), ``yaw_d`` rad).
     ///
     /// Raises ValueError when a vehicle's trajectory gives no path point
     /// at its time (an attitude schedule, such as the loop's turn).
     fn references<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.inner.len();
-        let mut flat = vec![0.0; n * REFERENCE_COLUMNS.len()];
-        for (i, row) in flat.chunks_exact_mut(REFERENCE_COLUMNS.len()).enumerate() {
+        let mut flat = vec![0.0; n * PathPoint::COLUMNS.len()];
+        for (i, row) in flat.chunks_exact_mut(PathPoint::COLUMNS.len()).enumerate() {
             let t = self.inner.time(i);
             let Reference::Path(p) = self.trajectory(i).reference(t) else {
                 return Err(PyValueError::new_err(format!(
                     "vehicle {i}: its trajectory gives no path point at t = {t} s (an attitude schedule)"
                 )));
             };
-            row[0..3].copy_from_slice(p.position.as_slice());
-            row[3..6].copy_from_slice(p.velocity.as_slice());
-            row[6..9].copy_from_slice(p.acceleration.as_slice());
-            row[9] = p.yaw;
+            row.copy_from_slice(&p.to_row());
         }
         Ok(PyArray1::from_vec(py, flat)
-            .reshape([n, REFERENCE_COLUMNS.len()])
+            .reshape([n, PathPoint::COLUMNS.len()])
             .expect("n * 10 elements"))
     }
 
@@ -505,7 +450,7 @@ impl PyBatch {
     #[classattr]
     #[allow(non_snake_case)]
     fn REFERENCE_COLUMNS() -> Vec<&'static str> {
-        REFERENCE_COLUMNS.to_vec()
+        PathPoint::COLUMNS.to_vec()
     }
 
     /// Every vehicle's time since its last reset, s: a new ``(N,)`` array.
@@ -530,9 +475,7 @@ impl PyBatch {
     /// indices into :attr:`STATUS_NAMES` (0 ``ok``, 1 ``nonfinite``, 2
     /// ``diverged``, 3 ``crashed``: hit the ground too fast or too tilted).
     fn statuses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
-        let v: Vec<u8> = (0..self.inner.len())
-            .map(|i| code(self.inner.status(i)))
-            .collect();
+        let v: Vec<u8> = self.inner.statuses().map(|s| s.code()).collect();
         PyArray1::from_vec(py, v)
     }
 
@@ -540,7 +483,7 @@ impl PyBatch {
     #[classattr]
     #[allow(non_snake_case)]
     fn STATUS_NAMES() -> Vec<&'static str> {
-        STATUS_NAMES.to_vec()
+        Status::NAMES.to_vec()
     }
 
     /// The columns of a state row.

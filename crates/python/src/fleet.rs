@@ -10,12 +10,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use quatcopter_core::batch::VehicleSpec;
 use quatcopter_core::dynamics::State;
-use quatcopter_core::sim::{Run, Sample, Simulation, Status};
+use quatcopter_core::sim::{Run, Sample, Simulation};
 use quatcopter_core::trajectory::{Reference, Trajectory};
 use rayon::prelude::*;
 
 use crate::arrays::indices;
-use crate::batch::{PyBatch, STATE_DIM, read_rows, write_row};
+use crate::batch::{PyBatch, read_rows, state_array};
 use crate::scenario::PyScenario;
 use crate::setpoint::{Scales, Setpoints};
 
@@ -46,7 +46,7 @@ impl Fleet for PyBatch {
         self.batch().time(i)
     }
     fn flying(&self, i: usize) -> bool {
-        self.batch().status(i).is_flying()
+        self.batch().status(i).is_ok()
     }
     fn trajectory(&self, i: usize) -> &Trajectory {
         PyBatch::trajectory(self, i)
@@ -107,7 +107,7 @@ impl Fleet for PyRunSet {
         self.members[i].run.time()
     }
     fn flying(&self, i: usize) -> bool {
-        matches!(self.members[i].run.status(), Status::Completed)
+        self.members[i].run.status().is_ok()
     }
     fn trajectory(&self, i: usize) -> &Trajectory {
         &self.members[i].trajectory
@@ -260,14 +260,7 @@ impl PyRunSet {
 
     /// Every vehicle's true state: a new ``(N, 17)`` array.
     fn states<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let n = self.members.len();
-        let mut flat = vec![0.0; n * STATE_DIM];
-        for (m, row) in self.members.iter().zip(flat.chunks_exact_mut(STATE_DIM)) {
-            write_row(m.run.state(), row);
-        }
-        PyArray1::from_vec(py, flat)
-            .reshape([n, STATE_DIM])
-            .expect("n * 17 elements")
+        state_array(py, self.members.iter().map(|m| *m.run.state()))
     }
 
     /// Each vehicle's time since its last reset, s.

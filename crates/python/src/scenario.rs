@@ -118,9 +118,7 @@ impl PyScenario {
     /// The state at `t = 0` as a row of :data:`STATE_COLUMNS` (a new
     /// ``(17,)`` float64 array).
     fn initial_state<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
-        let mut row = vec![0.0; crate::batch::STATE_DIM];
-        crate::batch::write_row(&self.scenario.initial(), &mut row);
-        numpy::PyArray1::from_vec(py, row)
+        numpy::PyArray1::from_vec(py, self.scenario.initial().to_row().to_vec())
     }
 
     /// Sets ``key`` (a dotted key path, e.g. ``"vehicle.mass"``) to

@@ -119,7 +119,7 @@ pub fn measure(
             }
         }
         black_box(batch.state(0));
-        if !batch.status(n - 1).is_flying() {
+        if !batch.status(n - 1).is_ok() {
             return Err(bench_error(format!(
                 "vehicle {} of {n} stopped: {:?}",
                 n - 1,
@@ -194,7 +194,7 @@ pub fn measure_world(
             batch_rates.push(vehicle_steps / seconds);
         }
     }
-    if let Some(v) = (0..n).find(|&v| !batch.status(v).is_flying()) {
+    if let Some(v) = (0..n).find(|&v| !batch.status(v).is_ok()) {
         return Err(bench_error(format!(
             "{name}: batch vehicle {v} of {n} stopped: {:?}",
             batch.status(v)

@@ -1,12 +1,12 @@
 //! The batch's API: build, step, reset, read.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::Vector4;
 
 use super::block::Block;
 use super::block::Command;
 use super::kernel::{self, Kernel, Steps};
 use super::spec::VehicleSpec;
-use crate::dynamics::State;
+use crate::dynamics::{RowError, STATE_ROW, State};
 use crate::math::lanes::LANES;
 use crate::math::real::PerLane;
 use crate::params::{ParamError, positive};
@@ -35,6 +35,14 @@ pub enum BatchError {
     /// This CPU lacks the kernel build asked for.
     #[error("this CPU lacks the {0} kernel build")]
     Unavailable(Kernel),
+    /// A row of [`Batch::reset_to_rows`] that is not a state.
+    #[error("state row of vehicle {vehicle}: {error}")]
+    Row {
+        /// Index of the vehicle.
+        vehicle: usize,
+        /// What is wrong with it, naming the column.
+        error: RowError,
+    },
     /// A per-vehicle input of the wrong length.
     #[error("{what}: {got} given for {vehicles} vehicles")]
     Length {
@@ -45,87 +53,6 @@ pub enum BatchError {
         /// The batch's.
         vehicles: usize,
     },
-}
-
-/// Where a vehicle of a batch is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum VehicleStatus {
-    /// Flying (or done flying without a problem).
-    Flying,
-    /// The state went non-finite in the step ending at `time` (s), or the
-    /// controller's output at the control step at `time` (since the last
-    /// reset); the vehicle keeps its last finite state.
-    NonFinite {
-        /// s.
-        time: f64,
-    },
-    /// `‖r − r_d‖` exceeded the divergence distance at `time` (s).
-    Diverged {
-        /// s.
-        time: f64,
-        /// m.
-        position_error: f64,
-    },
-    /// It hit the ground too fast or too tilted at `time` (s).
-    Crashed {
-        /// s.
-        time: f64,
-        /// Touchdown speed, m/s (`None`: it was already on the ground).
-        speed: Option<f64>,
-        /// Tilt at contact, rad.
-        tilt: f64,
-    },
-}
-
-impl VehicleStatus {
-    /// Whether the vehicle is still stepped.
-    #[must_use]
-    pub fn is_flying(&self) -> bool {
-        matches!(self, Self::Flying)
-    }
-
-    /// The status as the files name it, as [`Status::name`]: `ok` (flying),
-    /// `nonfinite`, `diverged`, `crashed`.
-    #[must_use]
-    pub fn name(&self) -> &'static str {
-        Status::from(*self).name()
-    }
-}
-
-/// `Flying` is [`Status::Completed`] (the run so far ended well); the others
-/// carry over.
-impl From<VehicleStatus> for Status {
-    fn from(s: VehicleStatus) -> Self {
-        match s {
-            VehicleStatus::Flying => Self::Completed,
-            VehicleStatus::NonFinite { time } => Self::NonFinite { time },
-            VehicleStatus::Diverged {
-                time,
-                position_error,
-            } => Self::Diverged {
-                time,
-                position_error,
-            },
-            VehicleStatus::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
-        }
-    }
-}
-
-impl From<Status> for VehicleStatus {
-    fn from(s: Status) -> Self {
-        match s {
-            Status::Completed => Self::Flying,
-            Status::NonFinite { time } => Self::NonFinite { time },
-            Status::Diverged {
-                time,
-                position_error,
-            } => Self::Diverged {
-                time,
-                position_error,
-            },
-            Status::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
-        }
-    }
 }
 
 /// `N` vehicles stepped together (see [`crate::batch`]).
@@ -171,12 +98,6 @@ pub struct Batch {
     len: usize,
     dt: f64,
 }
-
-/// The columns of [`Batch::state_rows`], in order.
-pub const STATE_COLUMNS: [&str; 18] = [
-    "t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "omega1",
-    "omega2", "omega3", "omega4",
-];
 
 impl Batch {
     /// A batch of `specs`, stepped at `dt` (s), every vehicle at its initial
@@ -463,16 +384,18 @@ impl Batch {
     }
 
     /// Puts every vehicle at the state of its row of `rows` (in the order of
-    /// [`STATE_COLUMNS`], `N × 18` numbers), at the row's time `t` (a whole
-    /// number of steps, ≥ 0), as [`Batch::reset_to`] does; the quaternion is
-    /// normalised.
+    /// [`State::TIMED_COLUMNS`], `N × 18` numbers), at the row's time `t` (a
+    /// whole number of steps, ≥ 0), as [`Batch::reset_to`] does; the
+    /// quaternion is normalised ([`State::from_row`]).
     ///
     /// # Errors
     /// [`BatchError::Length`] unless `rows` holds `N × 18` numbers;
-    /// `state.t` for a time that is not a whole number of steps; `state` for
-    /// a row that is not finite. Nothing is changed then.
+    /// `state.t` for a time that is not a whole number of steps;
+    /// [`BatchError::Row`] for a row that is not a state (a value that is
+    /// not finite, a zero quaternion, a negative rotor speed). Nothing is
+    /// changed then.
     pub fn reset_to_rows(&mut self, rows: &[f64]) -> Result<(), BatchError> {
-        let n = STATE_COLUMNS.len();
+        let n = State::TIMED_COLUMNS.len();
         if rows.len() != self.len * n {
             return Err(BatchError::Length {
                 what: "state rows (18 numbers a vehicle)",
@@ -482,33 +405,22 @@ impl Batch {
         }
         let dt = self.dt;
         let mut parsed = Vec::with_capacity(self.len);
-        for row in rows.chunks(n) {
-            if !row.iter().all(|x| x.is_finite()) {
-                return Err(
-                    ParamError::new("state", "every number of a row must be finite").into(),
-                );
-            }
-            let tick = if row[0] == 0.0 {
+        let (rows, _) = rows.as_chunks::<{ STATE_ROW + 1 }>();
+        for (vehicle, [t, state @ ..]) in rows.iter().enumerate() {
+            let t = *t;
+            let state =
+                State::from_row(state).map_err(|error| BatchError::Row { vehicle, error })?;
+            let tick = if t == 0.0 {
                 0
             } else {
-                whole_ticks(row[0] / dt).ok_or_else(|| {
+                whole_ticks(t / dt).ok_or_else(|| {
                     ParamError::new(
                         "state.t",
-                        format!("{} s is not a whole number of steps of {dt} s", row[0]),
+                        format!("{t} s is not a whole number of steps of {dt} s"),
                     )
                 })?
             };
-            let q = Quaternion::new(row[7], row[8], row[9], row[10]);
-            parsed.push((
-                tick,
-                State {
-                    position_i: Vector3::new(row[1], row[2], row[3]),
-                    velocity_i: Vector3::new(row[4], row[5], row[6]),
-                    attitude_ib: UnitQuaternion::from_quaternion(q),
-                    rates_b: Vector3::new(row[11], row[12], row[13]),
-                    rotor_speeds: Vector4::new(row[14], row[15], row[16], row[17]),
-                },
-            ));
+            parsed.push((tick, state));
         }
         for (v, (tick, state)) in parsed.iter().enumerate() {
             let (b, i) = self.lane_mut(v);
@@ -540,13 +452,13 @@ impl Batch {
     }
 
     /// Every vehicle's time and state into `out`, one row of
-    /// [`STATE_COLUMNS`] (18 numbers) a vehicle, row-major, without
+    /// [`State::TIMED_COLUMNS`] (18 numbers) a vehicle, row-major, without
     /// allocation: the layout of a NumPy `(N, 18)` array.
     ///
     /// # Errors
     /// [`BatchError::Length`] unless `out` holds `N × 18` numbers.
     pub fn state_rows(&self, out: &mut [f64]) -> Result<(), BatchError> {
-        let n = STATE_COLUMNS.len();
+        let n = State::TIMED_COLUMNS.len();
         if out.len() != self.len * n {
             return Err(BatchError::Length {
                 what: "state rows (18 numbers a vehicle)",
@@ -555,14 +467,8 @@ impl Batch {
             });
         }
         for (v, row) in out.chunks_mut(n).enumerate() {
-            let s = self.state(v);
-            let q = s.attitude_ib.as_ref().coords;
             row[0] = self.time(v);
-            row[1..4].copy_from_slice(s.position_i.as_slice());
-            row[4..7].copy_from_slice(s.velocity_i.as_slice());
-            row[7..11].copy_from_slice(&[q.w, q.x, q.y, q.z]);
-            row[11..14].copy_from_slice(s.rates_b.as_slice());
-            row[14..18].copy_from_slice(s.rotor_speeds.as_slice());
+            row[1..].copy_from_slice(&self.state(v).to_row());
         }
         Ok(())
     }
@@ -582,13 +488,13 @@ impl Batch {
     /// # Panics
     /// When the index is out of range.
     #[must_use]
-    pub fn status(&self, vehicle: usize) -> VehicleStatus {
+    pub fn status(&self, vehicle: usize) -> Status {
         let (b, i) = self.lane(vehicle);
-        b.status(i).into()
+        b.status(i)
     }
 
     /// Every vehicle's status, in order.
-    pub fn statuses(&self) -> impl Iterator<Item = VehicleStatus> + '_ {
+    pub fn statuses(&self) -> impl Iterator<Item = Status> + '_ {
         (0..self.len).map(|v| self.status(v))
     }
 

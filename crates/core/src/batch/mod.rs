@@ -43,7 +43,8 @@
 //! vehicles back with [`Batch::reset`], [`Batch::reset_to`],
 //! [`Batch::reset_to_rows`], read with [`Batch::state`],
 //! [`Batch::state_rows`] (one contiguous `N × 18` array, columns
-//! [`STATE_COLUMNS`]), [`Batch::status`], [`Batch::time`], and
+//! [`State::TIMED_COLUMNS`](crate::dynamics::State::TIMED_COLUMNS)),
+//! [`Batch::status`] (the run's [`Status`](crate::sim::Status)), [`Batch::time`], and
 //! [`Batch::outcome`] / [`Batch::summary`]: per vehicle the
 //! `Simulation::run` outcome. Nothing is allocated per step.
 
@@ -53,6 +54,6 @@ mod kernel;
 mod spec;
 
 pub use crate::math::LANES;
-pub use api::{Batch, BatchError, STATE_COLUMNS, VehicleStatus};
+pub use api::{Batch, BatchError};
 pub use kernel::Kernel;
 pub use spec::{VehicleSpec, flies};

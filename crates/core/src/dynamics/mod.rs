@@ -7,6 +7,7 @@ mod contact;
 mod derivative;
 mod integrator;
 mod plant;
+mod row;
 mod state;
 
 /// Also reachable here: the plane is world data ([`crate::environment::Ground`]).
@@ -18,4 +19,5 @@ pub(crate) use derivative::Held;
 pub use derivative::{Exogenous, Input, derivative, derivative_with};
 pub use integrator::{OdeState, VectorField, rk4, rk4_step};
 pub use plant::Plant;
+pub use row::{RowError, STATE_ROW, join_columns};
 pub use state::{State, StateDot};

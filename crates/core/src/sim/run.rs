@@ -13,10 +13,12 @@ use crate::time::Clock;
 use crate::trajectory::{Reference, Trajectory};
 use crate::vehicle::Vehicle;
 
-/// How a run ended.
+/// How a run ended, or, for a run still flying (a vehicle of a
+/// [`Batch`](crate::batch::Batch), a stepped run), how it stands.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Status {
-    /// It reached the end of its duration.
+    /// It reached the end of its duration (still flying: no problem so
+    /// far).
     Completed,
     /// The state went non-finite in the step ending at `time` (s), or the
     /// controller's output at the control step at `time` (never applied);
@@ -47,16 +49,27 @@ pub enum Status {
 }
 
 impl Status {
+    /// The names of the statuses as the files and front ends give them,
+    /// indexed by [`Status::code`].
+    pub const NAMES: [&'static str; 4] = ["ok", "nonfinite", "diverged", "crashed"];
+
+    /// The status as a small code: its index into [`Status::NAMES`] (0
+    /// completed, 1 non-finite, 2 diverged, 3 crashed).
+    #[must_use]
+    pub fn code(&self) -> u8 {
+        match self {
+            Self::Completed => 0,
+            Self::NonFinite { .. } => 1,
+            Self::Diverged { .. } => 2,
+            Self::Crashed { .. } => 3,
+        }
+    }
+
     /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
-    /// `crashed`.
+    /// `crashed` ([`Status::NAMES`]).
     #[must_use]
     pub fn name(&self) -> &'static str {
-        match self {
-            Self::Completed => "ok",
-            Self::NonFinite { .. } => "nonfinite",
-            Self::Diverged { .. } => "diverged",
-            Self::Crashed { .. } => "crashed",
-        }
+        Self::NAMES[usize::from(self.code())]
     }
 
     /// Whether the run completed.

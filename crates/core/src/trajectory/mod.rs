@@ -66,6 +66,29 @@ impl PathPoint {
             yaw,
         }
     }
+
+    /// The columns of a path point as a row, in order: `r_d` (`x_d, y_d,
+    /// z_d`, m), `ṙ_d` (`vx_d, vy_d, vz_d`, m/s), `r̈_d` (`ax_d, ay_d,
+    /// az_d`, m/s²), `ψ_d` (`yaw_d`, rad). The position, velocity and yaw
+    /// have `log.csv`'s names; `log.csv`'s `ax_d, ay_d, az_d` are the
+    /// cascade's commanded acceleration (eq. 9), not this feedforward.
+    pub const COLUMNS: [&'static str; 10] = [
+        "x_d", "y_d", "z_d", "vx_d", "vy_d", "vz_d", "ax_d", "ay_d", "az_d", "yaw_d",
+    ];
+
+    /// The point as a row of [`PathPoint::COLUMNS`].
+    ///
+    /// ```
+    /// use quatcopter_core::trajectory::PathPoint;
+    /// use nalgebra::Vector3;
+    /// let row = PathPoint::hold(Vector3::new(1.0, 2.0, 3.0), 0.5).to_row();
+    /// assert_eq!(row, [1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5]);
+    /// ```
+    #[must_use]
+    pub fn to_row(&self) -> [f64; 10] {
+        let (r, v, a) = (&self.position, &self.velocity, &self.acceleration);
+        [r.x, r.y, r.z, v.x, v.y, v.z, a.x, a.y, a.z, self.yaw]
+    }
 }
 
 /// A point of an attitude schedule.

@@ -10,7 +10,7 @@
 //! the same way in `batch_world.rs`.
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector4};
-use quatcopter_core::batch::{Batch, BatchError, Kernel, LANES, VehicleSpec, VehicleStatus};
+use quatcopter_core::batch::{Batch, BatchError, Kernel, LANES, VehicleSpec};
 use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
@@ -312,7 +312,7 @@ fn every_vehicle_flies_as_it_does_alone() {
         assert_eq!(*status, Status::Completed, "vehicle {v} alone");
         assert_eq!(
             batch.status(v),
-            VehicleStatus::Flying,
+            Status::Completed,
             "vehicle {v} in the batch"
         );
         assert_eq!(batch.seed(v), 100 + v as u64);
@@ -473,7 +473,7 @@ fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
         panic!("alone it should diverge: {:?}", alone.status);
     };
     match batch.status(7) {
-        VehicleStatus::Diverged {
+        Status::Diverged {
             time: t,
             position_error: e,
         } => {
@@ -486,11 +486,11 @@ fn a_diverging_vehicle_stops_as_it_does_alone_and_the_others_fly_on() {
         other => panic!("vehicle 7: {other:?}"),
     }
     assert_eq!(batch.state(7), alone.final_state);
-    assert_eq!(batch.status(6), VehicleStatus::Flying);
+    assert_eq!(batch.status(6), Status::Completed);
     assert!((batch.time(6) - 1.0).abs() < 1e-12);
     // A reset flies it again (and it diverges again at once).
     batch.reset(&[7]);
-    assert_eq!(batch.status(7), VehicleStatus::Flying);
+    assert_eq!(batch.status(7), Status::Completed);
 }
 
 #[test]
@@ -562,6 +562,52 @@ fn many_vehicles_in_partial_blocks_read_back_in_order() {
     }
 }
 
+#[test]
+fn state_rows_put_back_by_reset_to_rows_are_the_same_states_and_bad_rows_are_refused() {
+    let fleet = fleet();
+    let specs = specs(&fleet);
+    let mut batch = Batch::new(DT, &specs).unwrap();
+    batch.run(300);
+    let width = State::TIMED_COLUMNS.len();
+    let mut rows = vec![0.0; batch.len() * width];
+    batch.state_rows(&mut rows).unwrap();
+    for (v, row) in rows.chunks(width).enumerate() {
+        assert_eq!(row[0], batch.time(v));
+        assert_eq!(&row[1..], &batch.state(v).to_row()[..], "vehicle {v}");
+    }
+    let mut fresh = Batch::new(DT, &specs).unwrap();
+    fresh.reset_to_rows(&rows).unwrap();
+    let mut back = vec![0.0; rows.len()];
+    fresh.state_rows(&mut back).unwrap();
+    for (c, (a, b)) in rows.iter().zip(&back).enumerate() {
+        let column = State::TIMED_COLUMNS[c % width];
+        // The quaternion is normalised again: within an ulp or two.
+        let tolerance = if column.starts_with('q') { 1e-15 } else { 0.0 };
+        assert!((a - b).abs() <= tolerance, "{column}: {a} then {b}");
+    }
+    // Refused, naming the vehicle and the column, and nothing changed.
+    let mut bad = |edit: &dyn Fn(&mut [f64])| {
+        let mut r = rows.clone();
+        edit(&mut r[2 * width..3 * width]);
+        let e = fresh.reset_to_rows(&r).unwrap_err().to_string();
+        let mut now = vec![0.0; rows.len()];
+        fresh.state_rows(&mut now).unwrap();
+        assert_eq!(now, back, "{e}: a refused reset changed the batch");
+        e
+    };
+    assert_eq!(
+        bad(&|r| r[14] = -1.0),
+        "state row of vehicle 2: rotor speed omega1 = -1 must be >= 0 rad/s"
+    );
+    assert!(bad(&|r| r[7..11].fill(0.0)).contains("vehicle 2: the attitude"));
+    assert!(bad(&|r| r[3] = f64::INFINITY).contains("vehicle 2: z = inf"));
+    assert!(bad(&|r| r[0] = 0.5 * DT).contains("state.t"));
+    assert!(matches!(
+        fresh.reset_to_rows(&rows[1..]),
+        Err(BatchError::Length { .. })
+    ));
+}
+
 /// The batch's outcome of a vehicle is `Simulation::run`'s, bit for bit.
 fn assert_outcome_matches(batch: &Outcome, alone: &Outcome, what: &str) {
     assert_eq!(batch, alone, "{what}");
@@ -607,7 +653,7 @@ fn a_diverged_vehicles_statistics_stop_where_it_stopped() {
         // Before any step the batch has not checked it yet, and the outcome
         // does the check `Simulation::run` does at its last tick.
         if v == 7 {
-            assert!(batch.status(v).is_flying());
+            assert!(batch.status(v).is_ok());
             assert_outcome_matches(&batch.outcome(v), &alone, "vehicle 7 before a step");
         }
         batch.run(STEPS);

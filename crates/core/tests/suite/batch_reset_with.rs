@@ -153,7 +153,7 @@ fn a_new_spec_at_a_reset_flies_as_a_fresh_batch_of_it() {
             None => untouched.outcome(v),
         };
         assert_eq!(batch.outcome(v), want, "vehicle {v}");
-        assert!(batch.status(v).is_flying(), "vehicle {v} still flies");
+        assert!(batch.status(v).is_ok(), "vehicle {v} still flies");
     }
     // The replaced vehicles do fly their new specs: they differ from the
     // untouched ones.
