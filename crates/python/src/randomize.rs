@@ -1,11 +1,14 @@
 //! Domain randomisation: ranges of scenario keys, checked once, and the
-//! scenario of one episode's drawn values (validated as `Scenario.set`
-//! validates, through `quatcopter_scenario::Scenario::with_seed`).
+//! scenario of one episode's drawn values. The ranges are the sweep
+//! library's ([`Vary`] specs resolved by [`Ranges`]: the key checks, the
+//! factors and each episode's scenario are those of `quatcopter sweep`'s
+//! runs); the numbers are drawn in Python, from the environment's
+//! generator.
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use quatcopter_scenario::{ScenarioError, Setting};
-use toml::Value;
+use quatcopter_scenario::ScenarioError;
+use quatcopter_sweep::{Ranges, SweepError, Vary, VaryKind};
 
 use crate::error::scenario_error;
 use crate::scenario::PyScenario;
@@ -13,46 +16,6 @@ use crate::scenario::PyScenario;
 /// Sections a range may not change: they shape the episode (its step,
 /// length, start, reference), not the vehicle or its world.
 const FIXED: [&str; 3] = ["sim", "trajectory", "initial"];
-
-/// One range: `key` set to a value in `[low, high]`, or (`key*`) scaled
-/// by a factor in it.
-#[derive(Debug, Clone)]
-struct Range {
-    /// As given (`vehicle.inertia*`).
-    given: String,
-    /// The scenario key (`vehicle.inertia`).
-    key: String,
-    /// For a factor: the scenario's value at the key.
-    base: Option<Value>,
-    low: f64,
-    high: f64,
-}
-
-/// `value` (a number or an array of them) times `factor`; `None` for
-/// anything else.
-fn scale(value: &Value, factor: f64) -> Option<Value> {
-    #[allow(clippy::cast_precision_loss)]
-    match value {
-        Value::Float(x) => Some(Value::Float(x * factor)),
-        Value::Integer(i) => Some(Value::Float(*i as f64 * factor)),
-        Value::Array(items) => items
-            .iter()
-            .map(|x| scale(x, factor))
-            .collect::<Option<Vec<_>>>()
-            .map(Value::Array),
-        _ => None,
-    }
-}
-
-impl Range {
-    /// The setting for the drawn number `x`.
-    fn setting(&self, x: f64) -> Setting {
-        Setting(match &self.base {
-            Some(b) => scale(b, x).unwrap_or(Value::Float(x)),
-            None => Value::Float(x),
-        })
-    }
-}
 
 /// Ranges of scenario keys an environment draws per episode (its
 /// ``randomize=`` argument), checked against ``scenario``.
@@ -73,13 +36,16 @@ impl Range {
 #[pyclass(name = "Randomizer", module = "quatcopter", frozen)]
 pub struct PyRandomizer {
     base: PyScenario,
-    ranges: Vec<Range>,
+    /// Each range as given (`vehicle.inertia*`), in the order of `ranges`.
+    given: Vec<String>,
+    ranges: Ranges,
 }
 
 impl PyRandomizer {
-    fn error(&self, key: &str, message: String) -> ScenarioError {
+    /// An error about `key`, `message` its own words.
+    fn error(label: &str, key: &str, message: String) -> ScenarioError {
         ScenarioError {
-            file: self.base.label.clone(),
+            file: label.to_owned(),
             key: Some(key.to_owned()),
             line: None,
             column: None,
@@ -87,21 +53,15 @@ impl PyRandomizer {
         }
     }
 
-    /// `base` with `sim.seed = seed` and every range's key at its value.
-    fn changed(&self, values: &[f64], seed: u64) -> Result<PyScenario, ScenarioError> {
-        let settings: Vec<(&str, Setting)> = self
-            .ranges
-            .iter()
-            .zip(values)
-            .map(|(r, &x)| (r.key.as_str(), r.setting(x)))
-            .collect();
-        let scenario = self.base.scenario.with_seed(seed, &settings)?;
-        Ok(PyScenario {
-            text: scenario.to_toml(),
-            scenario,
-            label: self.base.label.clone(),
-            name: self.base.name.clone(),
-        })
+    /// The sweep library's refusal of a range, as a `ScenarioError` naming
+    /// its key and the entry of ``randomize`` it came from.
+    fn refused(label: &str, given: &str, key: &str, e: SweepError) -> ScenarioError {
+        let (key, why) = match e {
+            SweepError::Key { key, why, .. } => (key, why),
+            SweepError::Spec { why, .. } => (key.to_owned(), why),
+            other => (key.to_owned(), other.to_string()),
+        };
+        Self::error(label, &key, format!("randomize[{given:?}]: {why}"))
     }
 }
 
@@ -113,102 +73,97 @@ impl PyRandomizer {
         scenario: PyRef<'_, PyScenario>,
         ranges: &Bound<'_, PyDict>,
     ) -> PyResult<Self> {
-        let mut this = Self {
-            base: scenario.clone(),
-            ranges: Vec::with_capacity(ranges.len()),
-        };
+        let label = scenario.label.clone();
+        let raise = |e: ScenarioError| scenario_error(py, &e);
+        let mut given = Vec::with_capacity(ranges.len());
+        let mut vary = Vec::with_capacity(ranges.len());
         for (k, v) in ranges.iter() {
-            let given: String = k.extract().map_err(|_| {
+            let g: String = k.extract().map_err(|_| {
                 pyo3::exceptions::PyTypeError::new_err(format!(
                     "randomize: a key is a dotted scenario key such as \"vehicle.mass\", got {}",
                     k.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
                 ))
             })?;
-            let (key, factor) = match given.strip_suffix('*') {
-                Some(key) => (key.trim().to_owned(), true),
-                None => (given.trim().to_owned(), false),
+            let (key, kind) = match g.strip_suffix('*') {
+                Some(key) => (key.trim(), VaryKind::Scale),
+                None => (g.trim(), VaryKind::Set),
             };
-            let bad = |message: String| scenario_error(py, &this.error(&key, message));
             let pair: Option<(f64, f64)> = v.extract().ok().or_else(|| {
                 let items: Vec<f64> = v.extract().ok()?;
                 (items.len() == 2).then(|| (items[0], items[1]))
             });
             let Some((low, high)) = pair.filter(|(l, h)| l.is_finite() && h.is_finite()) else {
-                return Err(bad(format!(
-                    "randomize[{given:?}] = {}: a range is a pair of finite numbers (low, high), e.g. (0.9, 1.1)",
-                    v.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+                return Err(raise(Self::error(
+                    &label,
+                    key,
+                    format!(
+                        "randomize[{g:?}] = {}: a range is a pair of finite numbers (low, high), e.g. (0.9, 1.1)",
+                        v.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+                    ),
                 )));
             };
-            if low > high {
-                return Err(bad(format!(
-                    "randomize[{given:?}] = ({low}, {high}): the low end is above the high end"
-                )));
-            }
             let section = key.split(['.', '[']).next().unwrap_or_default();
             if FIXED.contains(&section) {
-                return Err(bad(format!(
-                    "randomize[{given:?}]: keys under [{section}] cannot be drawn per episode (they shape the episode: its step, length, start or reference); draw keys of the vehicle, its world, controller, sensors or estimator"
+                return Err(raise(Self::error(
+                    &label,
+                    key,
+                    format!(
+                        "randomize[{g:?}]: keys under [{section}] cannot be drawn per episode (they shape the episode: its step, length, start or reference); draw keys of the vehicle, its world, controller, sensors or estimator"
+                    ),
                 )));
             }
-            let s = &this.base.scenario;
-            s.check_key(&key)
-                .map_err(|e| scenario_error(py, &e.context(&format!("randomize[{given:?}]"))))?;
-            let base = if factor {
-                let value = s.get(&key).map_err(|e| {
-                    scenario_error(py, &e.context(&format!("randomize[{given:?}]")))
-                })?;
-                if scale(&value, 1.0).is_none() {
-                    return Err(bad(format!(
-                        "randomize[{given:?}]: `{key}` is {value}, not a number or an array of numbers, so it cannot be scaled"
-                    )));
-                }
-                Some(value)
-            } else {
-                None
-            };
-            this.ranges.push(Range {
-                given: given.clone(),
-                key,
-                base,
-                low,
-                high,
-            });
+            let spec = Vary::new(key, kind, low, high)
+                .map_err(|e| raise(Self::refused(&label, &g, key, e)))?;
+            vary.push(spec);
+            given.push(g);
         }
+        let ranges = Ranges::new(scenario.scenario.clone(), vary).map_err(|e| {
+            let (given, key) = match &e {
+                SweepError::Key { key, .. } => {
+                    let i = given_of(&given, key);
+                    (given[i].clone(), key.clone())
+                }
+                _ => (String::new(), String::new()),
+            };
+            raise(Self::refused(&label, &given, &key, e))
+        })?;
         // Each end of each range, the other keys as the scenario has them.
-        let seed = this.base.scenario.seed();
-        for r in &this.ranges {
-            for end in [r.low, r.high] {
-                this.base
-                    .scenario
-                    .with_seed(seed, &[(r.key.as_str(), r.setting(end))])
+        let seed = scenario.scenario.seed();
+        for (i, (v, g)) in ranges.vary().iter().zip(&given).enumerate() {
+            for end in [v.low, v.high] {
+                ranges
+                    .base()
+                    .with_seed(seed, &[(v.key.as_str(), ranges.setting(i, end))])
                     .map_err(|e| {
-                        let context = format!(
-                            "randomize[{:?}] = ({}, {}), at {end}",
-                            r.given, r.low, r.high
-                        );
-                        scenario_error(py, &e.context(&context))
+                        let context =
+                            format!("randomize[{g:?}] = ({}, {}), at {end}", v.low, v.high);
+                        raise(e.context(&context))
                     })?;
             }
         }
-        Ok(this)
+        Ok(Self {
+            base: scenario.clone(),
+            given,
+            ranges,
+        })
     }
 
     /// The keys, as given (a factor's with its ``*``), in order.
     #[getter]
     fn keys(&self) -> Vec<String> {
-        self.ranges.iter().map(|r| r.given.clone()).collect()
+        self.given.clone()
     }
 
     /// Each range's low end, in the order of :attr:`keys`.
     #[getter]
     fn lows(&self) -> Vec<f64> {
-        self.ranges.iter().map(|r| r.low).collect()
+        self.ranges.vary().iter().map(|v| v.low).collect()
     }
 
     /// Each range's high end, in the order of :attr:`keys`.
     #[getter]
     fn highs(&self) -> Vec<f64> {
-        self.ranges.iter().map(|r| r.high).collect()
+        self.ranges.vary().iter().map(|v| v.high).collect()
     }
 
     /// The scenario of one episode: the scenario with ``sim.seed = seed``
@@ -217,37 +172,44 @@ impl PyRandomizer {
     /// naming the key when the combination is refused, ValueError for
     /// another number of values.
     fn scenario(&self, py: Python<'_>, values: Vec<f64>, seed: u64) -> PyResult<PyScenario> {
-        if values.len() != self.ranges.len() {
+        if values.len() != self.given.len() {
             return Err(pyo3::exceptions::PyValueError::new_err(format!(
                 "{} values given for {} ranges ({})",
                 values.len(),
-                self.ranges.len(),
-                self.keys().join(", ")
+                self.given.len(),
+                self.given.join(", ")
             )));
         }
-        self.changed(&values, seed).map_err(|e| {
+        let scenario = self.ranges.scenario(seed, &values).map_err(|e| {
             let drawn: Vec<String> = self
-                .ranges
+                .given
                 .iter()
                 .zip(&values)
-                .map(|(r, x)| format!("{} = {x}", r.given))
+                .map(|(g, x)| format!("{g} = {x}"))
                 .collect();
             scenario_error(
                 py,
                 &e.context(&format!("randomize drew {}", drawn.join(", "))),
             )
+        })?;
+        Ok(PyScenario {
+            text: scenario.to_toml(),
+            scenario,
+            label: self.base.label.clone(),
+            name: self.base.name.clone(),
         })
     }
 
     fn __len__(&self) -> usize {
-        self.ranges.len()
+        self.given.len()
     }
 
     fn __repr__(&self) -> String {
         let r: Vec<String> = self
-            .ranges
+            .given
             .iter()
-            .map(|r| format!("{:?}: ({}, {})", r.given, r.low, r.high))
+            .zip(self.ranges.vary())
+            .map(|(g, v)| format!("{g:?}: ({}, {})", v.low, v.high))
             .collect();
         format!(
             "<quatcopter.Randomizer of {} {{{}}}>",
@@ -255,4 +217,12 @@ impl PyRandomizer {
             r.join(", ")
         )
     }
+}
+
+/// The index of the range whose key is `key`.
+fn given_of(given: &[String], key: &str) -> usize {
+    given
+        .iter()
+        .position(|g| g.trim_end_matches('*').trim() == key)
+        .unwrap_or(0)
 }

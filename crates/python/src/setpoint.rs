@@ -23,7 +23,7 @@ pub struct Scales {
 
 /// How an action row enters the cascade.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
+pub enum ActionMode {
     /// `Reference::Rates`: thrust `(1 + a0) m g`, rates `max_rate · a[1..4]`.
     Rates,
     /// `Reference::Path`: the task's point plus `max_offset · a[0..3]`,
@@ -33,7 +33,7 @@ pub enum Mode {
     Velocity,
 }
 
-impl Mode {
+impl ActionMode {
     fn parse(s: &str) -> PyResult<Self> {
         match s {
             "rates" => Ok(Self::Rates),
@@ -73,7 +73,7 @@ impl Mode {
 /// Checked setpoint actions: one row per vehicle.
 #[derive(Debug, Clone)]
 pub struct Setpoints {
-    mode: Mode,
+    mode: ActionMode,
     rows: Vec<[f64; 4]>,
     scales: Scales,
 }
@@ -91,7 +91,7 @@ impl Setpoints {
         n: usize,
         scales: Scales,
     ) -> PyResult<Self> {
-        let mode = Mode::parse(mode)?;
+        let mode = ActionMode::parse(mode)?;
         let a = matrix(actions, "actions", n, 4)?;
         let a = a.as_array();
         if let Some(((r, c), v)) = a.indexed_iter().find(|(_, v)| v.abs() > 1.0) {

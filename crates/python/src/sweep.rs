@@ -4,7 +4,7 @@
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quatcopter_sweep::{CHUNK, Engine, MAX_RUNS, Plan, Vary, header, line};
+use quatcopter_sweep::{Backend, CHUNK, MAX_RUNS, Plan, SweepError, Vary, header, line};
 
 use crate::error::scenario_error;
 use crate::scenario::PyScenario;
@@ -14,22 +14,32 @@ use crate::scenario::PyScenario;
 #[pyclass(name = "SweepPlan", module = "quatcopter", frozen)]
 pub struct PySweepPlan {
     plan: Plan,
-    engine: Engine,
+    engine: Backend,
     /// What a Ray worker needs to plan the same sweep.
     toml: String,
     label: String,
     specs: Vec<String>,
 }
 
-fn sweep_error(e: &quatcopter_sweep::SweepError) -> PyErr {
-    PyValueError::new_err(e.to_string())
+/// The sweep library's error as a ValueError, in this API's words (its
+/// ``vary``, ``runs`` and ``engine`` arguments).
+fn sweep_error(e: &SweepError) -> PyErr {
+    PyValueError::new_err(match e {
+        SweepError::Batch(why) => {
+            format!("engine=\"batch\": {why} (engine=\"simulation\" or \"auto\" flies it)")
+        }
+        SweepError::TooManyRuns { runs, max_runs } => {
+            format!("runs = {runs} is above the limit of {max_runs} runs")
+        }
+        other => other.to_string(),
+    })
 }
 
-fn engine_of(name: &str) -> PyResult<Engine> {
+fn engine_of(name: &str) -> PyResult<Backend> {
     match name {
-        "auto" => Ok(Engine::Auto),
-        "batch" => Ok(Engine::Batch),
-        "simulation" => Ok(Engine::Simulation),
+        "auto" => Ok(Backend::Auto),
+        "batch" => Ok(Backend::Batch),
+        "simulation" => Ok(Backend::Simulation),
         _ => Err(PyValueError::new_err(format!(
             "engine must be auto, batch or simulation; got {name:?}"
         ))),
@@ -45,7 +55,7 @@ impl PySweepPlan {
         label: String,
         runs: u64,
         specs: Vec<String>,
-        engine: Engine,
+        engine: Backend,
         check: bool,
     ) -> PyResult<Self> {
         let vary = specs
@@ -55,7 +65,7 @@ impl PySweepPlan {
             .map_err(|e| sweep_error(&e))?;
         let plan = Plan::new(scenario, vary, runs, MAX_RUNS).map_err(|e| sweep_error(&e))?;
         let engine = if check {
-            py.detach(|| plan.engine(engine, &|_| {}))
+            py.detach(|| plan.backend(engine, &|_| {}))
                 .map_err(|e| sweep_error(&e))?
         } else {
             engine
@@ -72,10 +82,10 @@ impl PySweepPlan {
 
 #[pymethods]
 impl PySweepPlan {
-    /// Plans ``runs`` runs of ``scenario`` with the ``--vary`` specs
-    /// ``vary`` and validates every run; ``engine`` is ``auto``, ``batch``
-    /// or ``simulation``. Raises ValueError as ``quatcopter sweep`` reports
-    /// its errors.
+    /// Plans ``runs`` runs of ``scenario`` with the specs ``vary``
+    /// (``KEY=LO..HI``, ``KEY*=LO..HI``) and validates every run;
+    /// ``engine`` is ``auto``, ``batch`` or ``simulation``. Raises
+    /// ValueError naming the argument, the run and the key.
     #[new]
     fn new(
         py: Python<'_>,

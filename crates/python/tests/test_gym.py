@@ -309,7 +309,7 @@ def test_randomised_values_are_drawn_per_episode_in_their_ranges():
     "randomize,key,match",
     [
         ({"vehicle.mas": (0.9, 1.1)}, "vehicle.mas", "vehicle.mass"),
-        ({"vehicle.mass": (1.1, 0.9)}, "vehicle.mass", "low end is above"),
+        ({"vehicle.mass": (1.1, 0.9)}, "vehicle.mass", "the low end 1.1 is above the high end 0.9"),
         ({"vehicle.mass": (-1.0, 1.0)}, "vehicle.mass", "at -1"),
         ({"vehicle.mass": (0.9, float("nan"))}, "vehicle.mass", "finite numbers"),
         ({"vehicle.mass": 1.0}, "vehicle.mass", "pair of finite numbers"),

@@ -36,14 +36,20 @@ def test_local_sweep_equals_cli_sweep_csv(cli, tmp_path, scenario, runs, vary):
 
 
 def test_bad_sweeps_raise_before_anything_flies():
-    with pytest.raises(ValueError, match="--vary `vehicle.mass=2..1`"):
-        quatcopter.sweep("paper-circle", 3, ["vehicle.mass=2..1"])
-    with pytest.raises(ValueError, match="vehicle.mas"):
-        quatcopter.sweep("paper-circle", 3, ["vehicle.mas=1..2"])
-    with pytest.raises(ValueError, match="at least 1"):
-        quatcopter.sweep("paper-circle", 0)
-    with pytest.raises(ValueError, match="rejected"):
-        quatcopter.sweep("paper-circle", 3, ["vehicle.mass=-2..-1"])
+    # Each names this call's own arguments (`vary`, `runs`, `engine`),
+    # never a flag of the command line.
+    for args, kwargs, match in [
+        ((3, ["vehicle.mass=2..1"]), {}, "^vary `vehicle.mass=2..1`: the low end 2 is above the high end 1"),
+        ((3, ["vehicle.mas=1..2"]), {}, "^vary `vehicle.mas=1..2`: `vehicle.mas`: .*did you mean `vehicle.mass`"),
+        ((0,), {}, "^runs = 0: .*at least 1"),
+        ((3, ["vehicle.mass=-2..-1"]), {}, "rejected: .*drawn by vary `vehicle.mass=-2..-1`"),
+    ]:
+        with pytest.raises(ValueError, match=match) as e:
+            quatcopter.sweep("paper-circle", *args, **kwargs)
+        assert "--" not in str(e.value), e.value
+    with pytest.raises(ValueError, match='^engine="batch": run 0: a block-diagram scheme') as e:
+        quatcopter.sweep("paper-circle-scheme", 2, engine="batch")
+    assert "--" not in str(e.value), e.value
 
 
 ray = pytest.importorskip("ray")

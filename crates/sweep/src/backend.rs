@@ -1,4 +1,4 @@
-//! Which engine flies a sweep's runs, and how each flies them.
+//! Which backend flies a sweep's runs, and how each flies them.
 //!
 //! The batch engine ([`quatcopter_core::batch`]) flies runs together,
 //! vehicle `i` of a batch being one run (its vehicle, world, controller,
@@ -13,10 +13,10 @@ use quatcopter_core::sim::Outcome;
 use quatcopter_scenario::Scenario;
 use serde::Serialize;
 
-/// Which engine flies a sweep's runs.
+/// Which backend flies a sweep's runs (the command line's `--engine`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Engine {
+pub enum Backend {
     /// The batch engine when every run can fly in it, else `Simulation`.
     Auto,
     /// All runs together in the batch engine.
@@ -25,8 +25,9 @@ pub enum Engine {
     Simulation,
 }
 
-impl Engine {
-    /// `"auto"`, `"batch"` or `"simulation"`, as `sweep.json` names it.
+impl Backend {
+    /// `"auto"`, `"batch"` or `"simulation"`, as `sweep.json` names it
+    /// (its `engine`).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {

@@ -22,48 +22,55 @@
 //! number of cores, and any range of runs draws what the whole sweep draws
 //! for it ([`Plan::draws`]).
 //!
-//! [`Plan::engine`] validates every run before any flies (a drawn value
+//! The specs are resolved against the scenario once ([`Ranges`]: each key
+//! checked, each factor's base value read; the Python environments' domain
+//! randomisation builds its episodes from the same [`Ranges`]).
+//! [`Plan::backend`] validates every run before any flies (a drawn value
 //! that is not physical stops the sweep with the run, the values and the
-//! key, before anything is written) and picks the [`Engine`]; [`Plan::fly`]
+//! key, before anything is written) and picks the [`Backend`]; [`Plan::fly`]
 //! flies any range of runs, [`CHUNK`] at a time, and gives their rows,
 //! exactly those the whole sweep gives: chunks flown apart (as Ray tasks)
 //! assemble the same table in run order. Nothing is held for the whole
 //! sweep but its rows.
 //!
-//! Engines: [`Engine::Batch`] flies the runs together in the batch engine
+//! Backends: [`Backend::Batch`] flies the runs together in the batch engine
 //! ([`quatcopter_core::batch`]: the runs in SIMD lanes, blocks of lanes
-//! over the cores); [`Engine::Simulation`] flies each run by
-//! `Simulation::run`, the runs over the cores; [`Engine::Auto`] takes the
-//! batch when every run can fly in it (the core decides, `engine.rs`) and
+//! over the cores); [`Backend::Simulation`] flies each run by
+//! `Simulation::run`, the runs over the cores; [`Backend::Auto`] takes the
+//! batch when every run can fly in it (the core decides, `backend.rs`) and
 //! all runs share one `sim.dt` and number of steps (everything but a
 //! block-diagram scheme flies in it: the world, sensors, missions). Both
 //! write the same table, bit for bit: each vehicle of the batch runs its
 //! single run's code (`crates/cli/tests/suite/sweep_engine.rs`).
 //!
 //! ```
-//! use quatcopter_sweep::{Engine, Plan, Vary, csv};
+//! use quatcopter_sweep::{Backend, Plan, Vary, csv};
 //! let base = quatcopter_scenario::parse(quatcopter_scenario::EXAMPLE, "hover.toml").unwrap();
 //! let vary = vec![Vary::parse("vehicle.mass=0.9..1.1").unwrap()];
 //! let plan = Plan::new(base, vary, 4, quatcopter_sweep::MAX_RUNS).unwrap();
-//! let engine = plan.engine(Engine::Auto, &|_| {}).unwrap();
-//! assert_eq!(engine, Engine::Batch);
-//! let all = plan.fly(0..4, engine, &|_| {}).unwrap();
-//! let mut parts = plan.fly(0..1, engine, &|_| {}).unwrap();
-//! parts.extend(plan.fly(1..4, engine, &|_| {}).unwrap());
+//! let backend = plan.backend(Backend::Auto, &|_| {}).unwrap();
+//! assert_eq!(backend, Backend::Batch);
+//! let all = plan.fly(0..4, backend, &|_| {}).unwrap();
+//! let mut parts = plan.fly(0..1, backend, &|_| {}).unwrap();
+//! parts.extend(plan.fly(1..4, backend, &|_| {}).unwrap());
 //! assert_eq!(csv(&plan, &all), csv(&plan, &parts));
 //! assert!(csv(&plan, &all).starts_with("run,seed,vehicle.mass,status,"));
 //! ```
 
-mod engine;
+mod backend;
 mod error;
 mod plan;
+mod ranges;
+mod run;
 mod stats;
 mod table;
 mod vary;
 
-pub use engine::Engine;
-pub use error::SweepError;
-pub use plan::{CHUNK, Draw, MAX_RUNS, Plan, SWEEP_STREAM};
+pub use backend::Backend;
+pub use error::{SweepError, drawn};
+pub use plan::{CHUNK, MAX_RUNS, Plan, SWEEP_STREAM};
+pub use ranges::Ranges;
+pub use run::{Draw, Row};
 pub use stats::{Aggregate, Failures, Metrics, Stats};
-pub use table::{Row, csv, header, line};
-pub use vary::{Mode, Vary};
+pub use table::{csv, header, line};
+pub use vary::{Vary, VaryKind};

@@ -4,64 +4,34 @@
 use core::ops::Range;
 
 use quatcopter_core::sim::Outcome;
-use quatcopter_scenario::{Scenario, ScenarioError, Setting};
-use rand::{Rng, SeedableRng};
+use quatcopter_scenario::Scenario;
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use toml::Value;
 
-use crate::engine::{self, Engine};
+use crate::backend::{self, Backend};
 use crate::error::SweepError;
-use crate::table::Row;
-use crate::vary::{Mode, Vary};
+use crate::ranges::Ranges;
+use crate::run::{Draw, Row};
+use crate::vary::Vary;
 
 /// The random stream the draws use (the physics' own sources use other
 /// stream ids, so the draws never shift a run's noise).
 pub const SWEEP_STREAM: u64 = 0x0053_5745_4550; // "SWEEP" in ASCII
 
-/// Default most runs a sweep may have (`--max-runs` raises it).
+/// Default most runs a sweep may have (the `max_runs` of [`Plan::new`]).
 pub const MAX_RUNS: u64 = 1_000_000;
 
 /// Runs flown (and held as scenarios) at a time: memory stays bounded
 /// whatever the number of runs.
 pub const CHUNK: u64 = 1024;
 
-/// What run `run` flies with: its seed and the value (or factor) drawn for
-/// each spec.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Draw {
-    /// Run index.
-    pub run: u64,
-    /// Its `sim.seed`: the scenario's plus `run` (wrapping).
-    pub seed: u64,
-    /// One per spec, in order.
-    pub values: Vec<f64>,
-}
-
 /// A sweep of one scenario, ready to fly: see the crate docs.
 #[derive(Debug, Clone)]
 pub struct Plan {
-    base: Scenario,
-    vary: Vec<Vary>,
-    /// For each `*=` spec, the scenario's value at its key.
-    scaled: Vec<Option<Value>>,
+    ranges: Ranges,
     runs: u64,
     sensing: bool,
-}
-
-/// `value` (a number or an array of them) times `factor`.
-fn scale(value: &Value, factor: f64) -> Option<Value> {
-    #[allow(clippy::cast_precision_loss)]
-    match value {
-        Value::Float(x) => Some(Value::Float(x * factor)),
-        Value::Integer(i) => Some(Value::Float(*i as f64 * factor)),
-        Value::Array(items) => items
-            .iter()
-            .map(|x| scale(x, factor))
-            .collect::<Option<Vec<_>>>()
-            .map(Value::Array),
-        _ => None,
-    }
 }
 
 impl Plan {
@@ -70,10 +40,11 @@ impl Plan {
     /// format lacks is named before anything flies.
     ///
     /// # Errors
-    /// [`SweepError::Runs`] for 0 runs or more than `max_runs`;
-    /// [`SweepError::Key`] for a spec whose key the format does not have
-    /// (with the closest that it has) or that scales a value that is not a
-    /// number; [`SweepError::Run`] when run 0 does not validate.
+    /// [`SweepError::NoRuns`] for 0 runs, [`SweepError::TooManyRuns`] for
+    /// more than `max_runs`; [`SweepError::Key`] for a spec whose key the
+    /// format does not have (with the closest that it has) or that scales
+    /// a value that is not a number ([`Ranges::new`]); [`SweepError::Run`]
+    /// when run 0 does not validate.
     pub fn new(
         base: Scenario,
         vary: Vec<Vary>,
@@ -81,41 +52,13 @@ impl Plan {
         max_runs: u64,
     ) -> Result<Self, SweepError> {
         if runs == 0 {
-            return Err(SweepError::Runs("--runs must be at least 1".to_owned()));
+            return Err(SweepError::NoRuns);
         }
         if runs > max_runs {
-            return Err(SweepError::Runs(format!(
-                "--runs {runs} is above the limit of {max_runs} runs (`--max-runs` raises it)"
-            )));
-        }
-        let key_error = |v: &Vary, e: ScenarioError| SweepError::Key {
-            spec: v.spec(),
-            why: format!("`{}`: {}", v.key, e.message),
-        };
-        let mut scaled = Vec::with_capacity(vary.len());
-        for v in &vary {
-            base.check_key(&v.key).map_err(|e| key_error(v, e))?;
-            scaled.push(match v.mode {
-                Mode::Set => None,
-                Mode::Scale => {
-                    let value = base.get(&v.key).map_err(|e| key_error(v, e))?;
-                    if scale(&value, 1.0).is_none() {
-                        return Err(SweepError::Key {
-                            spec: v.spec(),
-                            why: format!(
-                                "`{}` is {value}, not a number or an array of numbers, so it cannot be scaled",
-                                v.key
-                            ),
-                        });
-                    }
-                    Some(value)
-                }
-            });
+            return Err(SweepError::TooManyRuns { runs, max_runs });
         }
         let mut plan = Self {
-            base,
-            vary,
-            scaled,
+            ranges: Ranges::new(base, vary)?,
             runs,
             sensing: false,
         };
@@ -127,13 +70,13 @@ impl Plan {
     /// The scenario every run varies.
     #[must_use]
     pub fn base(&self) -> &Scenario {
-        &self.base
+        self.ranges.base()
     }
 
     /// The specs.
     #[must_use]
     pub fn vary(&self) -> &[Vary] {
-        &self.vary
+        self.ranges.vary()
     }
 
     /// How many runs.
@@ -155,25 +98,16 @@ impl Plan {
     /// at its place in that stream, so any range draws what the whole
     /// sweep draws for it.
     pub fn draws(&self, runs: Range<u64>) -> impl Iterator<Item = Draw> + '_ {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.base.seed());
+        let seed = self.base().seed();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(SWEEP_STREAM);
-        let per_run = self.vary.iter().filter(|v| v.draws()).count() as u128;
+        let per_run = self.vary().iter().filter(|v| v.draws()).count() as u128;
         // One u64 (two 32-bit words) per draw.
         rng.set_word_pos(2 * per_run * u128::from(runs.start));
         runs.map(move |run| Draw {
             run,
-            seed: self.base.seed().wrapping_add(run),
-            values: self
-                .vary
-                .iter()
-                .map(|v| {
-                    if v.draws() {
-                        rng.random_range(v.low..=v.high)
-                    } else {
-                        v.low
-                    }
-                })
-                .collect(),
+            seed: seed.wrapping_add(run),
+            values: self.vary().iter().map(|v| v.draw(&mut rng)).collect(),
         })
     }
 
@@ -190,7 +124,7 @@ impl Plan {
     /// `run 3 (seed 4, vehicle.mass = 1.05)`.
     fn what(&self, draw: &Draw) -> String {
         let drawn: Vec<String> = self
-            .vary
+            .vary()
             .iter()
             .zip(&draw.values)
             .map(|(v, x)| format!("{} = {x}", v.column()))
@@ -205,44 +139,22 @@ impl Plan {
     }
 
     /// The scenario a draw flies: the base with its seed and each spec's
-    /// key set (through [`Scenario::with_seed`]: typed, validated as a
-    /// file would be).
+    /// key set ([`Ranges::scenario`]: typed, validated as a file would be).
     ///
     /// # Errors
     /// [`SweepError::Run`] naming the run, the drawn values and the key
     /// (with the spec that drew it).
     pub fn scenario(&self, draw: &Draw) -> Result<Scenario, SweepError> {
-        let settings: Vec<(&str, Setting)> = self
-            .vary
-            .iter()
-            .zip(&self.scaled)
-            .zip(&draw.values)
-            .map(|((v, base), x)| {
-                let value = match base {
-                    Some(b) => scale(b, *x).unwrap_or(Value::Float(*x)),
-                    None => Value::Float(*x),
-                };
-                (v.key.as_str(), Setting(value))
-            })
-            .collect();
-        self.base.with_seed(draw.seed, &settings).map_err(|error| {
-            let spec = error.key.as_deref().and_then(|k| {
-                self.vary
-                    .iter()
-                    .find(|v| k == v.key || k.starts_with(&format!("{}[", v.key)))
-            });
-            let error = match spec {
-                Some(v) => error.context(&format!("drawn by --vary `{}`", v.spec())),
-                None => error,
-            };
-            SweepError::Run {
+        self.ranges
+            .scenario(draw.seed, &draw.values)
+            .map_err(|error| SweepError::Run {
                 what: self.what(draw),
+                spec: self.ranges.drawn_by(&error).map(Vary::spec),
                 error: Box::new(error),
-            }
-        })
+            })
     }
 
-    /// Validates every run and picks the engine: `Simulation` as asked;
+    /// Validates every run and picks the backend: `Simulation` as asked;
     /// `Batch` when every run can fly in it (else an error naming the run
     /// and the setting); `Auto` gives `Batch` when every run can, else
     /// `Simulation`. The runs are built in chunks of [`CHUNK`] and dropped:
@@ -252,25 +164,25 @@ impl Plan {
     /// # Errors
     /// [`SweepError::Run`] for the first run that does not validate,
     /// [`SweepError::Batch`] when `Batch` cannot fly a run.
-    pub fn engine(
+    pub fn backend(
         &self,
-        requested: Engine,
+        requested: Backend,
         progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Engine, SweepError> {
+    ) -> Result<Backend, SweepError> {
         let first = self.scenario(&self.draw(0))?;
-        let clock = engine::clock_of(&first);
+        let clock = backend::clock_of(&first);
         let mut batch: Result<(), String> = Ok(());
         let mut start = 0;
         while start < self.runs {
             let end = (start + CHUNK).min(self.runs);
             let draws: Vec<Draw> = self.draws(start..end).collect();
-            let check = requested != Engine::Simulation && batch.is_ok();
+            let check = requested != Backend::Simulation && batch.is_ok();
             let verdicts: Vec<Result<Result<(), String>, SweepError>> = draws
                 .par_iter()
                 .map(|d| {
                     let s = self.scenario(d)?;
                     Ok(if check {
-                        engine::batch_spec(d.run, &s, clock).map(|_| ())
+                        backend::batch_spec(d.run, &s, clock).map(|_| ())
                     } else {
                         Ok(())
                     })
@@ -282,7 +194,7 @@ impl Plan {
                     batch = v;
                 }
             }
-            if requested == Engine::Batch
+            if requested == Backend::Batch
                 && let Err(why) = &batch
             {
                 return Err(SweepError::Batch(why.clone()));
@@ -291,29 +203,29 @@ impl Plan {
             progress(start);
         }
         Ok(match (requested, batch) {
-            (Engine::Simulation, _) | (Engine::Auto, Err(_)) => Engine::Simulation,
-            _ => Engine::Batch,
+            (Backend::Simulation, _) | (Backend::Auto, Err(_)) => Backend::Simulation,
+            _ => Backend::Batch,
         })
     }
 
-    /// Flies `runs` with `engine` (`Batch` or `Simulation`, as
-    /// [`Plan::engine`] picked it; `Auto` picks it here) and gives their
+    /// Flies `runs` with `backend` (`Batch` or `Simulation`, as
+    /// [`Plan::backend`] picked it; `Auto` picks it here) and gives their
     /// rows, in run order: exactly the rows the whole sweep gives for those
     /// runs, so chunks flown apart (on other machines) assemble the same
     /// table. Runs fly [`CHUNK`] at a time; `progress` gets the runs done
     /// so far (fractions of a batch chunk included).
     ///
     /// # Errors
-    /// As [`Plan::scenario`] and [`Plan::engine`].
+    /// As [`Plan::scenario`] and [`Plan::backend`].
     pub fn fly(
         &self,
         runs: Range<u64>,
-        engine: Engine,
+        backend: Backend,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Row>, SweepError> {
-        let engine = match engine {
-            Engine::Auto => self.engine(Engine::Auto, &|_| {})?,
-            e => e,
+        let backend = match backend {
+            Backend::Auto => self.backend(Backend::Auto, &|_| {})?,
+            b => b,
         };
         let runs = runs.start.min(self.runs)..runs.end.min(self.runs);
         let mut rows = Vec::with_capacity(usize::try_from(runs.end - runs.start).unwrap_or(0));
@@ -325,20 +237,20 @@ impl Plan {
                 .par_iter()
                 .map(|d| self.scenario(d))
                 .collect::<Result<Vec<Scenario>, SweepError>>()?;
-            let outcomes: Vec<Outcome> = match engine {
-                Engine::Batch | Engine::Auto => {
+            let outcomes: Vec<Outcome> = match backend {
+                Backend::Batch | Backend::Auto => {
                     let (mut batch, steps) =
-                        engine::batch(start, &scenarios).map_err(SweepError::Batch)?;
+                        backend::batch(start, &scenarios).map_err(SweepError::Batch)?;
                     #[allow(
                         clippy::cast_precision_loss,
                         clippy::cast_possible_truncation,
                         clippy::cast_sign_loss
                     )]
-                    engine::fly_batch(&mut batch, steps, &|f| {
+                    backend::fly_batch(&mut batch, steps, &|f| {
                         progress(start + ((end - start) as f64 * f) as u64);
                     })
                 }
-                Engine::Simulation => {
+                Backend::Simulation => {
                     let done = std::sync::atomic::AtomicU64::new(start);
                     scenarios
                         .par_iter()

@@ -4,8 +4,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::engine::Engine;
-use crate::table::Row;
+use crate::backend::Backend;
+use crate::run::Row;
 use crate::vary::Vary;
 
 /// A metric over the completed runs.
@@ -123,7 +123,7 @@ pub struct Stats {
     pub failures: Failures,
     /// Over the runs that completed.
     pub metrics: Metrics,
-    /// `"batch"` or `"simulation"`: which engine flew the runs.
+    /// `"batch"` or `"simulation"`: which backend flew the runs.
     pub engine: &'static str,
     /// Wall time of the runs, s.
     pub wall_time: f64,
@@ -140,7 +140,7 @@ impl Stats {
         scenario: &str,
         plan: &crate::Plan,
         rows: &[Row],
-        engine: Engine,
+        backend: Backend,
         wall_time: f64,
         threads: usize,
     ) -> Self {
@@ -171,7 +171,7 @@ impl Stats {
                 rms_position_estimate_error: metric(|r| r.estimate.map(|e| e.0)),
                 max_attitude_estimate_error: metric(|r| r.estimate.map(|e| e.1)),
             },
-            engine: engine.name(),
+            engine: backend.name(),
             wall_time,
             threads,
             quatcopter_version: env!("CARGO_PKG_VERSION"),

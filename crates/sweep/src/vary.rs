@@ -1,6 +1,7 @@
-//! `--vary` specs: `KEY=LO..HI` sets the value at `KEY`, `KEY*=LO..HI`
-//! scales it.
+//! A spec of a varied key: `KEY=LO..HI` sets the value at `KEY`,
+//! `KEY*=LO..HI` scales it; a run's value is drawn uniformly in the range.
 
+use rand::Rng;
 use serde::Serialize;
 
 use crate::error::SweepError;
@@ -8,7 +9,7 @@ use crate::error::SweepError;
 /// How a spec changes its key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Mode {
+pub enum VaryKind {
     /// `KEY=LO..HI`: the value itself.
     Set,
     /// `KEY*=LO..HI`: a factor on the scenario's value (every number of
@@ -16,14 +17,15 @@ pub enum Mode {
     Scale,
 }
 
-/// One `--vary` spec: a key, how it changes and the range a run's value
-/// (or factor) is drawn from, uniformly.
+/// One spec: a key, how it changes and the range a run's value (or
+/// factor) is drawn from, uniformly.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Vary {
     /// A key of the scenario format (`vehicle.mass`).
     pub key: String,
-    /// Set or scale.
-    pub mode: Mode,
+    /// Set or scale (`sweep.json`'s `mode`).
+    #[serde(rename = "mode")]
+    pub kind: VaryKind,
     /// Lower end of the range.
     pub low: f64,
     /// Upper end of the range.
@@ -34,52 +36,78 @@ impl Vary {
     /// Parses `KEY=LO..HI` or `KEY*=LO..HI`.
     ///
     /// ```
-    /// use quatcopter_sweep::{Mode, Vary};
+    /// use quatcopter_sweep::{Vary, VaryKind};
     /// let v = Vary::parse("vehicle.inertia*=0.8..1.25").unwrap();
-    /// assert_eq!((v.key.as_str(), v.mode, v.low, v.high), ("vehicle.inertia", Mode::Scale, 0.8, 1.25));
+    /// assert_eq!((v.key.as_str(), v.kind, v.low, v.high), ("vehicle.inertia", VaryKind::Scale, 0.8, 1.25));
     /// assert!(Vary::parse("vehicle.mass=2..1").is_err());
     /// ```
     ///
     /// # Errors
     /// [`SweepError::Spec`] naming the spec: no `=` or `..`, an empty key,
     /// bounds that are not finite numbers, `LO > HI`, or a range too wide
-    /// to draw from.
+    /// to draw from (as [`Vary::new`]).
     pub fn parse(spec: &str) -> Result<Self, SweepError> {
         let bad = |why: &str| SweepError::Spec {
             spec: spec.to_owned(),
             why: format!("{why} (expected KEY=LO..HI or KEY*=LO..HI, e.g. vehicle.mass=0.9..1.1)"),
         };
         let (lhs, range) = spec.split_once('=').ok_or_else(|| bad("no `=`"))?;
-        let (key, mode) = match lhs.strip_suffix('*') {
-            Some(k) => (k, Mode::Scale),
-            None => (lhs, Mode::Set),
+        let (key, kind) = match lhs.strip_suffix('*') {
+            Some(k) => (k, VaryKind::Scale),
+            None => (lhs, VaryKind::Set),
         };
-        let key = key.trim();
-        if key.is_empty() || key.split('.').any(str::is_empty) {
-            return Err(bad("the key is empty"));
-        }
         let (lo, hi) = range
             .split_once("..")
             .ok_or_else(|| bad("no `..` in the range"))?;
         let num = |s: &str| {
             s.trim()
                 .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(&format!("`{}` is not a finite number", s.trim())))
+                .map_err(|_| bad(&format!("`{}` is not a number", s.trim())))
         };
         let (low, high) = (num(lo)?, num(hi)?);
-        if low > high {
-            return Err(bad("LO is larger than HI"));
-        }
-        if !(high - low).is_finite() {
-            return Err(bad("the range is too wide to draw from"));
-        }
-        Ok(Self {
+        Self::new(key, kind, low, high).map_err(|e| match e {
+            SweepError::Spec { why, .. } => bad(&why),
+            other => other,
+        })
+    }
+
+    /// The spec of `key` (surrounding blanks dropped), `kind`, drawn in
+    /// `low..=high`.
+    ///
+    /// ```
+    /// use quatcopter_sweep::{Vary, VaryKind};
+    /// let v = Vary::new("vehicle.mass", VaryKind::Set, 0.9, 1.1).unwrap();
+    /// assert_eq!(v.spec(), "vehicle.mass=0.9..1.1");
+    /// let e = Vary::new("vehicle.mass", VaryKind::Set, 2.0, 1.0).unwrap_err();
+    /// assert!(e.to_string().contains("the low end 2 is above the high end 1"));
+    /// ```
+    ///
+    /// # Errors
+    /// [`SweepError::Spec`]: an empty key (or an empty part of a dotted
+    /// one), an end that is not a finite number, `low > high`, or a range
+    /// too wide to draw from.
+    pub fn new(key: &str, kind: VaryKind, low: f64, high: f64) -> Result<Self, SweepError> {
+        let key = key.trim();
+        let v = Self {
             key: key.to_owned(),
-            mode,
+            kind,
             low,
             high,
+        };
+        let why = if key.is_empty() || key.split('.').any(str::is_empty) {
+            "the key is empty".to_owned()
+        } else if let Some(x) = [low, high].into_iter().find(|x| !x.is_finite()) {
+            format!("`{x}` is not a finite number")
+        } else if low > high {
+            format!("the low end {low} is above the high end {high}")
+        } else if !(high - low).is_finite() {
+            "the range is too wide to draw from".to_owned()
+        } else {
+            return Ok(v);
+        };
+        Err(SweepError::Spec {
+            spec: v.spec(),
+            why,
         })
     }
 
@@ -92,9 +120,9 @@ impl Vary {
     /// The `sweep.csv` column: the key, with `*` for a factor.
     #[must_use]
     pub fn column(&self) -> String {
-        match self.mode {
-            Mode::Set => self.key.clone(),
-            Mode::Scale => format!("{}*", self.key),
+        match self.kind {
+            VaryKind::Set => self.key.clone(),
+            VaryKind::Scale => format!("{}*", self.key),
         }
     }
 
@@ -102,6 +130,16 @@ impl Vary {
     #[must_use]
     pub fn draws(&self) -> bool {
         self.low != self.high
+    }
+
+    /// A run's value: uniform in `low..=high` from `rng` (one `u64`), or
+    /// `low` without drawing when the range is one value.
+    pub fn draw(&self, rng: &mut impl Rng) -> f64 {
+        if self.draws() {
+            rng.random_range(self.low..=self.high)
+        } else {
+            self.low
+        }
     }
 }
 
@@ -113,14 +151,14 @@ mod tests {
     fn specs_parse_and_bad_ones_are_named() {
         let v = Vary::parse("vehicle.mass=0.9..1.1").unwrap();
         assert_eq!(
-            (v.key.as_str(), v.mode, v.low, v.high),
-            ("vehicle.mass", Mode::Set, 0.9, 1.1)
+            (v.key.as_str(), v.kind, v.low, v.high),
+            ("vehicle.mass", VaryKind::Set, 0.9, 1.1)
         );
         assert_eq!(v.spec(), "vehicle.mass=0.9..1.1");
         let v = Vary::parse("vehicle.inertia*=0.8..1.25").unwrap();
         assert_eq!(
-            (v.mode, v.column()),
-            (Mode::Scale, "vehicle.inertia*".to_owned())
+            (v.kind, v.column()),
+            (VaryKind::Scale, "vehicle.inertia*".to_owned())
         );
         for bad in [
             "vehicle.mass",

@@ -2,7 +2,7 @@
 //! range of runs giving the rows of the whole sweep.
 
 use quatcopter_scenario::{EXAMPLE, Scenario, parse};
-use quatcopter_sweep::{CHUNK, Engine, MAX_RUNS, Plan, SWEEP_STREAM, SweepError, Vary, csv};
+use quatcopter_sweep::{Backend, CHUNK, MAX_RUNS, Plan, SWEEP_STREAM, SweepError, Vary, csv};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -65,14 +65,14 @@ fn any_split_of_the_runs_flies_the_rows_of_the_whole_sweep() {
         "controller.position_gains.kp*=0.5..2",
     ]);
     let plan = Plan::new(base(20), vary, runs, MAX_RUNS).unwrap();
-    for engine in [Engine::Batch, Engine::Simulation] {
-        let whole = plan.fly(0..runs, engine, &|_| {}).unwrap();
+    for backend in [Backend::Batch, Backend::Simulation] {
+        let whole = plan.fly(0..runs, backend, &|_| {}).unwrap();
         assert_eq!(whole.len() as u64, runs);
         let mut parts = Vec::new();
         for range in [0..7, 7..CHUNK + 1, CHUNK + 1..runs] {
-            parts.extend(plan.fly(range, engine, &|_| {}).unwrap());
+            parts.extend(plan.fly(range, backend, &|_| {}).unwrap());
         }
-        assert_eq!(parts, whole, "{engine:?}");
+        assert_eq!(parts, whole, "{backend:?}");
         assert_eq!(csv(&plan, &parts), csv(&plan, &whole));
         assert!(whole.iter().enumerate().all(|(i, r)| r.run == i as u64));
     }
@@ -110,7 +110,10 @@ fn bad_plans_name_the_spec_and_what_would_be_valid() {
     let e = Plan::new(base(10), specs(&["vehicle.mas=1..2"]), 2, MAX_RUNS).unwrap_err();
     let said = e.to_string();
     assert!(matches!(e, SweepError::Key { .. }), "{said}");
-    assert!(said.starts_with("--vary `vehicle.mas=1..2`"), "{said}");
+    assert!(
+        said.starts_with("vary `vehicle.mas=1..2`: `vehicle.mas`: "),
+        "{said}"
+    );
     assert!(said.contains("did you mean `vehicle.mass`?"), "{said}");
     assert!(
         !said.contains("resolved") && !said.contains(":84"),
@@ -125,19 +128,22 @@ fn bad_plans_name_the_spec_and_what_would_be_valid() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("\"geodesic\", not a number"), "{e}");
+    assert!(
+        e.contains("`controller.attitude_error`: the value is \"geodesic\", not a number"),
+        "{e}"
+    );
 
     let e = Plan::new(base(10), Vec::new(), 0, MAX_RUNS)
         .unwrap_err()
         .to_string();
-    assert_eq!(e, "--runs must be at least 1");
+    assert_eq!(e, "runs = 0: a sweep flies at least 1 run");
     for runs in [u64::MAX, 100_000_000_000, MAX_RUNS + 1] {
         let e = Plan::new(base(10), Vec::new(), runs, MAX_RUNS)
             .unwrap_err()
             .to_string();
         assert_eq!(
             e,
-            format!("--runs {runs} is above the limit of 1000000 runs (`--max-runs` raises it)")
+            format!("runs = {runs} is above the limit max_runs = 1000000")
         );
     }
     assert!(Plan::new(base(10), Vec::new(), 3, 3).is_ok());
@@ -153,27 +159,36 @@ fn bad_plans_name_the_spec_and_what_would_be_valid() {
     let e = plan.unwrap_err().to_string();
     assert!(e.starts_with("run 0 (seed 11, vehicle.mass = "), "{e}");
     assert!(e.contains("sim.dt = 0.1)"), "{e}");
-    assert!(e.contains("hover.toml: `sim.dt`: drawn by --vary `sim.dt=0.1..0.1`: 0.1 s is larger than sim.duration"), "{e}");
+    assert!(e.contains("hover.toml: `sim.dt`: drawn by vary `sim.dt=0.1..0.1`: 0.1 s is larger than sim.duration"), "{e}");
 }
 
 #[test]
-fn the_engine_is_the_batch_where_every_run_can_fly_in_it() {
+fn the_backend_is_the_batch_where_every_run_can_fly_in_it() {
     let plan = Plan::new(base(10), specs(&["vehicle.mass=0.9..1.1"]), 3, MAX_RUNS).unwrap();
-    assert_eq!(plan.engine(Engine::Auto, &|_| {}).unwrap(), Engine::Batch);
     assert_eq!(
-        plan.engine(Engine::Simulation, &|_| {}).unwrap(),
-        Engine::Simulation
+        plan.backend(Backend::Auto, &|_| {}).unwrap(),
+        Backend::Batch
+    );
+    assert_eq!(
+        plan.backend(Backend::Simulation, &|_| {}).unwrap(),
+        Backend::Simulation
     );
     // A control rate below the step rate, sensors and the world fly in it.
     let plan = Plan::new(base(10), specs(&["controller.rate=500..500"]), 3, MAX_RUNS).unwrap();
-    assert_eq!(plan.engine(Engine::Auto, &|_| {}).unwrap(), Engine::Batch);
+    assert_eq!(
+        plan.backend(Backend::Auto, &|_| {}).unwrap(),
+        Backend::Batch
+    );
     let noisy = parse(
         include_str!("../../../scenarios/paper-circle-turbulence-noisy.toml"),
         "paper-circle-turbulence-noisy.toml",
     )
     .unwrap();
     let plan = Plan::new(noisy, specs(&["vehicle.mass=0.9..1.1"]), 3, MAX_RUNS).unwrap();
-    assert_eq!(plan.engine(Engine::Auto, &|_| {}).unwrap(), Engine::Batch);
+    assert_eq!(
+        plan.backend(Backend::Auto, &|_| {}).unwrap(),
+        Backend::Batch
+    );
     // A block-diagram scheme is not the batch's.
     let scheme = parse(
         include_str!("../../../scenarios/paper-circle-scheme.toml"),
@@ -182,12 +197,15 @@ fn the_engine_is_the_batch_where_every_run_can_fly_in_it() {
     .unwrap();
     let plan = Plan::new(scheme, specs(&["vehicle.mass=0.9..1.1"]), 3, MAX_RUNS).unwrap();
     assert_eq!(
-        plan.engine(Engine::Auto, &|_| {}).unwrap(),
-        Engine::Simulation
+        plan.backend(Backend::Auto, &|_| {}).unwrap(),
+        Backend::Simulation
     );
-    let e = plan.engine(Engine::Batch, &|_| {}).unwrap_err().to_string();
+    let e = plan
+        .backend(Backend::Batch, &|_| {})
+        .unwrap_err()
+        .to_string();
     assert!(
-        e.starts_with("--engine batch: run 0: a block-diagram scheme (schemes fly one vehicle at a time: Simulation::run) is not supported by the batch engine"),
+        e.starts_with("the batch backend cannot fly the sweep: run 0: a block-diagram scheme (schemes fly one vehicle at a time: Simulation::run) is not supported by the batch engine"),
         "{e}"
     );
 }

@@ -12,9 +12,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use quatcopter_scenario::Limits;
-use quatcopter_sweep::{Aggregate, Engine, Plan, Stats, Vary};
+use quatcopter_sweep::{Aggregate, Backend, Plan, Stats, SweepError, Vary, drawn};
 
-use crate::error::CliError;
+use crate::error::{CliError, limit_hint};
 use crate::output::write_atomic;
 use crate::progress::Progress;
 
@@ -58,7 +58,7 @@ enum EngineArg {
     Simulation,
 }
 
-impl From<EngineArg> for Engine {
+impl From<EngineArg> for Backend {
     fn from(e: EngineArg) -> Self {
         match e {
             EngineArg::Auto => Self::Auto,
@@ -68,8 +68,25 @@ impl From<EngineArg> for Engine {
     }
 }
 
-fn sweep_error(e: quatcopter_sweep::SweepError) -> CliError {
-    CliError::Sweep(e.to_string())
+/// The sweep library's error in the command line's words: its flags where
+/// the library names its arguments (`vary`, `runs`, `max_runs`, the
+/// backend).
+fn sweep_error(e: SweepError) -> CliError {
+    CliError::Sweep(match e {
+        SweepError::Spec { spec, why } => format!("--vary `{spec}`: {why}"),
+        SweepError::Key { spec, key, why } => format!("--vary `{spec}`: `{key}`: {why}"),
+        SweepError::NoRuns => "--runs must be at least 1".to_owned(),
+        SweepError::TooManyRuns { runs, max_runs } => {
+            format!("--runs {runs} is above the limit of {max_runs} runs (`--max-runs` raises it)")
+        }
+        SweepError::Run { what, spec, error } => format!(
+            "{what}: the scenario is rejected: {}",
+            drawn(&error, spec.as_deref(), "--vary").rehint(limit_hint)
+        ),
+        SweepError::Batch(why) => {
+            format!("--engine batch: {why} (--engine simulation or auto flies it)")
+        }
+    })
 }
 
 pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
@@ -88,10 +105,10 @@ pub fn sweep(args: &SweepArgs) -> Result<ExitCode, CliError> {
     };
     let base = quatcopter_scenario::parse_with(&source.text, &source.label, &limits)?;
     let plan = Plan::new(base, vary, args.runs, args.max_runs).map_err(sweep_error)?;
-    // Every run validated and the engine chosen (or refused) before
+    // Every run validated and the backend chosen (or refused) before
     // anything is written.
     let engine = plan
-        .engine(args.engine.into(), &|_| {})
+        .backend(args.engine.into(), &|_| {})
         .map_err(sweep_error)?;
     let dir: PathBuf = args
         .out

@@ -269,7 +269,10 @@ fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
     assert!(stats["metrics"]["max_position_error"]["p95"].is_number());
 
     for (spec, needle) in [
-        ("vehicle.mass=2..1", "LO is larger than HI"),
+        (
+            "vehicle.mass=2..1",
+            "--vary `vehicle.mass=2..1`: the low end 2 is above the high end 1",
+        ),
         ("vehicle.mass=-1..-0.5", "vehicle.mass"),
         ("vehicle.nope*=1..2", "vehicle.nope"),
     ] {
