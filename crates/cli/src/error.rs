@@ -1,19 +1,27 @@
-//! Errors of the command line, and their exit codes.
+//! Errors of the command line, and their exit codes; the libraries'
+//! errors said in the command line's words (its flags where a library
+//! names its own argument: [`limit_hint`], `From<FilesError>`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use quatcopter_scenario::ScenarioError;
+use quatcopter_files::{FilesError, SourceError};
+use quatcopter_scenario::{Limit, ScenarioError};
 
 /// What went wrong.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// The scenario did not validate.
+    /// The scenario did not validate (said with the flag that raises a
+    /// limit it is over).
     #[error("{0}")]
-    Scenario(#[from] ScenarioError),
-    /// Reading a scenario or writing a run's files failed.
+    Scenario(ScenarioError),
+    /// A scenario's text could not be had: no such file nor built-in, a
+    /// file that is not a scenario's text or is too large.
+    #[error("{0}")]
+    Source(String),
+    /// Writing a run's files failed.
     #[error(transparent)]
-    Files(#[from] quatcopter_files::FilesError),
+    Files(FilesError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Write {
@@ -56,5 +64,55 @@ impl CliError {
             Self::Crashed(_) => ExitCode::from(4),
             _ => ExitCode::from(1),
         }
+    }
+}
+
+/// How the command line raises `limit`: its `--max-*` flag
+/// ([`crate::cli::LimitArgs`]).
+pub fn limit_hint(limit: Limit) -> String {
+    let flag = match limit {
+        Limit::TextBytes => "--max-file-size",
+        Limit::Steps => "--max-steps",
+        Limit::LogRows => "--max-log-rows",
+        Limit::SchemeBlocks => "--max-blocks",
+        Limit::Waypoints => "--max-waypoints",
+    };
+    format!("`{flag}` raises it")
+}
+
+/// A scenario error with the flag that raises its limit.
+impl From<ScenarioError> for CliError {
+    fn from(e: ScenarioError) -> Self {
+        Self::Scenario(e.rehint(limit_hint))
+    }
+}
+
+/// A scenario file over the size limit names `--max-file-size`; a file
+/// named like a built-in says how to copy the built-in.
+impl From<FilesError> for CliError {
+    fn from(e: FilesError) -> Self {
+        match e {
+            FilesError::Source(s) => Self::Source(match &s {
+                SourceError::TooLarge { arg, limit } => format!(
+                    "cannot read scenario file `{arg}`: it is larger than {limit} bytes, the limit for a scenario file (is it a scenario? {})",
+                    limit_hint(Limit::TextBytes)
+                ),
+                SourceError::Unreadable {
+                    arg,
+                    reason,
+                    shadows_builtin: true,
+                } => format!(
+                    "cannot read scenario file `{arg}`: {reason} (a path `{arg}` exists, so the built-in scenario `{arg}` is not used; run it from another folder, or copy it with `quatcopter scenarios --print {arg}`)"
+                ),
+                _ => s.to_string(),
+            }),
+            other => Self::Files(other),
+        }
+    }
+}
+
+impl From<SourceError> for CliError {
+    fn from(e: SourceError) -> Self {
+        FilesError::from(e).into()
     }
 }

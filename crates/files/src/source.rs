@@ -38,18 +38,18 @@ pub const MAX_SCENARIO_BYTES: usize = 10_000_000;
 pub enum SourceError {
     /// A path that exists (a file, a folder, a link) could not be read as
     /// a scenario. It is never replaced by a built-in of the same name.
-    #[error("cannot read scenario file `{arg}`: {reason}{shadow}")]
+    #[error("cannot read scenario file `{arg}`: {reason}{}", shadow_note(arg, *shadows_builtin))]
     Unreadable {
         /// The argument as given.
         arg: String,
         /// What is wrong, in words.
         reason: String,
-        /// Names the built-in of the same name, which is not used.
-        shadow: String,
+        /// Whether `arg` is also a built-in's name (which is not used).
+        shadows_builtin: bool,
     },
     /// The file is larger than the limit ([`MAX_SCENARIO_BYTES`]).
     #[error(
-        "cannot read scenario file `{arg}`: it is larger than {limit} bytes, the limit for a scenario file (is it a scenario? `--max-file-size` raises the limit)"
+        "cannot read scenario file `{arg}`: it is larger than {limit} bytes, the limit for a scenario file (is it a scenario? `load_with_limit` reads larger ones)"
     )]
     TooLarge {
         /// The argument as given.
@@ -97,7 +97,7 @@ impl Source {
             Unread::Other(reason) => SourceError::Unreadable {
                 arg: arg.to_owned(),
                 reason,
-                shadow: shadow_note(arg),
+                shadows_builtin: builtin::get(arg).is_some(),
             },
         })?;
         Ok(Source {
@@ -152,11 +152,12 @@ pub fn load_with_limit(arg: &str, limit: usize) -> Result<Source, SourceError> {
     }
 }
 
-/// `", so the built-in scenario NAME is not used"` when `arg` is a built-in name.
-fn shadow_note(arg: &str) -> String {
-    if builtin::get(arg).is_some() {
+/// `" (a path NAME exists, so the built-in scenario NAME is not used ...)"`
+/// when `arg` is a built-in's name.
+fn shadow_note(arg: &str, shadows_builtin: bool) -> String {
+    if shadows_builtin {
         format!(
-            " (a path `{arg}` exists, so the built-in scenario `{arg}` is not used; run it from another folder, or copy it with `quatcopter scenarios --print {arg}`)"
+            " (a path `{arg}` exists, so the built-in scenario `{arg}` is not used; run from another folder to use the built-in)"
         )
     } else {
         String::new()

@@ -50,6 +50,7 @@ impl PyRandomizer {
             line: None,
             column: None,
             message,
+            limit: None,
         }
     }
 

@@ -6,6 +6,8 @@ use std::fmt;
 /// thousands of scheme blocks is not printed whole).
 const MAX_MESSAGE_CHARS: usize = 480;
 
+use crate::limits::Limit;
+
 /// What is wrong with a scenario, and where.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ScenarioError {
@@ -19,6 +21,9 @@ pub struct ScenarioError {
     pub column: Option<usize>,
     /// What is wrong, and what would be valid.
     pub message: String,
+    /// The limit the scenario is over, when that is what is wrong (the
+    /// message then says how to raise it: [`Limit::hint`]).
+    pub limit: Option<Limit>,
 }
 
 impl ScenarioError {
@@ -45,7 +50,33 @@ impl ScenarioError {
             line,
             column,
             message: shorten(&crate::number::tidy(&message.into())),
+            limit: None,
         }
+    }
+
+    /// The same error, over `limit`.
+    pub(crate) fn over(mut self, limit: Limit) -> Self {
+        self.limit = Some(limit);
+        self
+    }
+
+    /// The same error with the way to raise its limit in a front end's own
+    /// words (`hint`: the command line's `` `--max-steps` raises it ``) in
+    /// place of [`Limit::hint`]; any other error is returned as it is.
+    ///
+    /// ```
+    /// let text = quatcopter_scenario::EXAMPLE.replace("duration = 1.0", "duration = 1e9");
+    /// let e = quatcopter_scenario::parse(&text, "long.toml").unwrap_err();
+    /// assert!(e.message.ends_with("(`Limits::steps` raises it)"), "{e}");
+    /// let e = e.rehint(|l| format!("raise `{}`", l.field()));
+    /// assert!(e.message.ends_with("(raise `steps`)"), "{e}");
+    /// ```
+    #[must_use]
+    pub fn rehint(mut self, hint: impl Fn(Limit) -> String) -> Self {
+        if let Some(l) = self.limit {
+            self.message = self.message.replace(&l.hint(), &hint(l));
+        }
+        self
     }
 
     /// The same error with `context` before its message (`--vary ...: `).

@@ -51,7 +51,7 @@ pub mod vehicle;
 pub mod world;
 
 pub use error::ScenarioError;
-pub use limits::Limits;
+pub use limits::{Limit, Limits};
 pub use read::MAX_MAGNITUDE;
 pub use scenario::{RawScenario, Resolved, Scenario, SceneObject};
 pub use set::Setting;

@@ -3,16 +3,18 @@
 //! Checked when a scenario is validated, so that a run never starts work it
 //! cannot finish (a `duration = 1e9` that would allocate 800 GB, a
 //! `dt = 1e-9, duration = 1e6` that would run for years). Each limit has a
-//! default that a user can raise for a run that legitimately needs more
-//! ([`Limits`], set by the command line's `--max-*` flags).
+//! default that a caller can raise for a run that legitimately needs more
+//! ([`Limits`], given to [`crate::parse_with`]; the command line sets them
+//! with its `--max-*` flags). An error over a limit names it
+//! ([`ScenarioError::limit`](crate::ScenarioError::limit), [`Limit`]).
 //!
-//! | limit | default | key named in the error | flag |
-//! |---|---|---|---|
-//! | [`Limits::text_bytes`] | 10 000 000 bytes | – (the file) | `--max-file-size` |
-//! | [`Limits::steps`] | 100 000 000 physics steps | `sim.duration` | `--max-steps` |
-//! | [`Limits::log_rows`] | 1 000 000 rows of log.csv | `sim.log_rate` | `--max-log-rows` |
-//! | [`Limits::scheme_blocks`] | 1 000 blocks | `controller.scheme.block` | `--max-blocks` |
-//! | [`Limits::waypoints`] | 100 000 waypoints | `trajectory.points` | `--max-waypoints` |
+//! | limit | default | key named in the error |
+//! |---|---|---|
+//! | [`Limits::text_bytes`] | 10 000 000 bytes | – (the file) |
+//! | [`Limits::steps`] | 100 000 000 physics steps | `sim.duration` |
+//! | [`Limits::log_rows`] | 1 000 000 rows of log.csv | `sim.log_rate` |
+//! | [`Limits::scheme_blocks`] | 1 000 blocks | `controller.scheme.block` |
+//! | [`Limits::waypoints`] | 100 000 waypoints | `trajectory.points` |
 //!
 //! ```
 //! use quatcopter_scenario::{Limits, parse_with};
@@ -61,5 +63,43 @@ impl Default for Limits {
             scheme_blocks: Self::SCHEME_BLOCKS,
             waypoints: Self::WAYPOINTS,
         }
+    }
+}
+
+/// One of the [`Limits`], as an error over it names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limit {
+    /// [`Limits::text_bytes`].
+    TextBytes,
+    /// [`Limits::steps`].
+    Steps,
+    /// [`Limits::log_rows`].
+    LogRows,
+    /// [`Limits::scheme_blocks`].
+    SchemeBlocks,
+    /// [`Limits::waypoints`].
+    Waypoints,
+}
+
+impl Limit {
+    /// Its field of [`Limits`]: `text_bytes`, `steps`, `log_rows`,
+    /// `scheme_blocks`, `waypoints`.
+    #[must_use]
+    pub fn field(self) -> &'static str {
+        match self {
+            Self::TextBytes => "text_bytes",
+            Self::Steps => "steps",
+            Self::LogRows => "log_rows",
+            Self::SchemeBlocks => "scheme_blocks",
+            Self::Waypoints => "waypoints",
+        }
+    }
+
+    /// How an error over it says the limit is raised: `` `Limits::steps`
+    /// raises it ``. A front end says it in its own words
+    /// ([`ScenarioError::rehint`](crate::ScenarioError::rehint)).
+    #[must_use]
+    pub fn hint(self) -> String {
+        format!("`Limits::{}` raises it", self.field())
     }
 }

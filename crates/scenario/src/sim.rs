@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::context::Ctx;
 use crate::error::ScenarioError;
+use crate::limits::Limit;
 use crate::number::{approx, short};
 
 /// `[sim]` as the file gives it.
@@ -71,16 +72,19 @@ pub(crate) fn resolve(
     #[allow(clippy::cast_precision_loss)]
     let most = cx.limits.steps as f64;
     if steps > most * (1.0 + 1e-9) {
-        return Err(cx.error(
-            "sim.duration",
-            format!(
-                "{} s at sim.dt = {} s is {} physics steps, above the limit of {} steps (`--max-steps` raises it)",
-                short(sim.duration),
-                short(sim.dt),
-                approx(steps),
-                cx.limits.steps
-            ),
-        ));
+        return Err(cx
+            .error(
+                "sim.duration",
+                format!(
+                    "{} s at sim.dt = {} s is {} physics steps, above the limit of {} steps ({})",
+                    short(sim.duration),
+                    short(sim.dt),
+                    approx(steps),
+                    cx.limits.steps,
+                    Limit::Steps.hint()
+                ),
+            )
+            .over(Limit::Steps));
     }
     let clock = Clock::new(sim.dt, sim.duration, sim.log_rate, control_rate)
         .map_err(|e| cx.param("", e))?;
@@ -90,16 +94,19 @@ pub(crate) fn resolve(
         } else {
             "sim.duration"
         };
-        return Err(cx.error(
-            key,
-            format!(
-                "{} s at {} rows a second is {} log rows, above the limit of {} rows (a lower sim.log_rate writes fewer; `--max-log-rows` raises it)",
-                short(sim.duration),
-                short(sim.log_rate),
-                clock.log_rows(),
-                cx.limits.log_rows
-            ),
-        ));
+        return Err(cx
+            .error(
+                key,
+                format!(
+                    "{} s at {} rows a second is {} log rows, above the limit of {} rows (a lower sim.log_rate writes fewer; {})",
+                    short(sim.duration),
+                    short(sim.log_rate),
+                    clock.log_rows(),
+                    cx.limits.log_rows,
+                    Limit::LogRows.hint()
+                ),
+            )
+            .over(Limit::LogRows));
     }
     Ok((sim, clock))
 }

@@ -92,8 +92,7 @@ pub fn load_with(
     scenario: &str,
     limits: &quatcopter_scenario::Limits,
 ) -> Result<quatcopter_files::Source, CliError> {
-    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes)
-        .map_err(|e| CliError::Files(e.into()))
+    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes).map_err(CliError::from)
 }
 
 /// The scenario `scenario` names, read and validated within `limits`.

@@ -11,13 +11,10 @@ pub fn scenarios(print: Option<&str>) -> Result<ExitCode, CliError> {
     if let Some(name) = print {
         // Built-ins only: a file of the same name is not printed instead.
         let source = Source::builtin(name).ok_or_else(|| {
-            CliError::Files(
-                SourceError::NotFound {
-                    arg: name.to_owned(),
-                    builtins: builtin::names().collect::<Vec<_>>().join(", "),
-                }
-                .into(),
-            )
+            CliError::from(SourceError::NotFound {
+                arg: name.to_owned(),
+                builtins: builtin::names().collect::<Vec<_>>().join(", "),
+            })
         })?;
         print!("{}", source.text);
         return Ok(ExitCode::SUCCESS);

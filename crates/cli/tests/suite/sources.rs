@@ -32,8 +32,8 @@ fn a_file_named_like_a_builtin_that_is_not_text_is_reported_not_replaced() {
             "{verb}: {err}"
         );
         assert!(
-            err.contains("built-in"),
-            "says the built-in is not used: {err}"
+            err.contains("built-in") && err.contains("`quatcopter scenarios --print hover`"),
+            "says the built-in is not used, and how to copy it: {err}"
         );
     }
     assert!(!dir.join("runs").exists(), "the built-in hover was flown");
@@ -110,7 +110,9 @@ fn reading_a_scenario_is_bounded() {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("/dev/zero") && err.contains("larger than 10000000 bytes"),
+        err.contains("/dev/zero")
+            && err.contains("larger than 10000000 bytes")
+            && err.contains("`--max-file-size` raises it"),
         "{err}"
     );
     // A regular file over the limit names its size and the limit.

@@ -85,7 +85,9 @@ fn a_run_beyond_the_step_limit_is_refused_and_max_steps_raises_it() {
     assert!(!written);
     assert!(err.contains("`sim.duration`"), "{err}");
     assert!(
-        err.contains("30000 physics steps, above the limit of 1000 steps"),
+        err.contains(
+            "30000 physics steps, above the limit of 1000 steps (`--max-steps` raises it)"
+        ),
         "{err}"
     );
     let (code, err, _) = sweep(

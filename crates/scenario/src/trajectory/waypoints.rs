@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 use super::Built;
 use crate::context::Ctx;
 use crate::error::ScenarioError;
+use crate::limits::Limit;
 use crate::number::short;
-use crate::scenario::SceneObject;
+use crate::scene::SceneObject;
 
 /// `kind = "waypoints"` as the file gives it.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -60,14 +61,17 @@ pub(crate) fn resolve(w: &RawWaypoints, cx: &Ctx<'_>) -> Result<(Waypoints, Buil
         ));
     }
     if w.points.len() > cx.limits.waypoints {
-        return Err(cx.error(
-            KEY,
-            format!(
-                "{} waypoints, above the limit of {} (`--max-waypoints` raises it)",
-                w.points.len(),
-                cx.limits.waypoints
-            ),
-        ));
+        return Err(cx
+            .error(
+                KEY,
+                format!(
+                    "{} waypoints, above the limit of {} ({})",
+                    w.points.len(),
+                    cx.limits.waypoints,
+                    Limit::Waypoints.hint()
+                ),
+            )
+            .over(Limit::Waypoints));
     }
     let mut points: Vec<Waypoint> = Vec::with_capacity(w.points.len());
     for (i, p) in w.points.iter().enumerate() {

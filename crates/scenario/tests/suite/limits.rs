@@ -4,7 +4,7 @@
 //! limit; a raised limit lets it through.
 
 use crate::common::{check, fails, line_of};
-use quatcopter_scenario::{EXAMPLE, Limits, parse, parse_with};
+use quatcopter_scenario::{EXAMPLE, Limit, Limits, parse, parse_with};
 
 fn line(needle: &str) -> usize {
     line_of(EXAMPLE, needle)
@@ -19,8 +19,9 @@ fn a_run_of_too_many_steps_is_refused_and_a_raised_limit_lets_it_through() {
         &e,
         "sim.duration",
         line("duration"),
-        "1e9 s at sim.dt = 0.001 s is 1e12 physics steps, above the limit of 100000000 steps (`--max-steps` raises it)",
+        "1e9 s at sim.dt = 0.001 s is 1e12 physics steps, above the limit of 100000000 steps (`Limits::steps` raises it)",
     );
+    assert_eq!(e.limit, Some(Limit::Steps));
     let e = fails(
         EXAMPLE,
         "dt = 0.001\nduration = 1.0",
@@ -50,8 +51,9 @@ fn a_log_of_too_many_rows_is_refused_at_the_key_that_sets_it() {
         &e,
         "sim.duration",
         line("duration"),
-        "2000001 log rows, above the limit of 1000000 rows (a lower sim.log_rate writes fewer; `--max-log-rows` raises it)",
+        "2000001 log rows, above the limit of 1000000 rows (a lower sim.log_rate writes fewer; `Limits::log_rows` raises it)",
     );
+    assert_eq!(e.limit, Some(Limit::LogRows));
     let e = fails(
         EXAMPLE,
         "dt = 0.001\nduration = 1.0",
@@ -85,8 +87,9 @@ fn too_many_waypoints_are_refused_within_their_limit() {
         &e,
         "trajectory.points",
         line_of(&text, "points = ["),
-        "101 waypoints, above the limit of 100 (`--max-waypoints` raises it)",
+        "101 waypoints, above the limit of 100 (`Limits::waypoints` raises it)",
     );
+    assert_eq!(e.limit, Some(Limit::Waypoints));
     parse(&text, "ok.toml").unwrap();
     assert_eq!(Limits::default().waypoints, 100_000);
 }
@@ -112,8 +115,9 @@ fn too_many_scheme_blocks_are_refused_and_a_long_cycle_is_reported_short() {
         &e,
         "controller.scheme.block",
         line_of(&text, "[[controller.scheme.block]]"),
-        "1001 blocks, above the limit of 1000 (`--max-blocks` raises it)",
+        "1001 blocks, above the limit of 1000 (`Limits::scheme_blocks` raises it)",
     );
+    assert_eq!(e.limit, Some(Limit::SchemeBlocks));
     // Before: a 64 000-block cycle was reported as one 2.4 MB line.
     let text = ring(64_000);
     let many = Limits {
@@ -138,6 +142,11 @@ fn text_beyond_the_size_limit_is_refused_before_it_is_parsed() {
     };
     let e = parse_with(EXAMPLE, "big.toml", &small).unwrap_err();
     assert_eq!((e.key.as_deref(), e.line), (None, None));
+    assert_eq!(e.limit, Some(Limit::TextBytes));
+    assert!(
+        e.message.ends_with("(`Limits::text_bytes` raises it)"),
+        "{e}"
+    );
     assert!(
         e.message.contains(&format!(
             "is {} bytes, above the limit of 100 bytes",

@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::context::Ctx;
 use crate::error::ScenarioError;
+use crate::limits::Limit;
 
 pub use kinds::{KINDS, params_of};
 
@@ -107,14 +108,17 @@ pub(crate) fn build(
     let keys = cx;
     let blocks = raw.block.as_deref().unwrap_or_default();
     if blocks.len() > cx.limits.scheme_blocks {
-        return Err(cx.error(
-            format!("{PREFIX}.block"),
-            format!(
-                "{} blocks, above the limit of {} (`--max-blocks` raises it)",
-                blocks.len(),
-                cx.limits.scheme_blocks
-            ),
-        ));
+        return Err(cx
+            .error(
+                format!("{PREFIX}.block"),
+                format!(
+                    "{} blocks, above the limit of {} ({})",
+                    blocks.len(),
+                    cx.limits.scheme_blocks,
+                    Limit::SchemeBlocks.hint()
+                ),
+            )
+            .over(Limit::SchemeBlocks));
     }
     let kx = kinds::Context {
         vehicle,
