@@ -7,9 +7,11 @@ use crate::document::span_of;
 use crate::error::ScenarioError;
 use crate::limits::Limits;
 use crate::number::short;
+use crate::trace::Node;
 
 /// The scenario being validated: its text (to place errors; `None` for a
-/// scenario built in code), its file name and its limits.
+/// scenario built in code), its file name, its limits and the format it is
+/// read against.
 pub(crate) struct Ctx<'a> {
     pub(crate) text: Option<&'a str>,
     pub(crate) file: &'a str,
@@ -17,6 +19,9 @@ pub(crate) struct Ctx<'a> {
     /// Keys changed by [`crate::Scenario::set`]: errors about them do not
     /// point at the text's line, which holds the old value.
     pub(crate) overridden: &'a [String],
+    /// The format's keys ([`crate::schema::schema`]), for messages that say
+    /// what a key takes.
+    pub(crate) schema: &'a Node,
 }
 
 impl Ctx<'_> {

@@ -4,12 +4,18 @@
 use toml::de::{DeTable, DeValue};
 
 use crate::error::ScenarioError;
-use crate::limits::Limits;
-use crate::schema::schema;
+use crate::limits::{Limit, Limits};
+use crate::trace::Node;
 
-/// The text as a table, or the syntax error at its line. The text must
-/// not be longer than `limits.text_bytes`.
-pub(crate) fn read(text: &str, file: &str, limits: &Limits) -> Result<toml::Table, ScenarioError> {
+/// The text as a table, or the syntax error at its line (said in the
+/// words of the format `schema`: what a key takes). The text must not be
+/// longer than `limits.text_bytes`.
+pub(crate) fn read(
+    text: &str,
+    file: &str,
+    limits: &Limits,
+    schema: &Node,
+) -> Result<toml::Table, ScenarioError> {
     if text.len() > limits.text_bytes {
         return Err(ScenarioError::at(
             None,
@@ -17,14 +23,16 @@ pub(crate) fn read(text: &str, file: &str, limits: &Limits) -> Result<toml::Tabl
             None,
             None,
             format!(
-                "the scenario is {} bytes, above the limit of {} bytes (`--max-file-size` raises it)",
+                "the scenario is {} bytes, above the limit of {} bytes ({})",
                 text.len(),
-                limits.text_bytes
+                limits.text_bytes,
+                Limit::TextBytes.hint()
             ),
-        ));
+        )
+        .over(Limit::TextBytes));
     }
     let syntax = |e: toml::de::Error| {
-        let message = explain(text, e.span(), e.message());
+        let message = explain(text, e.span(), e.message(), schema);
         let (key, message) = message;
         ScenarioError::at(Some(text), file, key, e.span(), message)
     };
@@ -38,6 +46,7 @@ fn explain(
     text: &str,
     span: Option<core::ops::Range<usize>>,
     message: &str,
+    schema: &Node,
 ) -> (Option<String>, String) {
     let Some(span) = span else {
         return (None, message.to_owned());
@@ -53,7 +62,7 @@ fn explain(
         };
         let key = key.trim();
         let path = here.path(key);
-        let expected = expected(&path, &here.kind);
+        let expected = expected(schema, &path, &here.kind);
         let value = value.split('#').next().unwrap_or("").trim();
         if value.is_empty() {
             return (
@@ -158,8 +167,8 @@ fn line_number(text: &str, offset: usize) -> usize {
 }
 
 /// What the key at `path` takes, in words.
-fn expected(path: &str, kind: &Option<String>) -> String {
-    schema()
+fn expected(schema: &Node, path: &str, kind: &Option<String>) -> String {
+    schema
         .find(path, kind.as_deref())
         .map_or_else(|| "a value".to_owned(), |n| n.shape.describe())
 }

@@ -36,9 +36,11 @@ mod limits;
 pub mod number;
 mod read;
 mod scenario;
+mod scene;
 pub mod schema;
 mod set;
 mod stability;
+mod trace;
 mod values;
 
 pub mod controller;
@@ -53,7 +55,8 @@ pub mod world;
 pub use error::ScenarioError;
 pub use limits::{Limit, Limits};
 pub use read::MAX_MAGNITUDE;
-pub use scenario::{RawScenario, Resolved, Scenario, SceneObject};
+pub use scenario::{RawScenario, Resolved, Scenario};
+pub use scene::SceneObject;
 pub use set::Setting;
 pub use values::Axes;
 
@@ -94,6 +97,6 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
 /// # Errors
 /// As [`parse`].
 pub fn parse_with(text: &str, file: &str, limits: &Limits) -> Result<Scenario, ScenarioError> {
-    let table = document::read(text, file, limits)?;
+    let table = document::read(text, file, limits, schema::schema())?;
     Scenario::from_table(table, Some(text.into()), file, limits, &[])
 }

@@ -8,7 +8,7 @@ use toml::{Table, Value};
 use crate::context::Ctx;
 use crate::error::ScenarioError;
 use crate::number::short;
-use crate::schema::{Node, Shape, schema};
+use crate::trace::{Node, Shape};
 
 /// The largest magnitude any number of a scenario may have, in its SI
 /// unit. Quadcopter parameters, positions, times and gains are far below;
@@ -23,13 +23,9 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 /// value is meaningful (a divergence distance of 1e300 m never stops a run).
 const THRESHOLDS: &[&str] = &["sim.divergence_distance"];
 
-/// The top-level tables, for messages.
-pub(crate) fn top_level() -> String {
-    let keys: Vec<String> = schema()
-        .keys(None)
-        .iter()
-        .map(|k| format!("[{k}]"))
-        .collect();
+/// The top-level tables of `schema`, for messages.
+fn top_level(schema: &Node) -> String {
+    let keys: Vec<String> = schema.keys(None).iter().map(|k| format!("[{k}]")).collect();
     keys.join(", ")
 }
 
@@ -38,7 +34,7 @@ pub(crate) fn top_level() -> String {
 /// and the list of valid ones; a number beyond [`MAX_MAGNITUDE`] is named
 /// with its key.
 pub(crate) fn check_keys(table: &Table, cx: &Ctx<'_>) -> Result<(), ScenarioError> {
-    check_table(table, schema(), "", None, cx)
+    check_table(table, cx.schema, "", None, cx)
 }
 
 fn check_table(
@@ -143,7 +139,7 @@ fn unknown(
 ) -> ScenarioError {
     let closest = closest(key, valid.iter().copied());
     let elsewhere = || {
-        schema()
+        cx.schema
             .leaves()
             .into_iter()
             .map(|(_, p)| p)
@@ -156,7 +152,10 @@ fn unknown(
         } else if let Some(p) = elsewhere() {
             message.push_str(&format!("; `{key}` is a key of [{}]", parent(&p)));
         }
-        message.push_str(&format!(" The top-level tables are {}.", top_level()));
+        message.push_str(&format!(
+            " The top-level tables are {}.",
+            top_level(cx.schema)
+        ));
         return cx.error(full, message);
     }
     let table = match kind {
@@ -221,18 +220,18 @@ pub(crate) fn value<T: DeserializeOwned>(
             (false, true) => prefix.to_owned(),
             (false, false) => format!("{prefix}.{path}"),
         };
-        let message = plain(e.inner().message(), &key, kind);
+        let message = plain(e.inner().message(), &key, kind, cx.schema);
         cx.error(key, message)
     })
 }
 
-/// serde's message said in the format's words.
-fn plain(message: &str, key: &str, kind: Option<&str>) -> String {
-    let node = schema().find(key, kind);
+/// serde's message said in the words of the format `schema`.
+fn plain(message: &str, key: &str, kind: Option<&str>, schema: &Node) -> String {
+    let node = schema.find(key, kind);
     let expected = || node.map_or_else(|| "a value".to_owned(), |n| n.shape.describe());
     if let Some(rest) = message.strip_prefix("missing field `") {
         let field = rest.trim_end_matches('`');
-        let child = schema().find(&join(key, field), kind);
+        let child = schema.find(&join(key, field), kind);
         if key.is_empty() {
             return format!(
                 "missing table [{field}] (a scenario needs [sim], [vehicle] and [trajectory])"

@@ -6,9 +6,8 @@ use std::sync::Arc;
 
 use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::Environment as CoreEnvironment;
-use quatcopter_core::nalgebra::Vector3;
 use quatcopter_core::sim::{Clock, ControllerChoice, Sensing, Simulation};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use toml::{Table, Value};
 
 use crate::context::Ctx;
@@ -17,6 +16,8 @@ use crate::error::ScenarioError;
 use crate::estimator::{self, Estimator, RawEstimator};
 use crate::initial::{self, Initial, RawInitial};
 use crate::limits::Limits;
+use crate::scene::SceneObject;
+use crate::schema::{Sections, schema};
 use crate::sensors::{self, RawSensors, Sensors};
 use crate::sim::{self, RawSim, Sim};
 use crate::trajectory::{self, RawTrajectory, Trajectory};
@@ -25,44 +26,6 @@ use crate::world::{
     Aero, Disturbance, Environment, Ground, Mission, RawAero, RawDisturbance, RawEnvironment,
     RawGround, RawMission, RawWind, Wind, aero, disturbance, environment, ground, mission, wind,
 };
-
-/// Something in the scene that is not the vehicle (for the visualisation).
-#[derive(Debug, Clone, PartialEq)]
-pub enum SceneObject {
-    /// The object a circle flies around, standing on the ground at its centre.
-    CircleCenter {
-        /// m.
-        position: Vector3<f64>,
-    },
-    /// A marked point (a waypoint, the loop's recovery point).
-    Marker {
-        /// m.
-        position: Vector3<f64>,
-        /// Short label.
-        label: String,
-    },
-}
-
-/// The top-level tables as serde reads them; `[trajectory]` is read after,
-/// by its `kind` ([`crate::trajectory`]). The schema ([`crate::schema`]) is
-/// traced from this struct.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Sections {
-    sim: RawSim,
-    environment: Option<RawEnvironment>,
-    vehicle: RawVehicle,
-    controller: Option<RawController>,
-    trajectory: Table,
-    initial: Option<RawInitial>,
-    sensors: Option<RawSensors>,
-    estimator: Option<RawEstimator>,
-    wind: Option<RawWind>,
-    aero: Option<RawAero>,
-    ground: Option<RawGround>,
-    disturbance: Option<Vec<RawDisturbance>>,
-    mission: Option<RawMission>,
-}
 
 /// A scenario as its file gives it: each section's raw form, `None` (and
 /// `None` fields) where the file leaves a default.
@@ -233,6 +196,7 @@ impl Scenario {
             file,
             limits,
             overridden,
+            schema: schema(),
         };
         let raw = read(table, &cx)?;
         Self::validate(raw, text.clone(), &cx)

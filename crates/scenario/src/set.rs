@@ -157,6 +157,7 @@ impl Scenario {
             file: &self.file,
             limits: &self.limits,
             overridden: &overridden,
+            schema: schema(),
         };
         // The seed is kept out of the table: TOML integers stop at 2^63 − 1,
         // a seed may be any u64.
@@ -190,6 +191,7 @@ impl Scenario {
             file: &self.file,
             limits: &self.limits,
             overridden: &[],
+            schema: schema(),
         };
         let kind = Some(self.raw.trajectory.kind());
         self.check_key_for(key, kind, &cx)?;
@@ -221,6 +223,7 @@ impl Scenario {
             file: &self.file,
             limits: &self.limits,
             overridden: &[],
+            schema: schema(),
         };
         self.check_key_for(key, Some(self.raw.trajectory.kind()), &cx)
     }
@@ -251,7 +254,7 @@ impl Scenario {
         if !other_kinds.is_empty() {
             message = format!(
                 "is a key of a trajectory of kind = {}, not of this one (kind = \"{}\")",
-                crate::schema::quoted(&other_kinds),
+                crate::trace::quoted(&other_kinds),
                 kind.unwrap_or("?")
             );
             return Err(cx.error(key, message));

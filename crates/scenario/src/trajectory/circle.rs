@@ -8,7 +8,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use super::Built;
 use crate::context::Ctx;
 use crate::error::ScenarioError;
-use crate::scenario::SceneObject;
+use crate::scene::SceneObject;
 
 /// `kind = "circle"` as the file gives it.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]

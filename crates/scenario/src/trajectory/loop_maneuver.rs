@@ -11,7 +11,7 @@ use super::Built;
 use crate::context::Ctx;
 use crate::error::ScenarioError;
 use crate::number::{approx, short};
-use crate::scenario::SceneObject;
+use crate::scene::SceneObject;
 
 /// `kind = "loop"` as the file gives it.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]

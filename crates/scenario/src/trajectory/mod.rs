@@ -18,8 +18,8 @@ use toml::{Table, Value};
 
 use crate::context::Ctx;
 use crate::error::ScenarioError;
-use crate::scenario::SceneObject;
-use crate::schema::{Node, Shape, fields_of, quoted};
+use crate::scene::SceneObject;
+use crate::trace::{Node, Shape, fields_of, quoted};
 
 /// `[trajectory]` as the file gives it, by `kind`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -52,7 +52,7 @@ pub enum Trajectory {
 /// The kinds, in the order messages list them.
 pub const KINDS: &[&str] = &["hover", "circle", "loop", "waypoints"];
 
-/// The keys of each kind (for [`crate::schema`]).
+/// The keys of each kind (for [`crate::schema::schema`]).
 pub(crate) fn schema() -> Shape {
     let fields: Vec<Vec<(&'static str, Node)>> = vec![
         fields_of::<RawHover>(),

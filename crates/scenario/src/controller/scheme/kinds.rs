@@ -123,7 +123,7 @@ pub(crate) fn block(
     table: &toml::Table,
     cx: &Context<'_>,
 ) -> Option<Result<Block, ParamIssue>> {
-    let mut p = Params::new(table, kind);
+    let mut p = Params::new(table, kind, params_of(kind));
     let mass = cx.vehicle.mass();
     let gravity = cx.environment.gravity();
     let r = (|| -> Result<Block, ParamIssue> {

@@ -14,6 +14,8 @@ pub(crate) type ParamIssue = (Option<String>, String);
 pub(crate) struct Params<'a> {
     table: &'a toml::Table,
     kind: &'a str,
+    /// The parameters the kind takes (`kinds::params_of`).
+    listed: &'static [&'static str],
     used: BTreeSet<&'static str>,
 }
 
@@ -30,10 +32,16 @@ fn number(v: &Toml) -> Option<f64> {
 }
 
 impl<'a> Params<'a> {
-    pub(crate) fn new(table: &'a toml::Table, kind: &'a str) -> Self {
+    /// The parameters `table` of a block of `kind`, which takes `listed`.
+    pub(crate) fn new(
+        table: &'a toml::Table,
+        kind: &'a str,
+        listed: &'static [&'static str],
+    ) -> Self {
         Self {
             table,
             kind,
+            listed,
             used: BTreeSet::new(),
         }
     }
@@ -299,10 +307,10 @@ impl<'a> Params<'a> {
         }
     }
 
-    /// Rejects parameters that were not read; a parameter read but not in
-    /// [`super::kinds::params_of`] is a bug named here.
+    /// Rejects parameters that were not read; a parameter read but not
+    /// listed (`kinds::params_of`) is a bug named here.
     pub(crate) fn finish(self) -> Result<(), ParamIssue> {
-        let listed = super::kinds::params_of(self.kind);
+        let listed = self.listed;
         if let Some(k) = self.used.iter().find(|k| !listed.contains(k)) {
             return Err((
                 None,
