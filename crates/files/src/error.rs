@@ -12,7 +12,7 @@ pub enum FilesError {
     #[error(transparent)]
     Source(#[from] SourceError),
     /// Writing a file failed.
-    #[error("cannot write `{}`: {}", path.display(), crate::folder::os_words(source))]
+    #[error("cannot write `{}`: {}", path.display(), os_words(source))]
     Write {
         /// The file or folder.
         path: PathBuf,
@@ -39,5 +39,25 @@ impl FilesError {
     pub fn write(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
         let path = path.into();
         move |source| Self::Write { path, source }
+    }
+}
+
+/// An I/O error in words a newcomer can act on.
+#[must_use]
+pub fn os_words(e: &std::io::Error) -> String {
+    use std::io::ErrorKind as K;
+    let what = match e.kind() {
+        K::PermissionDenied => "permission denied: the folder is not writable by you",
+        K::ReadOnlyFilesystem => "the file system is read-only",
+        K::StorageFull => "no space left on the device",
+        K::QuotaExceeded => "disk quota exceeded",
+        K::NotADirectory => "a part of the path is a file, not a folder",
+        K::IsADirectory => "it is a folder",
+        K::FileTooLarge => "the file is larger than the system allows",
+        _ => return e.to_string(),
+    };
+    match e.raw_os_error() {
+        Some(code) => format!("{what}; os error {code}"),
+        None => what.to_owned(),
     }
 }

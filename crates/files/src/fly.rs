@@ -21,13 +21,13 @@ use crate::summary::SummaryFile;
 pub struct FlyOptions {
     /// Also draw the figures into `dir/plots` (needs the `plots` feature).
     pub plots: bool,
-    /// Also keep the log's columns in memory ([`Flight::columns`]).
+    /// Also keep the log's columns in memory ([`RunFiles::columns`]).
     pub keep_columns: bool,
 }
 
 /// What a flight wrote.
 #[derive(Debug, Clone)]
-pub struct Flight {
+pub struct RunFiles {
     /// The run folder, as given.
     pub dir: PathBuf,
     /// How the run ended, and its statistics.
@@ -53,7 +53,7 @@ pub struct Flight {
 /// So `dir` holds the previous run until this one is complete, then this
 /// one alone; an error removes what was written, and `dir` is as it was.
 /// A run that stops early (non-finite, diverged, crashed) still writes every
-/// file; its status is in [`Flight::outcome`].
+/// file; its status is in [`RunFiles::outcome`].
 ///
 /// # Errors
 /// `dir` is a file or holds files quatcopter did not write
@@ -66,7 +66,7 @@ pub fn fly(
     dir: &Path,
     options: &FlyOptions,
     progress: &mut dyn FnMut(u64),
-) -> Result<Flight, FilesError> {
+) -> Result<RunFiles, FilesError> {
     let staged = StagedDir::new(dir, Contents::Run)?;
     let at = staged.path();
     // Errors name the file as it will be, in the user's folder.
@@ -130,7 +130,7 @@ pub fn fly(
         None
     };
     staged.commit()?;
-    Ok(Flight {
+    Ok(RunFiles {
         dir: dir.to_path_buf(),
         outcome,
         summary,

@@ -306,22 +306,6 @@ fn process_is_gone(pid: u32) -> bool {
     cfg!(target_os = "linux") && !Path::new("/proc").join(pid.to_string()).exists()
 }
 
-/// An I/O error in words a newcomer can act on.
-#[must_use]
-pub fn os_words(e: &io::Error) -> String {
-    use io::ErrorKind as K;
-    let what = match e.kind() {
-        K::PermissionDenied => "permission denied: the folder is not writable by you",
-        K::ReadOnlyFilesystem => "the file system is read-only",
-        K::StorageFull => "no space left on the device",
-        K::QuotaExceeded => "disk quota exceeded",
-        K::NotADirectory => "a part of the path is a file, not a folder",
-        K::IsADirectory => "it is a folder",
-        K::FileTooLarge => "the file is larger than the system allows",
-        _ => return e.to_string(),
-    };
-    match e.raw_os_error() {
-        Some(code) => format!("{what}; os error {code}"),
-        None => what.to_owned(),
-    }
-}
+/// An I/O error in words a newcomer can act on (kept with the crate's
+/// error, which says its I/O errors so).
+pub use crate::error::os_words;

@@ -49,6 +49,6 @@ pub mod source;
 pub mod summary;
 
 pub use crate::error::FilesError;
-pub use crate::fly::{Flight, FlyOptions, MemoryFlight, fly, fly_in_memory};
+pub use crate::fly::{FlyOptions, MemoryFlight, RunFiles, fly, fly_in_memory};
 pub use crate::source::{Origin, Source, SourceError};
 pub use crate::summary::SummaryFile;

@@ -59,7 +59,7 @@ pub fn draw_into(
         FilesError::Plot(format!(
             "{}: {}",
             log_shown.display(),
-            crate::folder::os_words(&e)
+            crate::error::os_words(&e)
         ))
     })?;
     let log = quatcopter_plot::Log::from_reader(std::io::BufReader::new(file), log_shown)

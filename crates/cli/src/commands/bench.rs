@@ -20,7 +20,7 @@
 //!   by `Simulation::run` of each vehicle on rayon's threads;
 //! - **end to end**: "file to log", as `quatcopter run` does it: parse the
 //!   built-in scenario text, fly it while writing `log.csv` (6 001 rows)
-//!   through the same `LogWriter`, then write `summary.json`, into a fresh
+//!   through the same `LogFile`, then write `summary.json`, into a fresh
 //!   folder under the system temporary directory (removed afterwards).
 //!   `replay.html` and `scenario.toml` are not written.
 //!
@@ -61,7 +61,7 @@ use quatcopter_scenario::Scenario;
 use serde::Serialize;
 
 use crate::error::CliError;
-use crate::output::log::{self, LogWriter};
+use crate::output::log::{self, LogFile};
 use crate::output::summary::SummaryFile;
 use crate::output::write_atomic;
 
@@ -301,7 +301,7 @@ struct EndToEnd {
 fn end_to_end(text: &str, label: &str, dir: &Path) -> Result<EndToEnd, CliError> {
     let start = Instant::now();
     let s = quatcopter_scenario::parse(black_box(text), label)?;
-    let mut log = LogWriter::create(dir, &log::columns(s.simulation()))?;
+    let mut log = LogFile::create(dir, &log::columns(s.simulation()))?;
     let loop_start = Instant::now();
     let outcome = s
         .simulation()

@@ -8,7 +8,7 @@ pub use quatcopter_files::atomic::write_atomic;
 
 /// `log.csv` (`quatcopter_files::log`).
 pub mod log {
-    pub use quatcopter_files::log::{LogFile as LogWriter, columns};
+    pub use quatcopter_files::log::{LogFile, columns};
 }
 
 /// `summary.json` (`quatcopter_files::summary`).
