@@ -4,7 +4,7 @@
 //! attitude and voltage-driven DC motors, flown by the feedback-linearization
 //! cascade of the paper *Simulation of Quadcopter's Complex Spatial Motion in
 //! Virtual Environment Systems* (its eqs. 1–13, with the misprints corrected
-//! as `DESIGN.md` lists).
+//! as `docs/conventions.md` lists them).
 //!
 //! This crate does no I/O: no files, no printing, no global random numbers.
 //! Everything is a pure function or a small value type:

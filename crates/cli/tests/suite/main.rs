@@ -4,6 +4,7 @@
 
 mod cli;
 mod common;
+mod links;
 mod outputs;
 mod readme;
 mod scheme;

@@ -32,7 +32,7 @@ pub struct Exogenous<T: Real = f64> {
 }
 
 impl<T: Real> Plant<T> {
-    /// `ẋ = f(x, u, e)`: the paper's eqs. (3)–(6) as `DESIGN.md` corrects them,
+    /// `ẋ = f(x, u, e)`: the paper's eqs. (3)–(6) as `docs/conventions.md` corrects them,
     /// with the voltages `U` held:
     ///
     /// - eq. (3): `F, τ` from the rotor speeds ([`rotor_wrench`]);

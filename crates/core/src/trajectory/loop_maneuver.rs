@@ -8,8 +8,8 @@ use super::{AttitudePoint, PathPoint, Reference};
 use crate::math::EulerZyx;
 use crate::params::{ParamError, non_negative, positive};
 
-/// The loop, in three phases (`DESIGN.md`, the paper's example 2 with its
-/// misprint corrected):
+/// The loop, in three phases (`docs/conventions.md`, the paper's example 2
+/// with its misprint corrected):
 ///
 /// 1. **Approach**, `0 ≤ t < T1`: hold roll `φ_d = approach_roll` (the
 ///    paper's `−π/9`) at heading `yaw` with thrust `approach_thrust · m g`.
