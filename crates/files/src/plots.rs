@@ -45,7 +45,7 @@ pub fn draw_into(
     scenario: Option<&Scenario>,
     summary: Option<&serde_json::Value>,
 ) -> Result<usize, FilesError> {
-    let limits = quatcopter_plot::Limits {
+    let limits = quatcopter_plot::Annotations {
         headline: summary.map(headline),
         max_rotor_speed: scenario.map(|s| s.simulation().vehicle().motor().max_speed()),
         snapshot_times: scenario.and_then(|s| {

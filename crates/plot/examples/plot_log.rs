@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use quatcopter_plot::{Limits, plot_all, read_log};
+use quatcopter_plot::{Annotations, plot_all, read_log};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -23,10 +23,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let figures = plot_all(
         &log,
         &out,
-        &Limits {
+        &Annotations {
             max_rotor_speed,
             snapshot_times: None,
-            ..Limits::default()
+            ..Annotations::default()
         },
     )?;
     let total = start.elapsed();

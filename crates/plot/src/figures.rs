@@ -2,7 +2,7 @@
 
 use plotters::style::RGBColor;
 
-use crate::Limits;
+use crate::Annotations;
 use crate::log::Log;
 use crate::series::{self, Segment, segments};
 use crate::sheet::{HLine, Line, Panel, Sheet, VLine};
@@ -77,7 +77,7 @@ pub(crate) fn position(log: &Log) -> Sheet {
     }
 }
 
-pub(crate) fn tracking_error(log: &Log, limits: &Limits) -> Sheet {
+pub(crate) fn tracking_error(log: &Log, limits: &Annotations) -> Sheet {
     let t = log.time();
     let mut norm = Panel {
         y_label: "‖r − r_d‖ (m)".into(),
@@ -264,7 +264,7 @@ fn saturated_bands(log: &Log) -> Vec<(f64, f64)> {
     out
 }
 
-pub(crate) fn rotors(log: &Log, limits: &Limits) -> Sheet {
+pub(crate) fn rotors(log: &Log, limits: &Annotations) -> Sheet {
     let bands = saturated_bands(log);
     let mut speed = Panel {
         y_label: "rotor speed (rad/s)".into(),

@@ -22,10 +22,10 @@
 //!
 //! ```no_run
 //! use std::path::Path;
-//! use quatcopter_plot::{Limits, plot_all, read_log};
+//! use quatcopter_plot::{Annotations, plot_all, read_log};
 //!
 //! let log = read_log(Path::new("runs/paper-loop/log.csv"))?;
-//! let limits = Limits { max_rotor_speed: Some(800.0), ..Limits::default() };
+//! let limits = Annotations { max_rotor_speed: Some(800.0), ..Annotations::default() };
 //! let figures = plot_all(&log, Path::new("runs/paper-loop/plots"), &limits)?;
 //! for f in &figures {
 //!     println!("{}: {}", f.name, f.png.display());
@@ -63,9 +63,10 @@ pub struct Headline {
     pub tracking: Option<(f64, f64)>,
 }
 
-/// Reference lines, snapshot times and the run's headline figures.
+/// What a figure marks besides the log: reference lines, snapshot times
+/// and the run's headline figures.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Limits {
+pub struct Annotations {
     /// Maximum rotor speed Ω_max (rad/s), drawn as a dashed line on the
     /// rotor-speed panel. Voltages always show their [0, 1] limits.
     pub max_rotor_speed: Option<f64>,
@@ -103,7 +104,7 @@ pub const FIGURES: [&str; 7] = [
 
 #[derive(Clone, Copy)]
 enum Kind {
-    Sheet(fn(&Log, &Limits) -> sheet::Sheet),
+    Sheet(fn(&Log, &Annotations) -> sheet::Sheet),
     Path3d,
 }
 
@@ -128,7 +129,7 @@ fn kinds(log: &Log) -> Vec<(&'static str, Kind)> {
 
 /// Writes every figure of `log` into `out_dir` (created if needed) as
 /// `<name>.png` and `<name>.svg`, and returns them in order.
-pub fn plot_all(log: &Log, out_dir: &Path, limits: &Limits) -> Result<Vec<Figure>, PlotError> {
+pub fn plot_all(log: &Log, out_dir: &Path, limits: &Annotations) -> Result<Vec<Figure>, PlotError> {
     style::init_font();
     std::fs::create_dir_all(out_dir).map_err(|source| PlotError::Io {
         path: out_dir.to_path_buf(),
@@ -179,7 +180,7 @@ pub fn plot_all(log: &Log, out_dir: &Path, limits: &Limits) -> Result<Vec<Figure
 
 /// A run that stopped early says so in every title, with a red line at the
 /// time it stopped.
-fn mark_stop(mut sheet: sheet::Sheet, limits: &Limits) -> sheet::Sheet {
+fn mark_stop(mut sheet: sheet::Sheet, limits: &Annotations) -> sheet::Sheet {
     if let Some(h) = &limits.headline
         && let Some((t, _)) = &h.stop
     {
@@ -194,7 +195,7 @@ fn mark_stop(mut sheet: sheet::Sheet, limits: &Limits) -> sheet::Sheet {
 }
 
 /// The note path3d's title carries for a run that stopped early.
-fn stop_note(limits: &Limits) -> String {
+fn stop_note(limits: &Annotations) -> String {
     match limits
         .headline
         .as_ref()
@@ -219,7 +220,7 @@ fn write_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(), png::Enc
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     log: &Log,
-    limits: &Limits,
+    limits: &Annotations,
     sheet: Option<&sheet::Sheet>,
 ) -> sheet::DrawResult
 where

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use quatcopter_plot::{FIGURES, Limits, plot_all, read_log};
+use quatcopter_plot::{FIGURES, Annotations, plot_all, read_log};
 
 const HEADER: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,omega1,omega2,omega3,omega4,u1,u2,u3,u4,x_d,y_d,z_d,thrust_d,tau_x,tau_y,tau_z,saturated";
 
@@ -46,7 +46,7 @@ fn log_with(
 }
 
 /// Plots `log` with a time limit: a hang fails the test instead of the suite.
-fn plots_within(log: PathBuf, out: PathBuf, limits: Limits, what: &str) {
+fn plots_within(log: PathBuf, out: PathBuf, limits: Annotations, what: &str) {
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
         let log = read_log(&log).unwrap();
@@ -83,10 +83,10 @@ fn extreme_values_are_drawn_not_hung_on() {
     for (k, (what, value)) in cases.into_iter().enumerate() {
         let dir = temp_dir(&format!("case{k}"));
         let log = log_with(&dir, 50, |i| i as f64 * 0.01, value);
-        let limits = Limits {
+        let limits = Annotations {
             max_rotor_speed: Some(800.0),
             snapshot_times: None,
-            ..Limits::default()
+            ..Annotations::default()
         };
         plots_within(log, dir.join("plots"), limits, what);
         for name in FIGURES {
@@ -116,7 +116,7 @@ fn extreme_times_are_drawn_not_hung_on() {
     {
         let dir = temp_dir(&format!("time{k}"));
         let log = log_with(&dir, 50, t, |i, c| (i * c) as f64);
-        plots_within(log, dir.join("plots"), Limits::default(), what);
+        plots_within(log, dir.join("plots"), Annotations::default(), what);
         let _ = std::fs::remove_dir_all(dir);
     }
 }

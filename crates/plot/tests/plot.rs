@@ -11,7 +11,7 @@ use quatcopter_plot::series::{
     active_window, column_segments, cumulative_rotation, decimate, segments, snapshot_indices,
     tracking_error,
 };
-use quatcopter_plot::{FIGURES, Limits, PlotError, plot_all, read_log};
+use quatcopter_plot::{FIGURES, Annotations, PlotError, plot_all, read_log};
 
 const COLUMNS: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,omega1,omega2,omega3,omega4,u1,u2,u3,u4,x_d,y_d,z_d,yaw_d,vx_d,vy_d,vz_d,ax_d,ay_d,az_d,thrust_d,roll_d,pitch_d,qw_d,qx_d,qy_d,qz_d,wx_d,wy_d,wz_d,ex,ey,ez,tau_x,tau_y,tau_z,omega1_d,omega2_d,omega3_d,omega4_d,saturated";
 
@@ -208,9 +208,9 @@ fn every_figure_is_written_valid_and_deterministic() {
     let path = circle_log(&dir, 10.0, 50.0, 2.0);
     let log = read_log(&path).unwrap();
     let out = dir.join("plots");
-    let limits = Limits {
+    let limits = Annotations {
         max_rotor_speed: Some(800.0),
-        ..Limits::default()
+        ..Annotations::default()
     };
     let figs = plot_all(&log, &out, &limits).unwrap();
     let names: Vec<&str> = figs.iter().map(|f| f.name).collect();
@@ -275,7 +275,7 @@ fn extra_columns_are_ignored_and_wind_is_drawn() {
     });
     let log = read_log(&write_log(&dir, &header, rows)).unwrap();
     assert!(log.has("probe_a"));
-    let figs = plot_all(&log, &dir.join("plots"), &Limits::default()).unwrap();
+    let figs = plot_all(&log, &dir.join("plots"), &Annotations::default()).unwrap();
     assert_eq!(figs.len(), FIGURES.len() + 1);
     assert_eq!(figs.last().unwrap().name, "wind");
     assert!(figs.iter().all(|f| f.png.is_file() && f.svg.is_file()));
@@ -291,7 +291,7 @@ fn a_minimal_log_still_gives_every_figure() {
         [t, t, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0].map(num).to_vec()
     });
     let log = read_log(&write_log(&dir, "t,x,y,z,qw,qx,qy,qz", rows)).unwrap();
-    let figs = plot_all(&log, &dir.join("plots"), &Limits::default()).unwrap();
+    let figs = plot_all(&log, &dir.join("plots"), &Annotations::default()).unwrap();
     assert_eq!(figs.len(), FIGURES.len());
     let svg = std::fs::read_to_string(&figs[1].svg).unwrap();
     assert!(svg.contains("no desired position in this log"));
@@ -382,10 +382,10 @@ fn a_sixty_second_circle_plots_with_given_snapshot_times() {
     let figs = plot_all(
         &log,
         &dir.join("plots"),
-        &Limits {
+        &Annotations {
             max_rotor_speed: Some(800.0),
             snapshot_times: Some(vec![0.0, 1.0, 2.0]),
-            ..Limits::default()
+            ..Annotations::default()
         },
     )
     .unwrap();
