@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use quatcopter_plot::{FIGURES, Annotations, plot_all, read_log};
+use quatcopter_plot::{Annotations, FIGURES, plot_all, read_log};
 
 const HEADER: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,omega1,omega2,omega3,omega4,u1,u2,u3,u4,x_d,y_d,z_d,thrust_d,tau_x,tau_y,tau_z,saturated";
 

@@ -11,7 +11,7 @@ use quatcopter_plot::series::{
     active_window, column_segments, cumulative_rotation, decimate, segments, snapshot_indices,
     tracking_error,
 };
-use quatcopter_plot::{FIGURES, Annotations, PlotError, plot_all, read_log};
+use quatcopter_plot::{Annotations, FIGURES, PlotError, plot_all, read_log};
 
 const COLUMNS: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,omega1,omega2,omega3,omega4,u1,u2,u3,u4,x_d,y_d,z_d,yaw_d,vx_d,vy_d,vz_d,ax_d,ay_d,az_d,thrust_d,roll_d,pitch_d,qw_d,qx_d,qy_d,qz_d,wx_d,wy_d,wz_d,ex,ey,ez,tau_x,tau_y,tau_z,omega1_d,omega2_d,omega3_d,omega4_d,saturated";
 

@@ -1,7 +1,7 @@
 //! The keys of the scenario format, read off the raw (serde) structs.
 //!
 //! [`schema`] walks the `Deserialize` impls of every section's raw struct
-//! (the top-level tables, [`Sections`]) with a tracing deserializer that
+//! (the top-level tables, `Sections`) with a tracing deserializer that
 //! records each field's name, whether it is required and what kind of
 //! value it takes (`trace.rs`), so the set of keys the parser accepts is
 //! known from the code itself. It gives the unknown-key
