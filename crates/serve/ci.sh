@@ -8,7 +8,7 @@ mkdir -p target/ci
 
 # With the CLI in the selection, so the shared crates resolve the features
 # `cargo test --release` built them with and are not compiled again.
-cargo test --release -p quatcopter -p quatcopter-live -p quatcopter-serve
+cargo test --release -p quatcopter -p quatcopter-world -p quatcopter-serve
 cargo build --release -p quatcopter --features serve
 bash crates/serve/browser-test/run.sh target/release/quatcopter target/ci/live.png
 # A build without the feature says how to get it, with exit code 2.

@@ -7,14 +7,14 @@
 //! unchanged — faster than real time if asked, with nothing else installed.
 //!
 //! It is a protocol layer over the live session engine
-//! ([`quatcopter_live`]): what each mode flies is the live autopilot's; here
+//! ([`quatcopter_world`]): what each mode flies is the live autopilot's; here
 //! are the transports ([`link`]), telemetry ([`telemetry`]), commands and modes
 //! ([`commands`], [`px4`]), the mission ([`mission`], [`mission_service`])
 //! and parameter ([`params`], [`param_service`]) protocols, offboard
 //! setpoints ([`offboard`]). `docs/mavlink.md` is the user's guide.
 //!
 //! ```no_run
-//! use quatcopter_live::{Engine, Options, Session};
+//! use quatcopter_world::{Engine, Options, Session};
 //! use quatcopter_core::environment::geodetic::Origin;
 //! use quatcopter_mavlink::{Config, Endpoint, Vehicle, default_scenario};
 //! let session = Session::new("vehicle", default_scenario()).disarmed();

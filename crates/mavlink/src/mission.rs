@@ -29,7 +29,7 @@ use mavlink::dialects::common::{
     MISSION_ITEM_DATA, MISSION_ITEM_INT_DATA, MavCmd, MavFrame, MavMissionResult,
 };
 use nalgebra::Vector3;
-use quatcopter_live::MissionItem;
+use quatcopter_world::MissionItem;
 
 use quatcopter_core::environment::geodetic::{Geodetic, Origin, from_e7, to_e7};
 use quatcopter_core::math::frames;

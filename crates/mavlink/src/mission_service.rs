@@ -22,7 +22,7 @@ use mavlink::dialects::common::{
     MISSION_REQUEST_LIST_DATA, MavMessage, MavMissionResult, MavMissionType, MavSeverity,
 };
 use nalgebra::Vector3;
-use quatcopter_live::{Command, CommandError, Reply, mission::MAX_ITEMS};
+use quatcopter_world::{Command, CommandError, Reply, mission::MAX_ITEMS};
 
 use crate::mission::{self, Upload};
 use crate::protocol::{Ctx, From, Protocol};

@@ -27,7 +27,7 @@ use mavlink::dialects::common::{
     SET_POSITION_TARGET_LOCAL_NED_DATA,
 };
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
-use quatcopter_live::Setpoint;
+use quatcopter_world::Setpoint;
 
 use quatcopter_core::math::frames;
 

@@ -10,7 +10,7 @@ use mavlink::dialects::common::{
     MavMessage, MavParamType, MavSeverity, PARAM_REQUEST_READ_DATA, PARAM_SET_DATA,
     PARAM_VALUE_DATA,
 };
-use quatcopter_live::{Command, CommandError, Reply};
+use quatcopter_world::{Command, CommandError, Reply};
 
 use crate::params::{self, Entry};
 use crate::protocol::{Ctx, From, Protocol};
@@ -117,11 +117,11 @@ impl Protocol {
                 let own = self.own();
                 let entry = own.iter().find(|e| e.id == id).expect("an own parameter");
                 let ok = match params::decode(entry, m.param_value, m.param_type) {
-                    Ok(quatcopter_live::ParamValue::Choice(c)) => {
+                    Ok(quatcopter_world::ParamValue::Choice(c)) => {
                         self.dll_act = c.parse().unwrap_or(0);
                         Ok(())
                     }
-                    Ok(quatcopter_live::ParamValue::Number(v)) if v > 0.0 && v <= 3600.0 => {
+                    Ok(quatcopter_world::ParamValue::Number(v)) if v > 0.0 && v <= 3600.0 => {
                         self.dll_time = v;
                         Ok(())
                     }

@@ -21,7 +21,7 @@
 //! parameter is rounded.
 
 use mavlink::dialects::common::MavParamType;
-use quatcopter_live::{ParamValue, Parameter};
+use quatcopter_world::{ParamValue, Parameter};
 
 /// How a parameter's value travels.
 #[derive(Debug, Clone, PartialEq)]

@@ -35,7 +35,7 @@ use mavlink::dialects::common::{
     MISSION_ITEM_INT_DATA, MISSION_ITEM_REACHED_DATA, MavCmd, MavMessage, MavMissionType,
     MavParamType, MavResult, MavSeverity, MissionState, STATUSTEXT_DATA, TIMESYNC_DATA,
 };
-use quatcopter_live::{Command, CommandError, Handle, LandedState, Reply, Setpoint, Snapshot};
+use quatcopter_world::{Command, CommandError, Handle, LandedState, Reply, Setpoint, Snapshot};
 
 use crate::Endpoint;
 use crate::link::{Event, Inbox, Out, Peer};
@@ -469,7 +469,7 @@ impl Protocol {
         match r {
             Ok(sp) => {
                 self.setpoint = Some((sp, self.snap.time));
-                if let quatcopter_live::Mode::Offboard { .. } = self.snap.mode {
+                if let quatcopter_world::Mode::Offboard { .. } = self.snap.mode {
                     self.submit(
                         Command::Setpoint {
                             setpoint: sp,

@@ -18,7 +18,7 @@
 //! ```
 
 use mavlink::dialects::common::MavModeFlag;
-use quatcopter_live::Mode;
+use quatcopter_world::Mode;
 
 /// PX4's main modes.
 pub mod main {

@@ -1,12 +1,12 @@
 //! The vehicle: its links opened, its protocol thread started, over a
-//! running live session ([`quatcopter_live::Engine`]).
+//! running live session ([`quatcopter_world::Engine`]).
 
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::thread::JoinHandle;
 
-use quatcopter_live::Handle;
+use quatcopter_world::Handle;
 
 use crate::link::{self, Inbox};
 use crate::protocol::{Config, Protocol};

@@ -14,7 +14,7 @@ use mavlink::dialects::common::{
     MavState, PARAM_SET_DATA, PositionTargetTypemask, SET_ATTITUDE_TARGET_DATA,
     SET_POSITION_TARGET_LOCAL_NED_DATA,
 };
-use quatcopter_live::Pacing;
+use quatcopter_world::Pacing;
 use quatcopter_mavlink::px4::Px4Mode;
 use quatcopter_mavlink::telemetry::id;
 use rand::{Rng, SeedableRng};

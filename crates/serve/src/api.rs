@@ -2,12 +2,12 @@
 //! (`docs/live-api.md`): a request is a JSON object with a `command` (and
 //! an optional `id`, echoed back); the answer is `{"type": "reply", "ok":
 //! true, ...}` or `{"type": "reply", "ok": false, "error": {"command",
-//! "field", "message"}}`. Session commands are [`quatcopter_live::Command`];
+//! "field", "message"}}`. Session commands are [`quatcopter_world::Command`];
 //! the server adds `load_scenario`, `scenarios`, `scene` and `state`.
 
 use std::sync::Arc;
 
-use quatcopter_live::{Command, CommandError, Loaded, Reply};
+use quatcopter_world::{Command, CommandError, Loaded, Reply};
 use serde::Serialize;
 use serde_json::{Map, Value};
 

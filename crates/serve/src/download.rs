@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use quatcopter_core::environment::wind::WindConfig;
 use quatcopter_files::log::{LogWriter, columns};
 use quatcopter_files::replay::ReplayCollector;
-use quatcopter_live::Recording;
+use quatcopter_world::Recording;
 
 /// Whether the files have wind columns.
 fn with_wind(recording: &Recording) -> bool {

@@ -1,6 +1,6 @@
 //! # quatcopter-serve
 //!
-//! `quatcopter serve`: the live session ([`quatcopter_live`]) in a browser.
+//! `quatcopter serve`: the live session ([`quatcopter_world`]) in a browser.
 //! A local HTTP + WebSocket server (axum on tokio) that serves the page
 //! from the binary (the 3-D renderer of replay.html, fed live; strip
 //! charts; controls), streams snapshots at display rate to every viewer,
@@ -32,14 +32,14 @@ pub use server::{Config, ServeError, Server, serve, serve_with};
 /// Anything else, naming it.
 ///
 /// ```
-/// use quatcopter_live::Pacing;
+/// use quatcopter_world::Pacing;
 /// assert_eq!(quatcopter_serve::pacing("2").unwrap(), Pacing::RealTime { speed: 2.0 });
 /// assert_eq!(quatcopter_serve::pacing("fastest").unwrap(), Pacing::Fastest);
 /// assert!(quatcopter_serve::pacing("20").unwrap_err().contains("[0.1, 10]"));
 /// ```
-pub fn pacing(text: &str) -> Result<quatcopter_live::Pacing, String> {
-    use quatcopter_live::Pacing;
-    let (lo, hi) = quatcopter_live::command::SPEED_RANGE;
+pub fn pacing(text: &str) -> Result<quatcopter_world::Pacing, String> {
+    use quatcopter_world::Pacing;
+    let (lo, hi) = quatcopter_world::command::SPEED_RANGE;
     match text {
         "fastest" | "max" => Ok(Pacing::Fastest),
         "lockstep" => Ok(Pacing::Lockstep),

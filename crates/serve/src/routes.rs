@@ -13,7 +13,7 @@ use axum::extract::{DefaultBodyLimit, State, WebSocketUpgrade};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
-use quatcopter_live::{Command, Reply};
+use quatcopter_world::{Command, Reply};
 
 use crate::api::{self, MAX_REQUEST};
 use crate::assets;
@@ -95,7 +95,7 @@ async fn ws(State(state): State<Arc<AppState>>, upgrade: WebSocketUpgrade) -> Re
         .on_upgrade(move |socket| crate::ws::client(socket, state))
 }
 
-async fn recording(state: &AppState) -> Result<Box<quatcopter_live::Recording>, Response> {
+async fn recording(state: &AppState) -> Result<Box<quatcopter_world::Recording>, Response> {
     match api::request(state, Command::Recording).await {
         Ok(Reply::Recording(r)) => Ok(r),
         Ok(_) => Err((StatusCode::INTERNAL_SERVER_ERROR, "no recording").into_response()),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use axum::extract::ws::Utf8Bytes;
-use quatcopter_live::{Engine, Handle, Options, Pacing, Session};
+use quatcopter_world::{Engine, Handle, Options, Pacing, Session};
 use quatcopter_replay::{SceneObject, VehicleGeometry};
 use quatcopter_scenario::Scenario;
 use serde::Serialize;
@@ -105,10 +105,10 @@ struct Tagged<'a> {
     #[serde(rename = "type")]
     kind: &'static str,
     #[serde(flatten)]
-    snapshot: &'a quatcopter_live::Snapshot,
+    snapshot: &'a quatcopter_world::Snapshot,
 }
 
-fn frame(snapshot: &quatcopter_live::Snapshot) -> Frame {
+fn frame(snapshot: &quatcopter_world::Snapshot) -> Frame {
     let text = serde_json::to_string(&Tagged {
         kind: "snapshot",
         snapshot,

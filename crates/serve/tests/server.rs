@@ -9,7 +9,7 @@ use std::net::{IpAddr, Ipv4Addr, SocketAddr, TcpStream};
 use std::time::Duration;
 
 use futures_util::{SinkExt, StreamExt};
-use quatcopter_live::Pacing;
+use quatcopter_world::Pacing;
 use quatcopter_serve::{Config, Server};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_live::{Engine, Options, Pacing, Session};
+use quatcopter_world::{Engine, Options, Pacing, Session};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
 
 use crate::error::CliError;
@@ -171,7 +171,7 @@ pub fn for_serve(endpoints: &[String]) -> Result<super::Start, CliError> {
         .map(|e| e.parse::<Endpoint>().map_err(bad))
         .collect::<Result<_, _>>()?;
     let origin = home(None)?;
-    Ok(Box::new(move |live: &quatcopter_live::Handle| {
+    Ok(Box::new(move |live: &quatcopter_world::Handle| {
         if endpoints.is_empty() {
             return Ok(None);
         }

@@ -60,7 +60,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
 /// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
 #[cfg(feature = "serve")]
 pub type Start =
-    Box<dyn FnOnce(&quatcopter_live::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
+    Box<dyn FnOnce(&quatcopter_world::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
 
 /// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
 /// the vehicle on the served session.
@@ -73,7 +73,7 @@ pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
     #[cfg(not(feature = "mavlink"))]
     {
         if endpoints.is_empty() {
-            Ok(Box::new(|_: &quatcopter_live::Handle| Ok(None)))
+            Ok(Box::new(|_: &quatcopter_world::Handle| Ok(None)))
         } else {
             Err(CliError::Mavlink(
                 "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),

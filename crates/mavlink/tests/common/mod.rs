@@ -13,7 +13,7 @@ use mavlink::dialects::common::{
 use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_live::{Engine, Options, Pacing, Session};
+use quatcopter_world::{Engine, Options, Pacing, Session};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
 
 /// The vehicle's system id in the tests.

@@ -212,7 +212,7 @@ impl Engine {
             answered: Vec::new(),
         };
         let thread = std::thread::Builder::new()
-            .name("quatcopter-live".into())
+            .name("quatcopter-world".into())
             .spawn(move || worker.run())
             .map_err(|e| CommandError::refused("spawn", format!("no thread: {e}")))?;
         Ok(Self {

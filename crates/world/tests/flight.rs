@@ -1,9 +1,9 @@
-//! The automatic flight (`quatcopter_live::flight`): arming, take-off,
+//! The automatic flight (`quatcopter_world::flight`): arming, take-off,
 //! landing, return, missions and offboard setpoints, flown from the ground
 //! of `takeoff-circle-land` to known answers.
 
 use nalgebra::Vector3;
-use quatcopter_live::{
+use quatcopter_world::{
     Command, LandedState, MissionItem, Mode, ParamValue, Reply, Session, Setpoint,
 };
 
@@ -62,8 +62,8 @@ fn p(s: &Session) -> Vector3<f64> {
     s.run().state().position_i
 }
 
-fn view(s: &Session) -> quatcopter_live::FlightView {
-    s.snapshot(0, quatcopter_live::Pacing::Lockstep, false, None)
+fn view(s: &Session) -> quatcopter_world::FlightView {
+    s.snapshot(0, quatcopter_world::Pacing::Lockstep, false, None)
         .flight
 }
 

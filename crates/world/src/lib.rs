@@ -1,4 +1,4 @@
-//! # quatcopter-live
+//! # quatcopter-world
 //!
 //! The live session engine: one quatcopter simulation flown while clients
 //! watch and steer it — the browser page of `quatcopter serve`, scripts
@@ -17,7 +17,7 @@
 //!   semantics: a slow watcher drops frames, nothing queues up).
 //!
 //! ```
-//! use quatcopter_live::{Command, Engine, Options, Pacing, Reply, Session};
+//! use quatcopter_world::{Command, Engine, Options, Pacing, Reply, Session};
 //! # let text = r#"
 //! # [sim]
 //! # dt = 0.001

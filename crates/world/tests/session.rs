@@ -5,7 +5,7 @@
 use core::f64::consts::TAU;
 
 use quatcopter_core::sim::Sample;
-use quatcopter_live::{
+use quatcopter_world::{
     Command, Engine, Mode, Options, Pacing, ParamValue, Reply, Session, StickFrame,
 };
 
@@ -91,7 +91,7 @@ fn go_to_arrives_and_holds() {
     assert!(matches!(s.mode(), Mode::Hold { .. }), "{:?}", s.mode());
     let err = (position(&s) - nalgebra::Vector3::from(target)).norm();
     assert!(err < 0.02, "{err} m from the target");
-    let yaw = quatcopter_live::autopilot::heading(s.run().state());
+    let yaw = quatcopter_world::autopilot::heading(s.run().state());
     assert!((yaw - 1.0).abs() < 1e-3, "heading {yaw}");
 }
 
@@ -111,7 +111,7 @@ fn hold_stays_where_it_was() {
 fn velocity_mode_reaches_the_stick_velocity_then_lapses_to_hold() {
     let mut s = session(HOVER);
     fly(&mut s, 15.0);
-    let yaw0 = quatcopter_live::autopilot::heading(s.run().state());
+    let yaw0 = quatcopter_world::autopilot::heading(s.run().state());
     // 1 m/s ahead and a slow turn; eq. (9) with its velocity term alone
     // converges as exp(−K_vt t): after 10 s, e^{−7.5} of the step is left
     // (plus the lag of the turning direction).
@@ -128,7 +128,7 @@ fn velocity_mode_reaches_the_stick_velocity_then_lapses_to_hold() {
         fly(&mut s, 0.1);
     }
     let v = s.run().state().velocity_i;
-    let yaw = quatcopter_live::autopilot::heading(s.run().state());
+    let yaw = quatcopter_world::autopilot::heading(s.run().state());
     // The yaw trails ψ_d by ψ̇ K_vr / K_pr = 0.01 rad.
     assert!(
         (yaw - yaw0 - 0.49).abs() < 0.01,
@@ -152,7 +152,7 @@ fn loop_from_here_turns_once_about_body_x_and_recovers() {
     let Mode::Loop { recovery, .. } = *s.mode() else {
         panic!("{:?}", s.mode())
     };
-    let yaw = quatcopter_live::autopilot::heading(s.run().state());
+    let yaw = quatcopter_world::autopilot::heading(s.run().state());
     let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw)
         * nalgebra::Vector3::new(0.0, 14.0, 2.0);
     assert!((nalgebra::Vector3::from(recovery) - start - r).norm() < 1e-12);
@@ -384,8 +384,8 @@ fn bad_commands_name_what_is_wrong_and_change_nothing() {
         ),
         (
             Command::Push {
-                kind: quatcopter_live::PushKind::Torque,
-                frame: quatcopter_live::PushFrame::Body,
+                kind: quatcopter_world::PushKind::Torque,
+                frame: quatcopter_world::PushFrame::Body,
                 value: [1e6, 0.0, 0.0],
                 duration: 0.1,
             },
@@ -502,8 +502,8 @@ fn wind_gust_and_push_move_the_vehicle_and_the_wind_shows() {
     ok(
         &mut s,
         Command::Push {
-            kind: quatcopter_live::PushKind::Force,
-            frame: quatcopter_live::PushFrame::Inertial,
+            kind: quatcopter_world::PushKind::Force,
+            frame: quatcopter_world::PushFrame::Inertial,
             value: [10.0, 0.0, 0.0],
             duration: 0.1,
         },
@@ -600,8 +600,8 @@ fn engine_in_lockstep_applies_a_command_sent_behind_a_step_after_it() {
     // that step takes on the wall clock — so the flight is the one of a
     // session stepped by hand in the same order, bit for bit.
     let push = || Command::Push {
-        kind: quatcopter_live::PushKind::Force,
-        frame: quatcopter_live::PushFrame::Inertial,
+        kind: quatcopter_world::PushKind::Force,
+        frame: quatcopter_world::PushFrame::Inertial,
         value: [2.0, 0.0, 0.0],
         duration: 0.5,
     };
