@@ -2,12 +2,13 @@
 //!
 //! The collector keeps at most [`MAX_REPLAY_FRAMES`] frames, whatever the
 //! run's length: when it is full it keeps every other frame and from then on
-//! takes every second log sample (then every fourth, ...), so memory stays
+//! takes every second log sample (then every fourth, ...: the core's
+//! [`Halving`], which the live world's recording uses too), so memory stays
 //! bounded and the frames stay evenly spaced; the last sample is always
 //! kept. The page's title and `summary.json` (`replay_every`) say when
 //! frames were left out.
 
-use quatcopter_core::sim::Sample;
+use quatcopter_core::sim::{Halving, Sample};
 use quatcopter_core::trajectory::Trajectory;
 use quatcopter_replay::{Replay, VehicleGeometry};
 use quatcopter_scenario::{Scenario, SceneObject};
@@ -31,10 +32,7 @@ struct Frame {
 /// `every` samples once [`MAX_REPLAY_FRAMES`] is reached).
 pub struct ReplayCollector {
     replay: Replay,
-    frames: Vec<Frame>,
-    max_frames: usize,
-    every: u64,
-    seen: u64,
+    frames: Halving<Frame>,
     last: Option<Frame>,
     ghosts: Option<Vec<f64>>,
 }
@@ -103,7 +101,6 @@ impl ReplayCollector {
         rows: usize,
         max_frames: usize,
     ) -> Self {
-        let max_frames = max_frames.max(2);
         let (vehicle, objects) = scene(scenario);
         Self {
             replay: Replay {
@@ -118,10 +115,7 @@ impl ReplayCollector {
                 objects,
                 ghost_times: Vec::new(),
             },
-            frames: Vec::with_capacity(rows.min(max_frames)),
-            max_frames,
-            every: 1,
-            seen: 0,
+            frames: Halving::with_reserve(max_frames, rows),
             last: None,
             ghosts: paper_ghost_times(
                 scenario.simulation().trajectory(),
@@ -146,31 +140,14 @@ impl ReplayCollector {
             desired,
             wind: s.wind_i.map(Into::into),
         };
-        let index = self.seen;
-        self.seen += 1;
         self.last = Some(frame);
-        if !index.is_multiple_of(self.every) {
-            return;
-        }
-        if self.frames.len() == self.max_frames {
-            // Full: keep every other frame, take every other sample from now.
-            let mut i = 0;
-            self.frames.retain(|_| {
-                i += 1;
-                i % 2 == 1
-            });
-            self.every *= 2;
-            if !index.is_multiple_of(self.every) {
-                return;
-            }
-        }
-        self.frames.push(frame);
+        self.frames.push_with(|| frame);
     }
 
     /// One frame kept in the page for every `every` log samples (1: all).
     #[must_use]
     pub fn every(&self) -> u64 {
-        self.every
+        self.frames.stride()
     }
 
     /// Frames the page will hold.
@@ -178,10 +155,11 @@ impl ReplayCollector {
     pub fn frames(&self) -> usize {
         let last_kept = self.last.is_some_and(|l| {
             self.frames
+                .items()
                 .last()
                 .is_some_and(|f| f.time.to_bits() == l.time.to_bits())
         });
-        self.frames.len() + usize::from(!last_kept && self.last.is_some())
+        self.frames.items().len() + usize::from(!last_kept && self.last.is_some())
     }
 
     /// The page, or why it cannot be drawn, in words ([`describe`]).
@@ -198,24 +176,24 @@ impl ReplayCollector {
     /// # Errors
     /// The run cannot be drawn (a value beyond float32, ...).
     pub fn render(mut self) -> Result<String, quatcopter_replay::ReplayError> {
+        let every = self.frames.stride();
+        let mut frames = self.frames.into_items();
         if let Some(last) = self.last
-            && self
-                .frames
+            && frames
                 .last()
                 .is_none_or(|f| f.time.to_bits() != last.time.to_bits())
         {
-            self.frames.push(last);
+            frames.push(last);
         }
-        if self.every > 1 {
+        if every > 1 {
             self.replay.title = format!(
-                "{} (one frame every {} log rows: {} frames)",
+                "{} (one frame every {every} log rows: {} frames)",
                 self.replay.title,
-                self.every,
-                self.frames.len()
+                frames.len()
             );
         }
         let r = &mut self.replay;
-        for f in std::mem::take(&mut self.frames) {
+        for f in frames {
             r.time.push(f.time);
             r.position.push(f.position);
             r.attitude.push(f.attitude);

@@ -9,6 +9,7 @@
 
 mod controller;
 pub(crate) mod flight;
+mod halving;
 mod run;
 pub(crate) mod sensing;
 mod stepper;
@@ -17,6 +18,7 @@ mod summary;
 /// Also reachable here: the clock lives in [`crate::time`], the bottom layer.
 pub use crate::time::Clock;
 pub use controller::{Controller, ControllerChoice};
+pub use halving::Halving;
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Readings, Sensing, SensingRun};
 pub use stepper::Run;
