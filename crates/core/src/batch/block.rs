@@ -19,7 +19,9 @@ use crate::environment::wind::Wind;
 use crate::math::lanes::{LANES, Lanes, M, V};
 use crate::math::real::{Mask, PerLane, Real};
 use crate::math::vector::{norm, up_component};
-use crate::sim::flight::{Book, Flight, Pilot, Setup, Steering, outputs_finite, seconds};
+use crate::sim::flight::{
+    Book, Flight, Pilot, Setup, Steering, given_steering, outputs_finite, seconds,
+};
 use crate::sim::{Outcome, SensingRun, Status};
 use crate::trajectory::{Circle, Reference, Target, Trajectory, Yaw};
 
@@ -351,25 +353,11 @@ fn circle_target(circles: Option<(&Circle<V>, M)>, t: V) -> Target<V> {
     }
 }
 
-/// The steering of the motor voltages `u` (one per lane), applied as given
-/// (the flight clamps them) unless one is not finite.
+/// The steering of the motor voltages `u` (one per lane), packed into
+/// lanes ([`given_steering`]).
 #[inline(always)]
-#[allow(clippy::eq_op)] // `x − x`: 0 for finite x, NaN otherwise
 fn voltage_steering(u: [&Vector4<f64>; LANES]) -> Steering<V> {
-    let u: Vector4<V> = Vector4::from_fn(|r, _| V(core::array::from_fn(|i| u[i][r])));
-    let zero = V::splat(0.0);
-    let mut probe = zero;
-    for r in 0..4 {
-        probe += u[r] - u[r];
-    }
-    Steering {
-        voltages: u,
-        saturated: M::splat(false),
-        finite: probe.equals(zero),
-        position_d: Vector3::new(zero, zero, zero),
-        tracked: M::splat(false),
-        bounded: false,
-    }
+    given_steering(Vector4::from_fn(|r, _| V(core::array::from_fn(|i| u[i][r]))))
 }
 
 /// One step of every vehicle of `block`, block `k` of its batch, flown on

@@ -433,6 +433,30 @@ impl<T: Real> PerLane<T> for Loads<T> {
     }
 }
 
+/// The steering of motor voltages given from outside (one `U1..U4` per
+/// lane: a Python policy, a flight firmware): applied as given (the flight
+/// clamps them to `[0, 1]` and scales them by the rotors' health) unless
+/// one is not finite, which ends the lane's flight as a controller's would.
+/// No desired position: nothing is tracked, so nothing diverges. The one
+/// implementation for the batch's lanes and for [`crate::sim::Run`].
+#[inline(always)]
+#[allow(clippy::eq_op)] // `x − x`: 0 for finite x, NaN otherwise
+pub(crate) fn given_steering<T: Real>(voltages: Vector4<T>) -> Steering<T> {
+    let zero = T::splat(0.0);
+    let mut probe = zero;
+    for r in 0..4 {
+        probe += voltages[r] - voltages[r];
+    }
+    Steering {
+        voltages,
+        saturated: T::Mask::splat(false),
+        finite: probe.equals(zero),
+        position_d: Vector3::new(zero, zero, zero),
+        tracked: T::Mask::splat(false),
+        bounded: false,
+    }
+}
+
 /// Whether a controller's outputs are all finite, per lane: the thrust,
 /// the torque, the rotor-speed demand and the voltages.
 #[inline(always)]

@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 use nalgebra::{Vector3, Vector4};
 
 use super::Controller;
-use super::flight::{Book, Flight, Pilot, Setup, Steering, every, outputs_finite};
+use super::flight::{Book, Flight, Pilot, Setup, Steering, every, given_steering, outputs_finite};
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::sensing::SensingRun;
 use crate::control::{CascadeConfig, CascadeOutput, ControlOutput};
@@ -40,6 +40,8 @@ pub struct Run {
     reference: Reference,
     signals: Signals,
     control: OnceLock<ControlOutput>,
+    /// Motor inputs given from outside ([`Run::set_motor_inputs`]).
+    inputs: Option<Vector4<f64>>,
 }
 
 /// The controller's signals of the last control step, as it gave them.
@@ -66,6 +68,7 @@ impl Signals {
 /// What `Run` flies with: the controller, and the observer of the samples.
 struct Flyer<'a, O: Observer> {
     sim: &'a mut Simulation,
+    inputs: Option<&'a Vector4<f64>>,
     reference: &'a mut Reference,
     signals: &'a mut Signals,
     control: &'a mut OnceLock<ControlOutput>,
@@ -74,9 +77,25 @@ struct Flyer<'a, O: Observer> {
 
 impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     #[inline(always)]
+    fn every_tick(&self) -> bool {
+        self.inputs.is_some()
+    }
+
+    #[inline(always)]
     fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
-        *self.reference = self.sim.trajectory.reference(t);
         *self.control = OnceLock::new();
+        if let Some(u) = self.inputs {
+            // Flown from outside: the inputs as given, no controller.
+            let steering = given_steering(*u);
+            if steering.finite {
+                *self.signals = Signals::Output(ControlOutput {
+                    voltages: *u,
+                    ..ControlOutput::default()
+                });
+            }
+            return steering;
+        }
+        *self.reference = self.sim.trajectory.reference(t);
         let bounded = matches!(self.sim.controller, Controller::Preset(_));
         let (voltages, saturated, finite) = match &mut self.sim.controller {
             Controller::Preset(c) => {
@@ -160,6 +179,7 @@ impl Run {
             reference,
             signals: Signals::Output(ControlOutput::default()),
             control: OnceLock::new(),
+            inputs: None,
         }
     }
 
@@ -182,6 +202,7 @@ impl Run {
         }
         let mut flyer = Flyer {
             sim: &mut self.sim,
+            inputs: self.inputs.as_ref(),
             reference: &mut self.reference,
             signals: &mut self.signals,
             control: &mut self.control,
@@ -309,6 +330,49 @@ impl Run {
     /// from [`Run::time`] on).
     pub fn set_trajectory(&mut self, trajectory: Trajectory) {
         self.sim.trajectory = trajectory;
+    }
+
+    /// Flies the motor inputs `U1..U4` (normalised voltages) given from
+    /// outside — a Python policy, a flight firmware in the loop — from the
+    /// next tick on, at every tick and held until the next call, instead of
+    /// the controller (which stays, for when `None` hands the vehicle back
+    /// to it). As a controller's voltages they are clamped to `[0, 1]` and
+    /// scaled by the rotors' health; a non-finite one ends the run
+    /// (`nonfinite`). The reference is not flown meanwhile (nothing is
+    /// tracked, so nothing diverges).
+    ///
+    /// ```
+    /// # use quatcopter_core::control::CascadeConfig;
+    /// # use quatcopter_core::dynamics::State;
+    /// # use quatcopter_core::environment::Environment;
+    /// # use quatcopter_core::sim::{Clock, Simulation};
+    /// # use quatcopter_core::trajectory::{Hover, Trajectory};
+    /// # use quatcopter_core::vehicle::{Motor, RotorGeometry, Vehicle};
+    /// # use nalgebra::{Vector3, Vector4};
+    /// # let vehicle = Vehicle::new(1.0, Vector3::new(0.025, 0.025, 0.03),
+    /// #     RotorGeometry::new(0.17, 0.17, 5e-6, 1e-7).unwrap(),
+    /// #     Motor::from_time_constant(1000.0, 0.05).unwrap()).unwrap();
+    /// # let hover = Trajectory::Hover(Hover { position: Vector3::new(0.0, 0.0, 10.0), yaw: 0.0 });
+    /// # let sim = Simulation::new(vehicle.clone(), Environment::default(), CascadeConfig::paper(),
+    /// #     hover, Clock::new(0.001, 1.0, 100.0, None).unwrap(), 50.0, None).unwrap();
+    /// let mut run = sim.start(State::at_rest(Vector3::new(0.0, 0.0, 10.0), 0.0));
+    /// run.set_motor_inputs(Some(Vector4::zeros()));
+    /// for _ in 0..500 {
+    ///     run.step(&mut ());
+    /// }
+    /// // Motors off (and at rest to begin with): free fall, ½ g t² in 0.5 s.
+    /// let z = run.state().position_i.z;
+    /// assert!((z - (10.0 - 0.5 * 9.81 * 0.25)).abs() < 1e-6, "{z}");
+    /// assert_eq!(run.control().voltages, Vector4::zeros());
+    /// ```
+    pub fn set_motor_inputs(&mut self, inputs: Option<Vector4<f64>>) {
+        self.inputs = inputs;
+    }
+
+    /// The motor inputs given from outside, when the run flies them.
+    #[must_use]
+    pub fn motor_inputs(&self) -> Option<&Vector4<f64>> {
+        self.inputs.as_ref()
     }
 
     /// Flies the preset cascade with `config` from the next control tick.
