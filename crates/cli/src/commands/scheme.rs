@@ -28,10 +28,12 @@ pub fn scheme(scenario: &str, out: Option<&Path>) -> Result<ExitCode, CliError> 
             let scheme = Scheme::build(&spec).map_err(|e| {
                 CliError::NotAScheme(format!("{}: the preset as a scheme: {e}", source.label))
             })?;
-            (
-                scheme,
-                " (the preset cascade, drawn as the scheme that computes the same)",
-            )
+            let note = if cascade.config().limits.is_some() {
+                " (the preset cascade drawn as a scheme, without its [controller.limits]: no block computes them yet)"
+            } else {
+                " (the preset cascade, drawn as the scheme that computes the same)"
+            };
+            (scheme, note)
         }
     };
     let scheme = &scheme;

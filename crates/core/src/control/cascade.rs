@@ -4,9 +4,11 @@ use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
 use super::actuator::motor_voltages;
 use super::attitude::error_of;
+use super::limits::LimitLaw;
 use super::{
-    Allocation, AttitudeError, Gains, Mixer, Tilt, acceleration_command, attitude_torque,
-    tilt_attitude, velocity_command,
+    Allocation, AttitudeError, Gains, Mixer, PositionLimits, SpeedLimits, ThrustLimits, Tilt,
+    acceleration_command, attitude_torque, limit_thrust, tilt_attitude, velocity_command,
+    velocity_setpoint,
 };
 use crate::dynamics::State;
 use crate::environment::Environment;
@@ -31,12 +33,17 @@ pub struct CascadeConfig {
     pub acceleration_feedforward: bool,
     /// What the mixer does at the rotor limits.
     pub allocation: Allocation,
+    /// A real vehicle's position-control limits (PX4's: a tilt limit,
+    /// vertical thrust first, bounded speeds towards a far setpoint;
+    /// [`crate::control::limits`]) between eq. (9) and eqs. (10)–(12);
+    /// `None` (the paper's) flies eq. (9) unbounded.
+    pub limits: Option<PositionLimits>,
 }
 
 impl CascadeConfig {
     /// The paper's gains: `K_pr = 100, K_vr = 20, K_pt = 0.2, K_vt = 0.75` on
     /// every axis, `k_m = 100` 1/s, geodesic error, no feedforward, clamping
-    /// mixer.
+    /// mixer, no limits.
     #[must_use]
     pub fn paper() -> Self {
         Self {
@@ -46,6 +53,7 @@ impl CascadeConfig {
             attitude_error: AttitudeError::Geodesic,
             acceleration_feedforward: false,
             allocation: Allocation::Clamp,
+            limits: None,
         }
     }
 }
@@ -92,6 +100,9 @@ impl Cascade {
     #[must_use]
     pub fn new(config: CascadeConfig, vehicle: &Vehicle, environment: &Environment) -> Self {
         let motor = vehicle.motor();
+        let full_thrust = 4.0 * vehicle.rotors().thrust_coefficient() * motor.max_speed().powi(2);
+        // Off, the law's limits are never read (`limited` is false).
+        let limits = config.limits.unwrap_or_else(PositionLimits::px4);
         Self {
             config,
             law: CascadeLaw {
@@ -105,6 +116,11 @@ impl Cascade {
                 mixer: Mixer::new(*vehicle.rotors(), motor.max_speed(), config.allocation),
                 feedforward: config.acceleration_feedforward,
                 paper_error: config.attitude_error == AttitudeError::Paper,
+                limited: config.limits.is_some(),
+                limits: LimitLaw {
+                    speeds: SpeedLimits::of(&limits),
+                    thrust: ThrustLimits::of(&limits, full_thrust, vehicle.mass()),
+                },
             },
         }
     }
@@ -182,6 +198,9 @@ pub(crate) struct CascadeLaw<T: Real> {
     mixer: Mixer<T>,
     feedforward: T::Mask,
     paper_error: T::Mask,
+    /// Whether the position-control limits fly (`limits`).
+    limited: T::Mask,
+    limits: LimitLaw<T>,
 }
 
 lanes_fields!(CascadeLaw {
@@ -194,7 +213,9 @@ lanes_fields!(CascadeLaw {
     inertia,
     mixer,
     feedforward,
-    paper_error
+    paper_error,
+    limited,
+    limits
 });
 
 /// What the cascade asks of attitude control, from a path or a schedule.
@@ -331,6 +352,30 @@ impl<T: Real> CascadeLaw<T> {
                 self.feedforward,
             );
             a = select(target.velocity_only, only, a);
+        }
+        if self.limited.any() {
+            // Eq. (9) as a velocity loop with the speeds bounded, then the
+            // thrust kept within the tilt and the rotors, vertical first.
+            let v_sp = velocity_setpoint(
+                &self.position_gains,
+                &state.position_i,
+                p,
+                target.velocity_only,
+                &self.limits.speeds,
+            );
+            let via = VelocityPoint {
+                velocity: v_sp,
+                acceleration: p.acceleration,
+                yaw: p.yaw,
+            };
+            let bounded = velocity_command(
+                &self.position_gains,
+                &state.velocity_i,
+                &via,
+                self.feedforward,
+            );
+            let bounded = limit_thrust(&bounded, self.gravity, &self.limits.thrust);
+            a = select(self.limited, bounded, a);
         }
         let (tilt, q) = tilt_attitude(&a, p.yaw, self.mass, self.gravity);
         Demand {

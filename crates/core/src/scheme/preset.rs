@@ -30,7 +30,8 @@ fn wire(from: &str, to: &str) -> Wire {
 
 /// The scheme of `config`'s cascade for `vehicle` in `environment`; built,
 /// it computes what [`crate::control::Cascade::compute`] computes, bit for
-/// bit (`tests/scheme.rs`).
+/// bit (`tests/scheme.rs`), for a cascade without position-control limits
+/// ([`CascadeConfig::limits`]: no block computes them; they are left out).
 #[must_use]
 pub fn cascade_spec(
     config: &CascadeConfig,

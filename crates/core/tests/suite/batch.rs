@@ -14,7 +14,7 @@ use quatcopter_core::batch::{Batch, BatchError, Kernel, LANES, VehicleSpec, Vehi
 use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, Gains};
 use quatcopter_core::dynamics::{Input, State, derivative, rk4_step};
 use quatcopter_core::environment::Environment;
-use quatcopter_core::sim::{Clock, Outcome, Sample, Simulation, Status};
+use quatcopter_core::sim::{Clock, Controller, Outcome, Sample, Simulation, Status};
 use quatcopter_core::trajectory::{
     Circle, Hover, LoopManeuver, Trajectory, Waypoint, Waypoints, Yaw,
 };
@@ -645,4 +645,64 @@ fn reset_clears_the_statistics() {
     for v in [1, 4] {
         assert_eq!(batch.summary(v), fresh.summary(v), "vehicle {v}");
     }
+}
+
+/// The position-control limits ([`CascadeConfig::limits`]) are the same law
+/// in the batch's lanes as alone: some vehicles with them, some without, far
+/// setpoints (the speed bound), steep ones (the tilt limit) and a climb at
+/// the thrust limit, every state bit for bit.
+#[test]
+fn position_limits_fly_in_the_batch_as_they_do_alone() {
+    use quatcopter_core::control::PositionLimits;
+    let fleet = fleet();
+    let limits = PositionLimits {
+        tilt: 0.5,
+        speed_horizontal: 3.0,
+        speed_up: 2.0,
+        speed_down: 1.0,
+        thrust_max: 0.8,
+        thrust_min: 0.1,
+    };
+    let mut flown = Vec::new();
+    for (i, (sim, s)) in fleet.into_iter().enumerate() {
+        // Far from every start: 20 m across, 8 m up or down.
+        let far = Trajectory::Hover(Hover {
+            position: s.position_i + Vector3::new(20.0, -15.0, if i % 2 == 0 { 8.0 } else { -1.5 }),
+            yaw: 0.3,
+        });
+        let Controller::Preset(c) = sim.controller() else {
+            unreachable!("the fleet flies the preset")
+        };
+        let mut config = *c.config();
+        // Every other vehicle with limits; the loop (4) keeps its schedule.
+        if i % 2 == 1 || i == 8 {
+            config.limits = Some(limits);
+        }
+        let trajectory = if i == 4 { sim.trajectory().clone() } else { far };
+        flown.push((
+            simulation(sim.vehicle().clone(), sim.environment().clone(), config, trajectory),
+            s,
+        ));
+    }
+    let mut batch = Batch::new(DT, &specs(&flown)).unwrap();
+    let alone: Vec<_> = flown.iter().map(|(s, x)| scalar_samples(s, *x)).collect();
+    for k in 0..=(STEPS / EVERY) as usize {
+        for (v, (samples, _)) in alone.iter().enumerate() {
+            assert_close(&batch.state(v), &samples[k], &format!("vehicle {v} at step {k}"));
+        }
+        if k < (STEPS / EVERY) as usize {
+            batch.run(EVERY);
+        }
+    }
+    // And the limits flew: a limited vehicle's speed stayed near its bound
+    // (the velocity loop's overshoot), an unlimited one's did not.
+    let mut peak = [0.0_f64; 2];
+    let mut b = Batch::new(DT, &specs(&flown)).unwrap();
+    for _ in 0..(STEPS / 10) {
+        b.run(10);
+        peak[0] = peak[0].max(b.state(1).velocity_i.xy().norm());
+        peak[1] = peak[1].max(b.state(0).velocity_i.xy().norm());
+    }
+    assert!(peak[0] < 3.3, "limited: {}", peak[0]);
+    assert!(peak[1] > 3.5, "unlimited: {}", peak[1]);
 }

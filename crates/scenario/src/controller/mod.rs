@@ -5,7 +5,9 @@ pub mod scheme;
 
 pub use scheme::{KINDS as SCHEME_BLOCK_KINDS, RawBlock, RawScheme, RawWire};
 
-use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, Gains as CoreGains};
+use quatcopter_core::control::{
+    Allocation, AttitudeError, CascadeConfig, Gains as CoreGains, PositionLimits,
+};
 use quatcopter_core::environment::Environment;
 use quatcopter_core::nalgebra::Vector3;
 use quatcopter_core::sim::{Clock, ControllerChoice};
@@ -42,6 +44,10 @@ pub struct RawController {
     /// Control rate, Hz (default: every physics step).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
+    /// `[controller.limits]`: a real vehicle's position-control limits
+    /// (PX4's), between eq. (9) and eqs. (10)–(12); none without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<RawLimits>,
     /// A block-diagram scheme instead of the preset cascade (whose keys
     /// above it then ignores).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -59,6 +65,79 @@ pub struct RawGains {
     /// Derivative gain, per axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kv: Option<Axes>,
+}
+
+/// `[controller.limits]` as the file gives it; each key defaults to PX4's
+/// ([`PositionLimits::px4`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLimits {
+    /// The most the thrust tilts from the vertical, rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tilt: Option<f64>,
+    /// The horizontal speed asked for at most, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_horizontal: Option<f64>,
+    /// The climb speed asked for at most, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_up: Option<f64>,
+    /// The descent speed asked for at most, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_down: Option<f64>,
+    /// The most collective thrust, × full thrust.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_max: Option<f64>,
+    /// The least collective thrust, × full thrust.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_min: Option<f64>,
+}
+
+/// `[controller.limits]`, resolved.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ControlLimits {
+    /// rad.
+    pub tilt: f64,
+    /// m/s.
+    pub speed_horizontal: f64,
+    /// m/s.
+    pub speed_up: f64,
+    /// m/s.
+    pub speed_down: f64,
+    /// × full thrust.
+    pub thrust_max: f64,
+    /// × full thrust.
+    pub thrust_min: f64,
+}
+
+impl From<ControlLimits> for PositionLimits {
+    fn from(l: ControlLimits) -> Self {
+        Self {
+            tilt: l.tilt,
+            speed_horizontal: l.speed_horizontal,
+            speed_up: l.speed_up,
+            speed_down: l.speed_down,
+            thrust_max: l.thrust_max,
+            thrust_min: l.thrust_min,
+        }
+    }
+}
+
+/// `[controller.limits]` resolved: PX4's defaults for what it leaves out,
+/// each checked (the core's ranges, named by their keys).
+fn limits(raw: &RawLimits, cx: &Ctx<'_>) -> Result<ControlLimits, ScenarioError> {
+    let px4 = PositionLimits::px4();
+    let l = ControlLimits {
+        tilt: raw.tilt.unwrap_or(px4.tilt),
+        speed_horizontal: raw.speed_horizontal.unwrap_or(px4.speed_horizontal),
+        speed_up: raw.speed_up.unwrap_or(px4.speed_up),
+        speed_down: raw.speed_down.unwrap_or(px4.speed_down),
+        thrust_max: raw.thrust_max.unwrap_or(px4.thrust_max),
+        thrust_min: raw.thrust_min.unwrap_or(px4.thrust_min),
+    };
+    PositionLimits::from(l)
+        .check()
+        .map_err(|e| cx.param("controller.limits", e))?;
+    Ok(l)
 }
 
 /// `controller.attitude_error`.
@@ -97,6 +176,9 @@ pub struct Controller {
     /// Hz; `None`: every physics step.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
+    /// The position-control limits, when the cascade flies with them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<ControlLimits>,
     /// `K_pt, K_vt`.
     pub position_gains: Gains,
     /// `K_pr, K_vr`.
@@ -174,6 +256,7 @@ pub(crate) fn resolve(
         acceleration_feedforward: c.acceleration_feedforward.unwrap_or(false),
         allocation: c.allocation.unwrap_or_default(),
         rate: c.rate,
+        limits: c.limits.as_ref().map(|l| limits(l, cx)).transpose()?,
         scheme: c.scheme,
     })
 }
@@ -210,6 +293,7 @@ pub(crate) fn build(
             AllocationName::Clamp => Allocation::Clamp,
             AllocationName::Prioritized => Allocation::Prioritized,
         },
+        limits: c.limits.map(PositionLimits::from),
     };
     Ok(ControllerChoice::Preset(config))
 }

@@ -188,7 +188,7 @@ fn with_every_table(kind: Option<&str>) -> quatcopter_scenario::Scenario {
         "\n[sensors]\n[sensors.position]\n[sensors.barometer]\n[sensors.magnetometer]\n\
          [wind]\n[wind.dryden]\nwind_speed_6m = 1.0\n\
          [[wind.gust]]\nstart = 0.0\nduration = 1.0\namplitude = [1.0, 0.0, 0.0]\n\
-         [aero]\n[ground]\n\
+         [aero]\n[ground]\n[controller.limits]\n\
          [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n",
     );
     if kind != Some("loop") {
