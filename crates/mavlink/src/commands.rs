@@ -24,7 +24,7 @@ use mavlink::dialects::common::{
     MavMessage, MavModeFlag, MavResult, MavSeverity, SET_MODE_DATA,
 };
 use nalgebra::Vector3;
-use quatcopter_world::{Command, CommandError, Mode, ParamValue, Reply};
+use quatcopter_world::{Command, CommandError, FlightMode as Mode, ParamValue, Reply};
 
 use crate::protocol::{Ctx, From, Protocol, Then};
 use crate::px4::Px4Mode;

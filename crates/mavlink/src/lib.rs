@@ -14,11 +14,10 @@
 //! setpoints ([`offboard`]). `docs/mavlink.md` is the user's guide.
 //!
 //! ```no_run
-//! use quatcopter_world::{Engine, Options, Session};
+//! use quatcopter_world::{Engine, Options, World};
 //! use quatcopter_core::environment::geodetic::Origin;
-//! use quatcopter_mavlink::{Config, Endpoint, Vehicle, default_scenario};
-//! let session = Session::new("vehicle", default_scenario()).disarmed();
-//! let engine = Engine::spawn(session, Options::default()).unwrap();
+//! use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+//! let engine = Engine::spawn(World::default_vehicle(), Options::default()).unwrap();
 //! let home = Origin::PX4_SITL;
 //! let vehicle = Vehicle::start(
 //!     engine.handle(),
@@ -55,17 +54,6 @@ pub use endpoint::Endpoint;
 pub use protocol::Config;
 pub use vehicle::Vehicle;
 
-/// The vehicle flown when no scenario is given (`vehicle.toml`): PX4 SIH's
-/// generic 1 kg quad-X at rest on the ground at the origin, ground contact
-/// on, position gains critically damped at 1 rad/s.
-pub const DEFAULT_SCENARIO: &str = include_str!("../vehicle.toml");
-
-/// [`DEFAULT_SCENARIO`], parsed.
-///
-/// # Panics
-/// Never: a test parses it.
-#[must_use]
-pub fn default_scenario() -> quatcopter_scenario::Scenario {
-    quatcopter_scenario::parse(DEFAULT_SCENARIO, "vehicle.toml")
-        .expect("the default vehicle parses")
-}
+/// The vehicle flown when no scenario is given: the world's default vehicle
+/// (`quatcopter_world::start`), by its former name here.
+pub use quatcopter_world::start::{DEFAULT_VEHICLE as DEFAULT_SCENARIO, default_vehicle as default_scenario};

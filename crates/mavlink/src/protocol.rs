@@ -469,7 +469,7 @@ impl Protocol {
         match r {
             Ok(sp) => {
                 self.setpoint = Some((sp, self.snap.time));
-                if let quatcopter_world::Mode::Offboard { .. } = self.snap.mode {
+                if let quatcopter_world::FlightMode::Offboard { .. } = self.snap.mode {
                     self.submit(
                         Command::Setpoint {
                             setpoint: sp,

@@ -18,7 +18,7 @@
 //! ```
 
 use mavlink::dialects::common::MavModeFlag;
-use quatcopter_world::Mode;
+use quatcopter_world::FlightMode as Mode;
 
 /// PX4's main modes.
 pub mod main {
@@ -171,7 +171,7 @@ impl Px4Mode {
                 _ => Self::Hold,
             },
             Mode::Velocity { .. } => Self::Position,
-            Mode::Loop { .. } => Self::Acro,
+            Mode::Loop { .. } | Mode::Outside => Self::Acro,
             Mode::Scenario | Mode::Mission { .. } => Self::Mission,
             Mode::Takeoff { .. } => Self::Takeoff,
             Mode::Land { .. } => Self::Land,

@@ -31,7 +31,7 @@ use mavlink::dialects::common::{
     SYSTEM_TIME_DATA, VFR_HUD_DATA,
 };
 use nalgebra::{UnitQuaternion, Vector3};
-use quatcopter_world::{LandedState, Mode, Snapshot};
+use quatcopter_world::{FlightMode as Mode, LandedState, Snapshot};
 
 use crate::px4::Px4Mode;
 use quatcopter_core::environment::geodetic::{Origin, to_e7};

@@ -2,12 +2,14 @@
 //! (`docs/live-api.md`): a request is a JSON object with a `command` (and
 //! an optional `id`, echoed back); the answer is `{"type": "reply", "ok":
 //! true, ...}` or `{"type": "reply", "ok": false, "error": {"command",
-//! "field", "message"}}`. Session commands are [`quatcopter_world::Command`];
-//! the server adds `load_scenario`, `scenarios`, `scene` and `state`.
+//! "field", "message"}}`. World commands are [`quatcopter_world::Command`],
+//! for the first vehicle unless the request names another (`"vehicle"`: an
+//! index or a name); the server adds `load_scenario`, `scenarios`, `scene`
+//! and `state`.
 
 use std::sync::Arc;
 
-use quatcopter_world::{Command, CommandError, Loaded, Reply};
+use quatcopter_world::{Command, CommandError, Loaded, Reply, VehicleKey};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
@@ -77,18 +79,30 @@ fn bad(message: impl Into<String>) -> CommandError {
     CommandError::new("", "request", message)
 }
 
-/// Sends `command` to the session and waits (asynchronously) for its reply.
+/// Sends `command` to the world (for the first vehicle) and waits
+/// (asynchronously) for its reply.
 pub async fn request(state: &AppState, command: Command) -> Result<Reply, CommandError> {
+    request_to(state, VehicleKey::default(), command).await
+}
+
+/// Sends `command` for the vehicle `vehicle` names and waits
+/// (asynchronously) for its reply.
+pub async fn request_to(
+    state: &AppState,
+    vehicle: VehicleKey,
+    command: Command,
+) -> Result<Reply, CommandError> {
     let name = command.name();
     let (tx, rx) = tokio::sync::oneshot::channel();
-    state.live.submit(
+    state.live.submit_to(
+        vehicle,
         command,
         Box::new(move |r| {
             let _ = tx.send(r);
         }),
     );
     rx.await
-        .unwrap_or_else(|_| Err(CommandError::refused(name, "the session has stopped")))
+        .unwrap_or_else(|_| Err(CommandError::refused(name, "the world has stopped")))
 }
 
 /// Answers one request given as JSON text.
@@ -119,6 +133,22 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
             bad(r#"has no "command" (a string such as "pause", "go_to", "load_scenario")"#),
         );
     };
+    let vehicle = match map.remove("vehicle") {
+        None => VehicleKey::default(),
+        Some(v) => match serde_json::from_value::<VehicleKey>(v) {
+            Ok(k) => k,
+            Err(_) => {
+                return Answer::error(
+                    id,
+                    CommandError::new(
+                        &name,
+                        "vehicle",
+                        "must be a vehicle's index (0: the first) or its name",
+                    ),
+                );
+            }
+        },
+    };
     match name.as_str() {
         "scenarios" => Answer::value(
             id,
@@ -138,10 +168,10 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
             "scene",
             serde_json::to_value(&*state.scene()).unwrap_or(Value::Null),
         ),
-        "load_scenario" => load(state, id, &map).await,
+        "load_scenario" => load(state, id, vehicle, &map).await,
         _ => match serde_json::from_value::<Command>(Value::Object(map)) {
             Err(e) => Answer::error(id, CommandError::new(&name, "request", e.to_string())),
-            Ok(command) => match request(state, command).await {
+            Ok(command) => match request_to(state, vehicle, command).await {
                 Ok(reply) => Answer {
                     kind: "reply",
                     id,
@@ -154,7 +184,12 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
     }
 }
 
-async fn load(state: &Arc<AppState>, id: Option<Value>, map: &Map<String, Value>) -> Answer {
+async fn load(
+    state: &Arc<AppState>,
+    id: Option<Value>,
+    vehicle: VehicleKey,
+    map: &Map<String, Value>,
+) -> Answer {
     const C: &str = "load_scenario";
     if let Some(k) = map.keys().find(|k| *k != "command" && *k != "name") {
         return Answer::error(
@@ -181,8 +216,9 @@ async fn load(state: &Arc<AppState>, id: Option<Value>, map: &Map<String, Value>
         Err(e) => return Answer::error(id, CommandError::refused(C, e.to_string())),
     };
     state.set_scene(Scene::new(&name, &scenario));
-    match request(
+    match request_to(
         state,
+        vehicle,
         Command::Load(Box::new(Loaded {
             name: name.clone(),
             scenario,

@@ -1,6 +1,6 @@
 //! # quatcopter-serve
 //!
-//! `quatcopter serve`: the live session ([`quatcopter_world`]) in a browser.
+//! `quatcopter serve`: the world ([`quatcopter_world`]) live in a browser.
 //! A local HTTP + WebSocket server (axum on tokio) that serves the page
 //! from the binary (the 3-D renderer of replay.html, fed live; strip
 //! charts; controls), streams snapshots at display rate to every viewer,
@@ -23,31 +23,4 @@ mod routes;
 pub mod server;
 pub mod ws;
 
-pub use server::{Config, ServeError, Server, serve, serve_with};
-
-/// Reads a `--speed`: a number in [0.1, 10] (real time × it), `fastest` or
-/// `lockstep`.
-///
-/// # Errors
-/// Anything else, naming it.
-///
-/// ```
-/// use quatcopter_world::Pacing;
-/// assert_eq!(quatcopter_serve::pacing("2").unwrap(), Pacing::RealTime { speed: 2.0 });
-/// assert_eq!(quatcopter_serve::pacing("fastest").unwrap(), Pacing::Fastest);
-/// assert!(quatcopter_serve::pacing("20").unwrap_err().contains("[0.1, 10]"));
-/// ```
-pub fn pacing(text: &str) -> Result<quatcopter_world::Pacing, String> {
-    use quatcopter_world::Pacing;
-    let (lo, hi) = quatcopter_world::command::SPEED_RANGE;
-    match text {
-        "fastest" | "max" => Ok(Pacing::Fastest),
-        "lockstep" => Ok(Pacing::Lockstep),
-        _ => match text.parse::<f64>() {
-            Ok(s) if s.is_finite() && (lo..=hi).contains(&s) => Ok(Pacing::RealTime { speed: s }),
-            _ => Err(format!(
-                "--speed `{text}`: expected a number in [{lo}, {hi}] (× real time), `fastest` or `lockstep`"
-            )),
-        },
-    }
-}
+pub use server::{Config, Listening, ServeError, Server, serve_with};

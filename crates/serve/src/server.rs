@@ -1,12 +1,12 @@
-//! The server: one live session, its catalog, the routes, started on a
-//! tokio runtime.
+//! The server: one world, its catalog, the routes, started on a tokio
+//! runtime.
 
 use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use axum::extract::ws::Utf8Bytes;
-use quatcopter_world::{Engine, Handle, Options, Pacing, Session};
+use quatcopter_world::{Engine, Handle, Options, Pacing, World};
 use quatcopter_replay::{SceneObject, VehicleGeometry};
 use quatcopter_scenario::Scenario;
 use serde::Serialize;
@@ -17,8 +17,9 @@ use crate::catalog::Catalog;
 /// How `quatcopter serve` starts.
 #[derive(Debug, Clone)]
 pub struct Config {
-    /// The first scenario: its name (as the catalog lists it) and itself.
-    pub scenario: (String, Scenario),
+    /// The world flown first (its first vehicle's scenario named as the
+    /// catalog lists it).
+    pub world: World,
     /// Folders whose `.toml` files the scenario picker offers.
     pub folders: Vec<PathBuf>,
     /// Address to listen on (loopback unless asked).
@@ -78,7 +79,7 @@ pub struct Frame {
 
 /// What every route shares.
 pub struct AppState {
-    /// The session.
+    /// The world.
     pub live: Handle,
     /// Scenarios on offer.
     pub catalog: Catalog,
@@ -126,18 +127,16 @@ pub enum ServeError {
     /// A scenario folder.
     #[error(transparent)]
     Folder(#[from] crate::catalog::FolderError),
-    /// The session.
+    /// The world, or what was started on it.
     #[error("{0}")]
-    Session(String),
+    World(String),
     /// The address.
-    #[error("cannot listen on {addr}: {source}{hint}")]
+    #[error("cannot listen on {addr}: {source}")]
     Bind {
         /// The address.
         addr: SocketAddr,
-        /// The OS's reason.
+        /// The OS's reason (`AddrInUse`: another server has it).
         source: std::io::Error,
-        /// What to try.
-        hint: &'static str,
     },
     /// The runtime or the listener.
     #[error("server: {0}")]
@@ -148,29 +147,28 @@ pub enum ServeError {
 pub struct Server {
     /// Where it listens.
     pub addr: SocketAddr,
-    /// Its shared state (the session's handle, for tests).
+    /// Its shared state (the world's handle, for tests).
     pub state: Arc<AppState>,
     listener: tokio::net::TcpListener,
 }
 
 impl Server {
-    /// Starts the session and binds the address (nothing is served until
+    /// Starts the world and binds the address (nothing is served until
     /// [`Server::run`]).
     ///
     /// # Errors
     /// An unreadable folder, a bad speed, an address that cannot be bound.
     pub async fn bind(config: Config) -> Result<Self, ServeError> {
         let catalog = Catalog::new(&config.folders)?;
-        let (name, scenario) = config.scenario;
-        let scene = Scene::new(&name, &scenario);
+        let scene = Scene::new(config.world.name(), config.world.scenario());
         let engine = Engine::spawn(
-            Session::new(&name, scenario),
+            config.world,
             Options {
                 pacing: config.pacing,
                 ..Options::default()
             },
         )
-        .map_err(|e| ServeError::Session(e.to_string()))?;
+        .map_err(|e| ServeError::World(e.to_string()))?;
         let live = engine.handle();
         let (tx, frames) = watch::channel(frame(&live.latest()));
         live.subscribe(Box::new(move |s| {
@@ -179,15 +177,7 @@ impl Server {
         let addr = SocketAddr::new(config.bind, config.port);
         let listener = tokio::net::TcpListener::bind(addr)
             .await
-            .map_err(|source| ServeError::Bind {
-                addr,
-                hint: if source.kind() == std::io::ErrorKind::AddrInUse {
-                    " (another server has it: pick another --port, or --port 0 for any free one)"
-                } else {
-                    ""
-                },
-                source,
-            })?;
+            .map_err(|source| ServeError::Bind { addr, source })?;
         let addr = listener.local_addr()?;
         Ok(Self {
             addr,
@@ -213,56 +203,64 @@ impl Server {
     }
 }
 
-/// `quatcopter serve`: binds, prints where, serves until the process ends.
-///
-/// # Errors
-/// What [`Server::bind`] reports.
-pub fn serve(config: Config) -> Result<(), ServeError> {
-    serve_with(config, |_| Ok(()))
+/// What a front end learns once the server listens: where, and the world
+/// (to start another front end on it, as `--mavlink` starts a MAVLink
+/// vehicle).
+#[derive(Debug)]
+pub struct Listening<'a> {
+    /// The address bound.
+    pub addr: SocketAddr,
+    /// The page's address (`http://HOST:PORT/`).
+    pub url: String,
+    /// Whether only this machine can reach it.
+    pub loopback: bool,
+    /// The first vehicle's scenario.
+    pub scenario: &'a str,
+    /// The world.
+    pub live: &'a Handle,
 }
 
-/// [`serve`], with `start` called on the session once it runs (another
-/// front end on the same session, as `--mavlink` starts a MAVLink vehicle);
-/// what it returns is kept while the server serves.
+/// The page's address for a server bound to `addr`.
+fn url(addr: SocketAddr) -> String {
+    let host = if addr.ip().is_unspecified() {
+        "127.0.0.1".to_owned()
+    } else {
+        addr.ip().to_string()
+    };
+    let host = if host.contains(':') {
+        format!("[{host}]")
+    } else {
+        host
+    };
+    format!("http://{host}:{}/", addr.port())
+}
+
+/// Serves `config` until the process ends: binds, calls `started` once it
+/// listens (what it returns is kept while the server serves), then serves.
+/// Nothing is printed here: `started` says where, if its front end prints.
 ///
 /// # Errors
-/// What [`Server::bind`] reports, or `start`'s error.
+/// What [`Server::bind`] reports, or `started`'s error.
 pub fn serve_with<T>(
     config: Config,
-    start: impl FnOnce(&Handle) -> Result<T, String>,
+    started: impl FnOnce(&Listening<'_>) -> Result<T, String>,
 ) -> Result<(), ServeError> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
         .build()?;
     runtime.block_on(async {
-        let label = config.scenario.0.clone();
+        let scenario = config.world.name().to_owned();
         let loopback = config.bind.is_loopback();
         let server = Server::bind(config).await?;
-        let _started = start(&server.state.live).map_err(ServeError::Session)?;
-        let addr = server.addr;
-        let host = if addr.ip().is_unspecified() {
-            "127.0.0.1".to_owned()
-        } else {
-            addr.ip().to_string()
-        };
-        let host = if host.contains(':') {
-            format!("[{host}]")
-        } else {
-            host
-        };
-        println!(
-            "quatcopter serve: flying {label}; open http://{host}:{}/",
-            addr.port()
-        );
-        if loopback {
-            println!("  listening on {addr}, this machine only (--bind ADDR to serve others)");
-        } else {
-            println!(
-                "  listening on {addr}: reachable from other machines, with no authentication"
-            );
-        }
-        println!("  the JSON API: docs/live-api.md; stop with Ctrl-C");
+        let _kept = started(&Listening {
+            addr: server.addr,
+            url: url(server.addr),
+            loopback,
+            scenario: &scenario,
+            live: &server.state.live,
+        })
+        .map_err(ServeError::World)?;
         server.run().await
     })
 }

@@ -46,6 +46,11 @@ pub async fn client(socket: WebSocket, state: Arc<AppState>) {
         frames.mark_changed();
         loop {
             tokio::select! {
+                // A frame before an answer when both wait: the world answers
+                // a command once the snapshot showing its effect is out, so
+                // the client sees that snapshot (and a new scenario's scene)
+                // first.
+                biased;
                 changed = frames.changed() => {
                     if changed.is_err() {
                         break;

@@ -1,17 +1,16 @@
-//! A [`Session`] on its own thread: paced, steered through a channel,
+//! A [`World`] on its own thread: paced, steered through a channel,
 //! watched through the latest [`Snapshot`].
 //!
-//! The thread owns the session. Commands arrive on an unbounded channel
-//! and each is answered through the callback that came with it. The clock:
-//! real time × speed (simulated time = the time at the last (re)start of
-//! the clock + wall time since × speed, so it does not drift), as fast as
-//! possible (ticks in slices of [`SLICE`] wall time), or lockstep (only
-//! [`Command::Step`] advances it). Steps queue, and a command that arrives
+//! The thread owns the world. Commands arrive on an unbounded channel
+//! and each is answered through the callback that came with it. The clock
+//! is the world's [`Pacer`]: real time × speed, as fast as possible (ticks
+//! in slices of [`SLICE`] wall time), or lockstep (only [`Command::Step`]
+//! advances it). Steps queue, and a command that arrives
 //! while a step is queued waits behind it: it takes effect at the tick the
 //! steps before it end, however long they take on the wall clock, so the
 //! same commands in the same order give the same flight (a reset or a load
 //! cancels what waits). When the machine cannot keep up, the clock is
-//! re-anchored rather than let run behind. Every
+//! re-anchored rather than let run behind ([`crate::pacing`]). Every
 //! [`Options::frame_interval`] of wall time (and after every command) the
 //! thread publishes a snapshot: it replaces the latest one (an `Arc`
 //! swap), wakes [`Handle::wait_newer`] and calls every subscriber. A
@@ -23,18 +22,14 @@ use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::command::{
-    Command, CommandError, MAX_STEP_TICKS, Pacing, Reply, SPEED_RANGE, check_range,
-};
-use crate::session::Session;
+use crate::command::{Command, Reply, VehicleKey};
+use crate::error::{CommandError, MAX_STEP_TICKS};
+use crate::pacing::{Pacer, Pacing};
 use crate::snapshot::Snapshot;
+use crate::world::World;
 
 /// Wall time the thread computes between looks at its channel, at most.
 pub const SLICE: Duration = Duration::from_millis(5);
-/// A real-time clock more than this far behind is re-anchored, s (wall).
-pub const MAX_LAG: f64 = 0.25;
-/// The real-time factor is measured over about this long, s (wall).
-pub const RTF_WINDOW: f64 = 1.0;
 
 /// A stopped clock still publishes a snapshot this often.
 pub const IDLE_INTERVAL: Duration = Duration::from_secs(1);
@@ -53,7 +48,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Self {
-            pacing: Pacing::RealTime { speed: 1.0 },
+            pacing: Pacing::REAL_TIME,
             running: true,
             frame_interval: Duration::from_millis(20),
         }
@@ -66,7 +61,7 @@ pub type Answer = Box<dyn FnOnce(Result<Reply, CommandError>) + Send>;
 pub type Subscriber = Box<dyn Fn(&Arc<Snapshot>) + Send + Sync>;
 
 enum Message {
-    Command(Command, Answer),
+    Command(VehicleKey, Command, Answer),
     Shutdown,
 }
 
@@ -75,7 +70,7 @@ enum Pending {
     /// A step: the ticks it has left.
     Step(u64, Answer),
     /// A command (a step too) that arrived while a step was queued.
-    Command(Command, Answer),
+    Command(VehicleKey, Command, Answer),
 }
 
 struct Shared {
@@ -99,32 +94,48 @@ impl std::fmt::Debug for Handle {
 }
 
 impl Handle {
-    /// Sends `command`; `answer` is called (on the engine's thread) with
-    /// its reply. When the engine has stopped, `answer` gets an error.
+    /// Sends `command` for the first vehicle (or the world); `answer` is
+    /// called (on the engine's thread) with its reply. When the engine has
+    /// stopped, `answer` gets an error.
     pub fn submit(&self, command: Command, answer: Answer) {
+        self.submit_to(VehicleKey::default(), command, answer);
+    }
+
+    /// As [`Handle::submit`], for the vehicle `vehicle` names.
+    pub fn submit_to(&self, vehicle: VehicleKey, command: Command, answer: Answer) {
         let name = command.name();
-        if let Err(e) = self.tx.send(Message::Command(command, answer))
-            && let Message::Command(_, answer) = e.0
+        if let Err(e) = self.tx.send(Message::Command(vehicle, command, answer))
+            && let Message::Command(_, _, answer) = e.0
         {
-            answer(Err(CommandError::refused(name, "the session has stopped")));
+            answer(Err(CommandError::refused(name, "the world has stopped")));
         }
     }
 
-    /// Sends `command` and waits for its reply.
+    /// Sends `command` for the first vehicle (or the world) and waits for
+    /// its reply.
     ///
     /// # Errors
-    /// What the session says is wrong with it.
+    /// What the world says is wrong with it.
     pub fn request(&self, command: Command) -> Result<Reply, CommandError> {
+        self.request_to(VehicleKey::default(), command)
+    }
+
+    /// As [`Handle::request`], for the vehicle `vehicle` names.
+    ///
+    /// # Errors
+    /// No such vehicle, or what the world says is wrong with the command.
+    pub fn request_to(&self, vehicle: VehicleKey, command: Command) -> Result<Reply, CommandError> {
         let name = command.name();
         let (tx, rx) = channel();
-        self.submit(
+        self.submit_to(
+            vehicle,
             command,
             Box::new(move |r| {
                 let _ = tx.send(r);
             }),
         );
         rx.recv()
-            .unwrap_or_else(|_| Err(CommandError::refused(name, "the session has stopped")))
+            .unwrap_or_else(|_| Err(CommandError::refused(name, "the world has stopped")))
     }
 
     /// The latest snapshot.
@@ -166,7 +177,7 @@ impl Handle {
     }
 }
 
-/// A session flying on its own thread.
+/// A world flying on its own thread.
 pub struct Engine {
     handle: Handle,
     thread: Option<JoinHandle<()>>,
@@ -179,34 +190,30 @@ impl std::fmt::Debug for Engine {
 }
 
 impl Engine {
-    /// Starts `session` on a new thread.
+    /// Starts `world` on a new thread.
     ///
     /// # Errors
-    /// `options.pacing` with a speed outside [`SPEED_RANGE`].
-    pub fn spawn(session: Session, options: Options) -> Result<Self, CommandError> {
-        if let Pacing::RealTime { speed } = options.pacing {
-            check_range("speed", "speed", speed, SPEED_RANGE.0, SPEED_RANGE.1)?;
-        }
+    /// `options.pacing` with a speed outside
+    /// [`SPEED_RANGE`](crate::pacing::SPEED_RANGE).
+    pub fn spawn(world: World, options: Options) -> Result<Self, CommandError> {
+        let pacer = Pacer::new(options.pacing)?;
         let (tx, rx) = channel();
         let running = options.running && options.pacing != Pacing::Lockstep;
-        let first = Arc::new(session.snapshot(1, options.pacing, running, None));
+        let first = Arc::new(world.snapshot(1, options.pacing, running, None));
         let shared = Arc::new(Shared {
             latest: Mutex::new(first),
             fresh: Condvar::new(),
             subscribers: Mutex::new(Vec::new()),
         });
         let mut worker = Worker {
-            session,
+            world,
             rx,
             shared: Arc::clone(&shared),
-            pacing: options.pacing,
+            pacer,
             running,
             frame_interval: options.frame_interval,
-            anchor: None,
             pending: VecDeque::new(),
             version: 1,
-            rtf: None,
-            rtf_mark: None,
             last_publish: Instant::now(),
             dirty: false,
             answered: Vec::new(),
@@ -246,25 +253,15 @@ impl Drop for Engine {
     }
 }
 
-/// Where a real-time clock started: wall instant, tick.
-#[derive(Debug, Clone, Copy)]
-struct Anchor {
-    wall: Instant,
-    tick: u64,
-}
-
 struct Worker {
-    session: Session,
+    world: World,
     rx: Receiver<Message>,
     shared: Arc<Shared>,
-    pacing: Pacing,
+    pacer: Pacer,
     running: bool,
     frame_interval: Duration,
-    anchor: Option<Anchor>,
     pending: VecDeque<Pending>,
     version: u64,
-    rtf: Option<f64>,
-    rtf_mark: Option<(Instant, f64)>,
     last_publish: Instant,
     dirty: bool,
     /// Answers to deliver once the snapshot that shows their effect is out.
@@ -277,12 +274,12 @@ impl Worker {
             let wait = self.wait();
             match self.rx.recv_timeout(wait) {
                 Ok(Message::Shutdown) | Err(RecvTimeoutError::Disconnected) => return,
-                Ok(Message::Command(c, answer)) => {
-                    self.handle(c, answer);
+                Ok(Message::Command(v, c, answer)) => {
+                    self.handle(v, c, answer);
                     // Take whatever else is waiting before computing.
                     loop {
                         match self.rx.try_recv() {
-                            Ok(Message::Command(c, answer)) => self.handle(c, answer),
+                            Ok(Message::Command(v, c, answer)) => self.handle(v, c, answer),
                             Ok(Message::Shutdown) => return,
                             Err(_) => break,
                         }
@@ -291,7 +288,9 @@ impl Worker {
                 Err(RecvTimeoutError::Timeout) => {}
             }
             self.advance();
-            self.measure();
+            let running = self.clock_running();
+            self.pacer
+                .measure(Instant::now(), self.world.time(), running);
             let idle = !self.clock_running() && self.pending.is_empty();
             let every = if idle {
                 IDLE_INTERVAL
@@ -309,10 +308,10 @@ impl Worker {
 
     /// How long to wait for a command before computing again.
     fn wait(&self) -> Duration {
-        if !self.pending.is_empty() && !self.session.run().has_ended() {
+        if !self.pending.is_empty() && !self.world.has_ended() {
             Duration::ZERO
         } else if self.clock_running() {
-            if self.pacing == Pacing::Fastest {
+            if self.pacer.pacing() == Pacing::Fastest {
                 Duration::ZERO
             } else {
                 SLICE
@@ -323,7 +322,7 @@ impl Worker {
     }
 
     fn clock_running(&self) -> bool {
-        self.running && self.pacing != Pacing::Lockstep && !self.session.run().has_ended()
+        self.running && self.pacer.pacing() != Pacing::Lockstep && !self.world.has_ended()
     }
 
     /// Runs the ticks that are due (or a slice of the queued step, then,
@@ -335,7 +334,7 @@ impl Worker {
             while *left > 0 && going && start.elapsed() < SLICE {
                 for _ in 0..(*left).min(256) {
                     *left -= 1;
-                    if !self.session.tick() {
+                    if !self.world.tick() {
                         going = false;
                         break;
                     }
@@ -345,76 +344,35 @@ impl Worker {
                 let Some(Pending::Step(_, answer)) = self.pending.pop_front() else {
                     unreachable!("a step is at the front")
                 };
-                let run = self.session.run();
                 let reply = Reply::Stepped {
-                    tick: run.tick(),
-                    time: run.time(),
+                    tick: self.world.tick_count(),
+                    time: self.world.time(),
                 };
                 self.answered.push((answer, Ok(reply)));
                 self.dirty = true;
                 while let Some(Pending::Command(..)) = self.pending.front() {
-                    let Some(Pending::Command(c, answer)) = self.pending.pop_front() else {
+                    let Some(Pending::Command(v, c, answer)) = self.pending.pop_front() else {
                         unreachable!("a command is at the front")
                     };
-                    self.apply(c, answer);
+                    self.apply(&v, c, answer);
                 }
             }
             return;
         }
         if !self.clock_running() {
-            self.anchor = None;
+            self.pacer.restart();
             return;
         }
-        match self.pacing {
-            Pacing::Fastest => {
-                while start.elapsed() < SLICE {
-                    for _ in 0..256 {
-                        if !self.session.tick() {
-                            return;
-                        }
-                    }
-                }
-            }
-            Pacing::RealTime { speed } => {
-                let dt = self.session.run().simulation().clock().dt();
-                let tick = self.session.run().tick();
-                let anchor = *self.anchor.get_or_insert(Anchor { wall: start, tick });
-                let elapsed = start.duration_since(anchor.wall).as_secs_f64();
-                let due = anchor.tick + (elapsed * speed / dt).floor() as u64;
-                if due > tick && (due - tick) as f64 * dt / speed > MAX_LAG {
-                    // Too far behind: fly on from here.
-                    self.anchor = Some(Anchor { wall: start, tick });
+        let tick = self.world.tick_count();
+        let due = self.pacer.due_tick(start, tick, self.world.dt());
+        let mut t = tick;
+        // In slices of 256 ticks between looks at the wall clock.
+        while t < due && start.elapsed() < SLICE {
+            for _ in 0..(due - t).min(256) {
+                if !self.world.tick() {
                     return;
                 }
-                let mut t = tick;
-                while t < due && start.elapsed() < SLICE {
-                    if !self.session.tick() {
-                        return;
-                    }
-                    t += 1;
-                }
-            }
-            Pacing::Lockstep => {}
-        }
-    }
-
-    /// Updates the real-time factor over the last [`RTF_WINDOW`].
-    fn measure(&mut self) {
-        let now = Instant::now();
-        let sim = self.session.run().time();
-        if !self.clock_running() {
-            self.rtf = None;
-            self.rtf_mark = None;
-            return;
-        }
-        match self.rtf_mark {
-            None => self.rtf_mark = Some((now, sim)),
-            Some((wall, t)) => {
-                let span = now.duration_since(wall).as_secs_f64();
-                if span >= RTF_WINDOW {
-                    self.rtf = Some((sim - t) / span);
-                    self.rtf_mark = Some((now, sim));
-                }
+                t += 1;
             }
         }
     }
@@ -423,12 +381,14 @@ impl Worker {
         self.version += 1;
         self.dirty = false;
         self.last_publish = Instant::now();
-        let running = self.running && self.pacing != Pacing::Lockstep;
-        let snapshot =
-            Arc::new(
-                self.session
-                    .snapshot(self.version, self.pacing, running, self.rtf),
-            );
+        let pacing = self.pacer.pacing();
+        let running = self.running && pacing != Pacing::Lockstep;
+        let snapshot = Arc::new(self.world.snapshot(
+            self.version,
+            pacing,
+            running,
+            self.pacer.real_time_factor(),
+        ));
         *self
             .shared
             .latest
@@ -446,76 +406,78 @@ impl Worker {
         }
     }
 
-    fn restart_clock(&mut self) {
-        self.anchor = None;
-        self.rtf_mark = None;
-        self.rtf = None;
-    }
 
     /// A command as it arrives: a reset or a load cancels what is queued;
     /// anything else waits behind a queued step, or is applied now.
-    fn handle(&mut self, command: Command, answer: Answer) {
+    fn handle(&mut self, vehicle: VehicleKey, command: Command, answer: Answer) {
         self.dirty = true;
         match command {
             Command::Reset | Command::Load(_) => {
                 for p in self.pending.drain(..) {
                     let (name, a) = match p {
                         Pending::Step(_, a) => ("step", a),
-                        Pending::Command(c, a) => (c.name(), a),
+                        Pending::Command(_, c, a) => (c.name(), a),
                     };
                     let e = CommandError::refused(name, "cancelled by a reset");
                     self.answered.push((a, Err(e)));
                 }
-                self.restart_clock();
-                let result = self.session.apply(command);
+                self.pacer.restart();
+                let result = self.to_world(&vehicle, command);
                 self.answered.push((answer, result));
             }
             other if !self.pending.is_empty() => {
-                self.pending.push_back(Pending::Command(other, answer));
+                self.pending
+                    .push_back(Pending::Command(vehicle, other, answer));
             }
-            other => self.apply(other, answer),
+            other => self.apply(&vehicle, other, answer),
         }
     }
 
+    /// `command` for the vehicle `vehicle` names (or the world).
+    fn to_world(&mut self, vehicle: &VehicleKey, command: Command) -> Result<Reply, CommandError> {
+        let name = command.name();
+        let i = self.world.find(vehicle).map_err(|mut e| {
+            e.command = name.to_owned();
+            e
+        })?;
+        self.world.apply_to(i, command)
+    }
+
     /// Applies a command now (a step: starts it, at the queue's front).
-    fn apply(&mut self, command: Command, answer: Answer) {
+    fn apply(&mut self, vehicle: &VehicleKey, command: Command, answer: Answer) {
         let name = command.name();
         self.dirty = true;
         let result = match command {
             Command::Play => {
-                if self.pacing == Pacing::Lockstep {
+                if self.pacer.pacing() == Pacing::Lockstep {
                     Err(CommandError::refused(
                         name,
                         "the session is in lockstep: set a speed (or fastest) first",
                     ))
                 } else {
                     self.running = true;
-                    self.restart_clock();
+                    self.pacer.restart();
                     Ok(Reply::Ok)
                 }
             }
             Command::Pause => {
                 self.running = false;
-                self.restart_clock();
+                self.pacer.restart();
                 Ok(Reply::Ok)
             }
-            Command::Speed { speed } => {
-                match check_range(name, "speed", speed, SPEED_RANGE.0, SPEED_RANGE.1) {
-                    Ok(speed) => {
-                        self.set_pacing(Pacing::RealTime { speed });
-                        Ok(Reply::Ok)
-                    }
-                    Err(e) => Err(e),
-                }
-            }
-            Command::Fastest => {
-                self.set_pacing(Pacing::Fastest);
-                Ok(Reply::Ok)
-            }
+            Command::Speed { speed } => self
+                .pacer
+                .set_pacing(Pacing::RealTime { speed }, name, "speed")
+                .map(|()| Reply::Ok),
+            Command::Fastest => self
+                .pacer
+                .set_pacing(Pacing::Fastest, name, "pacing")
+                .map(|()| Reply::Ok),
             Command::Lockstep => {
-                self.set_pacing(Pacing::Lockstep);
                 self.running = false;
-                Ok(Reply::Ok)
+                self.pacer
+                    .set_pacing(Pacing::Lockstep, name, "pacing")
+                    .map(|()| Reply::Ok)
             }
             Command::Step { ticks } => {
                 if !(1..=MAX_STEP_TICKS).contains(&ticks) {
@@ -524,25 +486,17 @@ impl Worker {
                         "ticks",
                         format!("must be a whole number in [1, {MAX_STEP_TICKS}], got {ticks}"),
                     ))
-                } else if self.session.run().has_ended() {
-                    Err(CommandError::refused(
-                        name,
-                        "the run has ended (see the status); reset to fly again",
-                    ))
+                } else if self.world.has_ended() {
+                    Err(CommandError::ended(name))
                 } else {
                     self.running = false;
-                    self.restart_clock();
+                    self.pacer.restart();
                     self.pending.push_front(Pending::Step(ticks, answer));
                     return;
                 }
             }
-            other => self.session.apply(other),
+            other => self.to_world(vehicle, other),
         };
         self.answered.push((answer, result));
-    }
-
-    fn set_pacing(&mut self, pacing: Pacing) {
-        self.pacing = pacing;
-        self.restart_clock();
     }
 }

@@ -1,23 +1,35 @@
 //! # quatcopter-world
 //!
-//! The live session engine: one quatcopter simulation flown while clients
-//! watch and steer it — the browser page of `quatcopter serve`, scripts
-//! through its JSON API, and (issue 14) a MAVLink vehicle. No HTTP here,
-//! no async runtime: std threads and channels.
+//! The world engine every live front end steps — the browser page of
+//! `quatcopter serve` and scripts through its JSON API, the MAVLink
+//! vehicle, a flight firmware in the loop, Python: the vehicles (a list;
+//! one today), who flies each (quatcopter's [`Autopilot`], or motor inputs
+//! set from outside), the air they fly in, the clock and its pacing, the
+//! snapshots watchers see and the recording of what was flown. No HTTP
+//! here, no async runtime: std threads and channels.
 //!
-//! - [`Session`]: the flight itself, stepped by its caller — the
-//!   scenario's [`Run`](quatcopter_core::sim::Run) (the same step as
-//!   `quatcopter run`), the [`Autopilot`] that turns intents into the
-//!   trajectory the cascade flies, the world's live settings (wind, gusts,
-//!   pushes, rotor health) and a bounded [`Recording`].
-//! - [`Engine`]: a session on its own thread, paced ([`Pacing`]: real time
-//!   × speed, as fast as possible, or lockstep), steered by [`Command`]s
-//!   (each answered with a [`Reply`] or a [`CommandError`] naming what is
-//!   wrong), watched through the latest [`Snapshot`] (latest-value
-//!   semantics: a slow watcher drops frames, nothing queues up).
+//! - [`World`]: stepped by its caller, deterministic — the same commands at
+//!   the same ticks give the same flight, bit for bit. Each vehicle is a
+//!   [`Craft`]: its scenario's [`Run`](quatcopter_core::sim::Run) (the same
+//!   step as `quatcopter run`) and its pilot ([`FlownBy`]).
+//! - [`Autopilot`] ([`autopilot`]): flight modes, missions, offboard
+//!   setpoints, each mode in its own file over a shared state.
+//! - [`Pacer`] ([`pacing`]): the one clock ([`Pacing`]: real time × speed,
+//!   as fast as possible, lockstep), for the engine's thread and for a
+//!   front end with its own loop.
+//! - [`Engine`]: a world on its own thread, paced, steered by
+//!   [`Command`]s (each answered with a [`Reply`] or a [`CommandError`]
+//!   naming what is wrong), watched through the latest [`Snapshot`]
+//!   (latest-value semantics: a slow watcher drops frames, nothing queues
+//!   up).
+//!
+//! The files, bottom up (each imports only those above it in this list):
+//! `error.rs` (refusals, range checks, limits), `pacing.rs`, `params.rs`,
+//! `recording.rs`, `command/` (the vocabulary), `autopilot/`, `start.rs`,
+//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `engine.rs`.
 //!
 //! ```
-//! use quatcopter_world::{Command, Engine, Options, Pacing, Reply, Session};
+//! use quatcopter_world::{Command, Engine, Options, Pacing, Reply, World};
 //! # let text = r#"
 //! # [sim]
 //! # dt = 0.001
@@ -39,7 +51,7 @@
 //! # "#;
 //! let scenario = quatcopter_scenario::parse(text, "hover.toml").unwrap();
 //! let options = Options { pacing: Pacing::Lockstep, ..Options::default() };
-//! let engine = Engine::spawn(Session::new("hover", scenario), options).unwrap();
+//! let engine = Engine::spawn(World::new("hover", scenario), options).unwrap();
 //! let live = engine.handle();
 //! let Reply::Stepped { tick, .. } = live.request(Command::Step { ticks: 500 }).unwrap() else {
 //!     panic!("a step answers with the tick reached")
@@ -52,22 +64,32 @@
 
 pub mod autopilot;
 pub mod command;
+pub mod craft;
 pub mod engine;
-pub mod flight;
-pub mod mission;
+pub mod error;
+pub mod pacing;
 pub mod params;
 pub mod recording;
-pub mod session;
-pub mod settings;
 pub mod snapshot;
+pub mod start;
+mod weather;
+pub mod world;
 
-pub use autopilot::{Autopilot, Mode};
-pub use command::{Command, CommandError, Loaded, Pacing, PushFrame, PushKind, Reply, StickFrame};
+/// The mission items and their checks (`command::mission`), by their
+/// former path.
+pub use command::mission;
+
+pub use autopilot::{
+    Autopilot, AutopilotSettings, AutopilotView, FlightMode, LandedState, MissionView,
+};
+pub use command::{
+    Command, Loaded, MissionItem, PushFrame, PushKind, Reply, Setpoint, StickFrame, VehicleKey,
+};
+pub use craft::{Craft, FlownBy, PilotKind, Start};
 pub use engine::{Answer, Engine, Handle, Options, Subscriber};
-pub use flight::{FlightView, LandedState, Setpoint};
-pub use mission::{MissionItem, MissionView};
+pub use error::CommandError;
+pub use pacing::{Pacer, Pacing, SPEED_RANGE};
 pub use params::{ParamValue, Parameter};
 pub use recording::{RecordedSample, Recording};
-pub use session::Session;
-pub use settings::FlightSettings;
-pub use snapshot::Snapshot;
+pub use snapshot::{Snapshot, VehicleEntry};
+pub use world::World;

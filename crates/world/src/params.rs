@@ -10,12 +10,12 @@
 //! [`Scheme::parameters`]: quatcopter_core::scheme::Scheme::parameters
 
 use nalgebra::Vector3;
-use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig};
+use quatcopter_core::control::{Allocation, AttitudeError, CascadeConfig, PositionLimits};
 use quatcopter_core::sim::Controller;
 use quatcopter_core::sim::Run;
 use serde::{Deserialize, Serialize};
 
-use crate::command::CommandError;
+use crate::error::CommandError;
 
 /// A parameter's value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -79,6 +79,54 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 const MAX_MOTOR_GAIN: f64 = 10_000.0;
 const ERRORS: &[&str] = &["geodesic", "paper"];
 const ALLOCATIONS: &[&str] = &["clamp", "prioritized"];
+
+/// A position-control limit: name, range `[lo, hi]` (`lo` excluded),
+/// description, field.
+struct LimitSpec {
+    name: &'static str,
+    range: [f64; 2],
+    description: &'static str,
+    field: fn(&mut PositionLimits) -> &mut f64,
+}
+
+const LIMITS: [LimitSpec; 6] = [
+    LimitSpec {
+        name: "limits.tilt",
+        range: [0.0, core::f64::consts::FRAC_PI_2],
+        description: "the most the thrust tilts from the vertical, rad; in (0, π/2)",
+        field: |l| &mut l.tilt,
+    },
+    LimitSpec {
+        name: "limits.speed_horizontal",
+        range: [0.0, 100.0],
+        description: "the horizontal speed the position loop asks for at most, m/s; > 0",
+        field: |l| &mut l.speed_horizontal,
+    },
+    LimitSpec {
+        name: "limits.speed_up",
+        range: [0.0, 100.0],
+        description: "the climb speed the position loop asks for at most, m/s; > 0",
+        field: |l| &mut l.speed_up,
+    },
+    LimitSpec {
+        name: "limits.speed_down",
+        range: [0.0, 100.0],
+        description: "the descent speed the position loop asks for at most, m/s; > 0",
+        field: |l| &mut l.speed_down,
+    },
+    LimitSpec {
+        name: "limits.thrust_max",
+        range: [0.0, 1.0],
+        description: "the most collective thrust asked for, × full thrust; in (0, 1]",
+        field: |l| &mut l.thrust_max,
+    },
+    LimitSpec {
+        name: "limits.thrust_min",
+        range: [0.0, 1.0],
+        description: "the least collective thrust asked for, × full thrust; in [0, limits.thrust_max)",
+        field: |l| &mut l.thrust_min,
+    },
+];
 
 fn gain_vector<'a>(config: &'a mut CascadeConfig, name: &str) -> Option<&'a mut Vector3<f64>> {
     match name {
@@ -147,6 +195,17 @@ fn cascade_parameters(config: &CascadeConfig) -> Vec<Parameter> {
         choices: None,
         description: "add r̈_d to eq. (9) (not in the paper)".into(),
     });
+    if let Some(mut limits) = config.limits {
+        for l in &LIMITS {
+            out.push(Parameter {
+                name: l.name.into(),
+                value: ParamValue::Number(*(l.field)(&mut limits)),
+                range: Some(l.range),
+                choices: None,
+                description: l.description.into(),
+            });
+        }
+    }
     out
 }
 
@@ -282,6 +341,28 @@ pub fn set_parameter(
                     "prioritized" => Allocation::Prioritized,
                     _ => Allocation::Clamp,
                 }
+            }
+            _ if name.starts_with("limits.") && config.limits.is_some() => {
+                let Some(spec) = LIMITS.iter().find(|l| l.name == name) else {
+                    return Err(CommandError::new(
+                        COMMAND,
+                        name,
+                        format!("is not a parameter; known: {}", known()),
+                    ));
+                };
+                let ParamValue::Number(v) = value else {
+                    return Err(CommandError::new(
+                        COMMAND,
+                        name,
+                        format!("must be a number, got {value:?}"),
+                    ));
+                };
+                let mut limits = config.limits.unwrap_or_else(PositionLimits::px4);
+                *(spec.field)(&mut limits) = *v;
+                limits
+                    .check()
+                    .map_err(|e| CommandError::new(COMMAND, name, e.reason))?;
+                config.limits = Some(limits);
             }
             "acceleration_feedforward" => match value {
                 ParamValue::Flag(b) => config.acceleration_feedforward = *b,

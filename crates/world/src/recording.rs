@@ -1,10 +1,11 @@
-//! What a session has flown since its last reset, kept in bounded memory
-//! for downloads (log.csv, replay.html).
+//! What a vehicle has flown since the world's last reset, kept in bounded
+//! memory for downloads (log.csv, replay.html).
 //!
 //! Every log sample of the run is kept until the recording holds
 //! `capacity` samples; then every other one is dropped and from then on
-//! only every second log sample is kept (then every fourth, ...). So a
-//! recording always spans the whole session, at the scenario's log rate
+//! only every second log sample is kept (then every fourth, ...: the core's
+//! [`Halving`], the replay's decimator too). So a recording always spans
+//! the whole flight, at the scenario's log rate
 //! for the first `capacity` samples and at a halved rate each time it
 //! fills again, and never holds more than `capacity` samples
 //! ([`DEFAULT_CAPACITY`]: 5.5 min at 100 Hz at full rate, about 600 bytes
@@ -15,7 +16,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quatcopter_core::control::ControlOutput;
 use quatcopter_core::dynamics::State;
-use quatcopter_core::sim::Sample;
+use quatcopter_core::sim::{Halving, Sample};
 use quatcopter_core::trajectory::Reference;
 use quatcopter_scenario::Scenario;
 
@@ -78,7 +79,7 @@ impl RecordedSample {
     }
 }
 
-/// What a session flew since its last reset.
+/// What a vehicle flew since the world's last reset.
 #[derive(Debug, Clone)]
 pub struct Recording {
     /// The scenario's name.
@@ -93,56 +94,53 @@ pub struct Recording {
     pub has_wind: bool,
 }
 
-/// Records a session's log samples, bounded.
+/// Records a vehicle's log samples, bounded.
 #[derive(Debug, Clone)]
 pub(crate) struct Recorder {
-    recording: Recording,
-    capacity: usize,
-    seen: u64,
+    name: String,
+    scenario: Arc<Scenario>,
+    samples: Halving<RecordedSample>,
+    has_wind: bool,
 }
 
 impl Recorder {
     pub(crate) fn new(name: String, scenario: Arc<Scenario>, capacity: usize) -> Self {
         Self {
-            recording: Recording {
-                name,
-                scenario,
-                samples: Vec::new(),
-                stride: 1,
-                has_wind: false,
-            },
-            capacity: capacity.max(2),
-            seen: 0,
+            name,
+            scenario,
+            samples: Halving::new(capacity),
+            has_wind: false,
         }
     }
 
     pub(crate) fn push(&mut self, s: &Sample<'_>) {
-        let r = &mut self.recording;
-        let keep = self.seen.is_multiple_of(r.stride);
-        self.seen += 1;
-        if !keep {
-            return;
+        if self.samples.push_with(|| RecordedSample::new(s)) {
+            self.has_wind |= s.wind_i.is_some();
         }
-        if r.samples.len() == self.capacity {
-            let mut i = 0;
-            r.samples.retain(|_| {
-                i += 1;
-                (i - 1) % 2 == 0
-            });
-            r.stride *= 2;
-            if !(self.seen - 1).is_multiple_of(r.stride) {
-                return;
-            }
-        }
-        r.has_wind |= s.wind_i.is_some();
-        r.samples.push(RecordedSample::new(s));
     }
 
-    pub(crate) fn recording(&self) -> &Recording {
-        &self.recording
+    /// A copy of what it holds.
+    pub(crate) fn recording(&self) -> Recording {
+        Recording {
+            name: self.name.clone(),
+            scenario: Arc::clone(&self.scenario),
+            samples: self.samples.items().to_vec(),
+            stride: self.samples.stride(),
+            has_wind: self.has_wind,
+        }
+    }
+
+    /// Samples held.
+    pub(crate) fn len(&self) -> usize {
+        self.samples.items().len()
+    }
+
+    /// One log sample of this many is kept.
+    pub(crate) fn stride(&self) -> u64 {
+        self.samples.stride()
     }
 
     pub(crate) fn capacity(&self) -> usize {
-        self.capacity
+        self.samples.capacity()
     }
 }

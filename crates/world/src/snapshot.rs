@@ -1,5 +1,7 @@
-//! What a watcher sees: the session's state at one instant, published at
-//! display rate (latest value only: a slow watcher skips frames).
+//! What a watcher sees: the world at one instant — its clock, one
+//! vehicle's state, autopilot and recording, and the list of its vehicles —
+//! published at display rate (latest value only: a slow watcher skips
+//! frames).
 
 use quatcopter_core::math::EulerZyx;
 use quatcopter_core::math::quaternion::tilt;
@@ -7,9 +9,9 @@ use quatcopter_core::sim::{Run, Status};
 use quatcopter_core::trajectory::Reference;
 use serde::Serialize;
 
-use crate::autopilot::Mode;
-use crate::command::Pacing;
-use crate::flight::FlightView;
+use crate::autopilot::{AutopilotView, FlightMode};
+use crate::craft::{Craft, FlownBy, PilotKind};
+use crate::pacing::Pacing;
 
 /// The vehicle's state and what its motors get.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -63,14 +65,15 @@ pub struct StatusView {
     pub message: Option<String>,
 }
 
-/// The session at one instant.
+/// The world at one instant, seen from one of its vehicles (the first,
+/// unless asked): the JSON API's snapshot.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Snapshot {
     /// Counts publications (1, 2, ...).
     pub version: u64,
     /// Counts resets and loads: watchers clear their charts when it changes.
     pub session: u64,
-    /// The scenario's name.
+    /// The vehicle's scenario's name.
     pub scenario: String,
     /// Physics ticks run since the reset.
     pub tick: u64,
@@ -87,12 +90,13 @@ pub struct Snapshot {
     pub real_time_factor: Option<f64>,
     /// How the run stands; once not `ok` the clock stops (reset to fly on).
     pub status: StatusView,
-    /// What the autopilot flies.
-    pub mode: Mode,
+    /// What the autopilot flies (`outside` for a vehicle flown from
+    /// outside).
+    pub mode: FlightMode,
     /// `cascade` or `scheme`.
     pub controller: &'static str,
-    /// Arming, landed state, home, mission progress ([`crate::flight`]).
-    pub flight: FlightView,
+    /// Arming, landed state, home, mission progress ([`crate::autopilot`]).
+    pub flight: AutopilotView,
     /// The vehicle.
     pub vehicle: VehicleView,
     /// What it is asked.
@@ -101,6 +105,60 @@ pub struct Snapshot {
     pub wind_i: Option<[f64; 3]>,
     /// Samples in the recording, and one log sample of `stride` kept.
     pub recording: RecordingView,
+    /// Every vehicle of the world, in order (the first is the one seen
+    /// unless a front end asked for another).
+    pub vehicles: Vec<VehicleEntry>,
+}
+
+/// A vehicle of the world, as the snapshot lists it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct VehicleEntry {
+    /// Its name.
+    pub name: String,
+    /// `autopilot` or `outside`.
+    pub pilot: PilotKind,
+}
+
+/// One vehicle's part of a [`Snapshot`].
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct VehicleSnapshot {
+    pub status: StatusView,
+    pub mode: FlightMode,
+    pub controller: &'static str,
+    pub flight: AutopilotView,
+    pub vehicle: VehicleView,
+    pub reference: ReferenceView,
+    pub wind_i: Option<[f64; 3]>,
+    pub recording: RecordingView,
+}
+
+/// `craft`'s part of a snapshot.
+pub(crate) fn vehicle_snapshot(craft: &Craft) -> VehicleSnapshot {
+    let run = craft.run();
+    let (vehicle, reference, wind_i, status) = views(run);
+    let flight = match craft.flown_by() {
+        FlownBy::Autopilot(a) => a.view(run),
+        FlownBy::Outside { .. } => crate::autopilot::outside_view(run),
+    };
+    let mode = craft.mode().clone();
+    let r = craft.recorder();
+    VehicleSnapshot {
+        status,
+        mode,
+        controller: match run.simulation().controller() {
+            quatcopter_core::sim::Controller::Preset(_) => "cascade",
+            quatcopter_core::sim::Controller::Scheme(_) => "scheme",
+        },
+        flight,
+        vehicle,
+        reference,
+        wind_i,
+        recording: RecordingView {
+            samples: r.len(),
+            capacity: r.capacity(),
+            stride: r.stride(),
+        },
+    }
 }
 
 /// The recording's size.
@@ -148,7 +206,7 @@ fn status_view(status: Status) -> StatusView {
 }
 
 /// The parts of a snapshot the run gives.
-pub(crate) fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>, StatusView) {
+fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>, StatusView) {
     let s = run.state();
     let c = run.control();
     let r = run.reference();

@@ -4,16 +4,16 @@
 
 use nalgebra::Vector3;
 use quatcopter_world::{
-    Command, LandedState, MissionItem, Mode, ParamValue, Reply, Session, Setpoint,
+    Command, FlightMode, LandedState, MissionItem, ParamValue, Reply, Setpoint, World,
 };
 
 const GROUND: &str = include_str!("../../../scenarios/takeoff-circle-land.toml");
 
 /// Disarmed on the ground at (3, 0, 0), with stiffer position gains
 /// (K_pt = 1, K_vt = 2: critically damped at 1 rad/s) and feedforward.
-fn session() -> Session {
+fn session() -> World {
     let scenario = quatcopter_scenario::parse(GROUND, "ground.toml").unwrap();
-    let mut s = Session::new("ground", scenario).disarmed();
+    let mut s = World::new("ground", scenario).disarmed();
     for (name, value) in [
         ("K_pt", ParamValue::Number(1.0)),
         ("K_vt", ParamValue::Number(2.0)),
@@ -30,13 +30,13 @@ fn session() -> Session {
     s
 }
 
-fn ok(s: &mut Session, c: Command) {
+fn ok(s: &mut World, c: Command) {
     if let Err(e) = s.apply(c) {
         panic!("{e}");
     }
 }
 
-fn fly(s: &mut Session, t: f64) {
+fn fly(s: &mut World, t: f64) {
     let n = (t / s.scenario().simulation().clock().dt()).round() as u64;
     for _ in 0..n {
         assert!(s.tick(), "the run ended: {:?}", s.run().status());
@@ -44,7 +44,7 @@ fn fly(s: &mut Session, t: f64) {
 }
 
 /// Flies until `done` or `limit` s, returning the time it took.
-fn fly_until(s: &mut Session, limit: f64, mut done: impl FnMut(&Session) -> bool) -> f64 {
+fn fly_until(s: &mut World, limit: f64, mut done: impl FnMut(&World) -> bool) -> f64 {
     let t0 = s.run().time();
     while !done(s) {
         assert!(
@@ -58,11 +58,11 @@ fn fly_until(s: &mut Session, limit: f64, mut done: impl FnMut(&Session) -> bool
     s.run().time() - t0
 }
 
-fn p(s: &Session) -> Vector3<f64> {
+fn p(s: &World) -> Vector3<f64> {
     s.run().state().position_i
 }
 
-fn view(s: &Session) -> quatcopter_world::FlightView {
+fn view(s: &World) -> quatcopter_world::AutopilotView {
     s.snapshot(0, quatcopter_world::Pacing::Lockstep, false, None)
         .flight
 }
@@ -97,7 +97,7 @@ fn a_disarmed_vehicle_stays_on_the_ground_and_refuses_to_fly() {
 fn arm_take_off_hold_land_and_disarm_after_landing() {
     let mut s = session();
     ok(&mut s, Command::Arm);
-    assert!(matches!(s.mode(), Mode::Ground { .. }));
+    assert!(matches!(s.mode(), FlightMode::Ground { .. }));
     fly(&mut s, 1.0);
     assert_eq!(p(&s).z, 0.0, "idling does not lift it");
     assert!(s.run().state().rotor_speeds.min() > 50.0, "the rotors idle");
@@ -111,7 +111,7 @@ fn arm_take_off_hold_land_and_disarm_after_landing() {
     fly(&mut s, 0.5);
     assert_eq!(view(&s).landed, LandedState::TakingOff);
     // 5 m at up to 1.5 m/s: the path takes 1.875 · 5 / 1.5 = 6.25 s.
-    fly_until(&mut s, 6.3, |s| matches!(s.mode(), Mode::Hold { .. }));
+    fly_until(&mut s, 6.3, |s| matches!(s.mode(), FlightMode::Hold { .. }));
     fly(&mut s, 3.0);
     let here = p(&s);
     assert!((here - Vector3::new(3.0, 0.0, 5.0)).norm() < 0.05, "{here}");
@@ -124,7 +124,7 @@ fn arm_take_off_hold_land_and_disarm_after_landing() {
     fly(&mut s, 1.0);
     assert_eq!(view(&s).landed, LandedState::Landing);
     // 5.1 m at up to 0.7 m/s: 13.7 s, touching down a little before.
-    let t = fly_until(&mut s, 16.0, |s| matches!(s.mode(), Mode::Ground { .. }));
+    let t = fly_until(&mut s, 16.0, |s| matches!(s.mode(), FlightMode::Ground { .. }));
     assert!(t > 10.0, "{t}");
     assert_eq!(view(&s).landed, LandedState::OnGround);
     let down = p(&s);
@@ -182,7 +182,7 @@ fn a_mission_is_flown_item_by_item() {
             }
             seen = v.reached_total;
         }
-        v.finished && matches!(s.mode(), Mode::Ground { .. })
+        v.finished && matches!(s.mode(), FlightMode::Ground { .. })
     });
     let order: Vec<usize> = reached_at.iter().map(|(i, _)| *i).collect();
     assert_eq!(order, [0, 1, 2, 3, 4, 5]);
@@ -245,7 +245,7 @@ fn return_to_launch_climbs_cruises_home_and_lands() {
     let mut top: f64 = 0.0;
     fly_until(&mut s, 60.0, |s| {
         top = top.max(p(s).z);
-        matches!(s.mode(), Mode::Ground { .. })
+        matches!(s.mode(), FlightMode::Ground { .. })
     });
     assert!((top - 8.0).abs() < 0.2, "climbed to {top}");
     let home = Vector3::from(view(&s).home_i);
@@ -284,7 +284,7 @@ fn offboard_setpoints_are_flown_and_lapse_into_hold() {
     }
     assert!(matches!(
         s.mode(),
-        Mode::Offboard {
+        FlightMode::Offboard {
             stage: "position",
             ..
         }
@@ -311,7 +311,7 @@ fn offboard_setpoints_are_flown_and_lapse_into_hold() {
     // The stream stops: after the 1 s timeout the vehicle holds.
     assert_eq!(view(&s).setpoint_failsafes, 0);
     fly(&mut s, 1.01);
-    assert!(matches!(s.mode(), Mode::Hold { .. }), "{:?}", s.mode());
+    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
     assert_eq!(view(&s).setpoint_failsafes, 1);
     let held = p(&s);
     fly(&mut s, 5.0);
@@ -378,7 +378,7 @@ fn flight_settings_are_parameters() {
     );
     ok(&mut s, Command::Arm);
     ok(&mut s, Command::Takeoff { altitude: None });
-    let Mode::Takeoff { target, .. } = s.mode() else {
+    let FlightMode::Takeoff { target, .. } = s.mode() else {
         panic!("{:?}", s.mode())
     };
     assert_eq!(target[2], 4.0);

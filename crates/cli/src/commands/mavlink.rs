@@ -1,15 +1,16 @@
 //! `quatcopter mavlink [SCENARIO] ENDPOINT…`: the simulated quadcopter as a
 //! MAVLink vehicle (PX4's dialect), flown live until interrupted. A thin
-//! wrapper: the live session engine flies it, `quatcopter-mavlink` speaks
+//! wrapper: the world engine flies it, `quatcopter-mavlink` speaks
 //! MAVLink; see docs/mavlink.md.
 
 use std::process::ExitCode;
 use std::time::Duration;
 
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_world::{Engine, Options, Pacing, Session};
+use quatcopter_world::{Engine, Options, Pacing, World};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
 
+use crate::cli::PacingArgs;
 use crate::error::CliError;
 
 const AFTER_HELP: &str = "\
@@ -35,13 +36,8 @@ pub struct Args {
     /// name) then one or more MAVLink endpoints.
     #[arg(required = true, num_args = 1.., value_name = "[SCENARIO] ENDPOINT")]
     args: Vec<String>,
-    /// Simulated seconds per wall second, 0.1 to 10.
-    #[arg(long, default_value_t = 1.0)]
-    speed: f64,
-    /// Advance the clock only when a client asks (COMMAND_LONG
-    /// MAV_CMD_USER_1, param1 = simulated seconds): for tests.
-    #[arg(long, conflicts_with = "speed")]
-    lockstep: bool,
+    #[command(flatten)]
+    pacing: PacingArgs,
     /// The vehicle's MAVLink system id (1-255).
     #[arg(long, default_value_t = 1)]
     system_id: u8,
@@ -104,28 +100,25 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
         ));
     }
     let origin = home(args.home.as_deref())?;
-    let session = match scenario {
+    let pacing = args.pacing.pacing()?;
+    let world = match scenario {
         Some(s) => {
             let source = super::load(s)?;
             let parsed = quatcopter_scenario::parse(&source.text, &source.label)?;
-            Session::new(&source.name, parsed)
+            World::new(&source.name, parsed)
         }
-        None => Session::new("vehicle", quatcopter_mavlink::default_scenario()).disarmed(),
-    };
-    let pacing = if args.lockstep {
-        Pacing::Lockstep
-    } else {
-        Pacing::RealTime { speed: args.speed }
+        // The world's default vehicle, on the ground at home, disarmed.
+        None => World::default_vehicle(),
     };
     let engine = Engine::spawn(
-        session,
+        world,
         Options {
             pacing,
             running: true,
             frame_interval: Duration::from_millis(5),
         },
     )
-    .map_err(|e| bad(format!("--speed: {}", e.message)))?;
+    .map_err(|e| bad(e.to_string()))?;
     let vehicle = Vehicle::start(
         engine.handle(),
         Config {
@@ -139,7 +132,8 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
     let g = origin.point();
     let clock = match pacing {
         Pacing::Lockstep => "lockstep (MAV_CMD_USER_1 advances it)".to_owned(),
-        _ => format!("real time x {}", args.speed),
+        Pacing::Fastest => "as fast as it computes".to_owned(),
+        Pacing::RealTime { speed } => format!("real time x {speed}"),
     };
     println!(
         "quatcopter MAVLink vehicle: system {}, component {}, {}; home {:.7}, {:.7}, {} m; {clock}",
@@ -163,7 +157,7 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
 
 /// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what
 /// starts the vehicle (system 1, component 1, PX4 SITL's home) on the served
-/// session once it runs. No endpoints: nothing.
+/// world once it runs. No endpoints: nothing.
 #[cfg(feature = "serve")]
 pub fn for_serve(endpoints: &[String]) -> Result<super::Start, CliError> {
     let endpoints: Vec<Endpoint> = endpoints

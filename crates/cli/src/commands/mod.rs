@@ -38,10 +38,17 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             scenario,
             folders,
             port,
-            speed,
+            pacing,
             bind,
             mavlink,
-        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
+        } => serve::serve(serve::ServeArgs {
+            scenario,
+            folders,
+            port,
+            pacing,
+            bind,
+            mavlink,
+        }),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),
         #[cfg(not(feature = "mavlink"))]
@@ -56,14 +63,14 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
     }
 }
 
-/// What `serve --mavlink` starts on the served session once it runs: the
+/// What `serve --mavlink` starts on the served world once it runs: the
 /// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
 #[cfg(feature = "serve")]
 pub type Start =
     Box<dyn FnOnce(&quatcopter_world::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
 
 /// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
-/// the vehicle on the served session.
+/// the vehicle on the served world.
 #[cfg(feature = "serve")]
 pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
     #[cfg(feature = "mavlink")]

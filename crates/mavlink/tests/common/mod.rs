@@ -13,7 +13,7 @@ use mavlink::dialects::common::{
 use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_world::{Engine, Options, Pacing, Session};
+use quatcopter_world::{Engine, Options, Pacing, World as Session};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
 
 /// The vehicle's system id in the tests.
@@ -69,7 +69,7 @@ pub fn rig_on(session: Session, pacing: Pacing, endpoints: Vec<Endpoint>) -> Rig
 
 /// The default vehicle, disarmed on the ground.
 pub fn ground_session() -> Session {
-    Session::new("vehicle", quatcopter_mavlink::default_scenario()).disarmed()
+    Session::default_vehicle()
 }
 
 pub struct Client {

@@ -1,21 +1,20 @@
 //! Missions: a list of items the autopilot flies one after the other
-//! ([`crate::Mode::Mission`]), in the inertial frame (x, y horizontal, z up,
+//! ([`crate::FlightMode::Mission`]), in the inertial frame (x, y horizontal, z up,
 //! m). A front end converts its own form (MAVLink's geodetic items) into
 //! these; their order and count are kept, so item `i` here is item `i`
 //! there.
 
-use std::collections::VecDeque;
-
 use serde::{Deserialize, Serialize};
 
-use crate::command::{CommandError, MAX_DISTANCE, MAX_GO_TO_SPEED, check_range, check_vector};
+use crate::error::{
+    CommandError, MAX_DISTANCE, MAX_GO_TO_SPEED, check_above_ground, check_positive, check_range,
+    check_vector, check_yaw,
+};
 
 /// At most this many items in a mission.
 pub const MAX_ITEMS: usize = 1000;
 /// A hold, a loiter or a delay lasts at most this long, s.
 pub const MAX_WAIT: f64 = 3600.0;
-/// How many of the last reached items a snapshot lists.
-pub const REACHED_LOG: usize = 32;
 
 /// One mission item.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -85,9 +84,9 @@ fn check_wait(field: &str, t: f64) -> Result<f64, CommandError> {
     check_range("mission", field, t, 0.0, MAX_WAIT)
 }
 
-fn check_yaw(field: &str, yaw: Option<f64>) -> Result<(), CommandError> {
+fn check_item_yaw(field: &str, yaw: Option<f64>) -> Result<(), CommandError> {
     if let Some(y) = yaw {
-        check_range("mission", field, y, -1e3, 1e3)?;
+        check_yaw("mission", field, y)?;
     }
     Ok(())
 }
@@ -108,17 +107,7 @@ pub fn check(items: &[MissionItem], ground: bool) -> Result<(), CommandError> {
     }
     for (i, item) in items.iter().enumerate() {
         let f = |name: &str| format!("items[{i}].{name}");
-        let below = |z: f64| -> Result<(), CommandError> {
-            if ground && z < 0.0 {
-                Err(CommandError::new(
-                    C,
-                    f("position[2]"),
-                    format!("is below the ground (z = 0): got {z}"),
-                ))
-            } else {
-                Ok(())
-            }
-        };
+        let below = |z: f64| check_above_ground(C, &f("position[2]"), z, ground);
         match *item {
             MissionItem::Takeoff { altitude, yaw } => {
                 check_range(C, &f("altitude"), altitude, -MAX_DISTANCE, MAX_DISTANCE)?;
@@ -129,7 +118,7 @@ pub fn check(items: &[MissionItem], ground: bool) -> Result<(), CommandError> {
                         format!("must be above the ground (z > 0), got {altitude}"),
                     ));
                 }
-                check_yaw(&f("yaw"), yaw)?;
+                check_item_yaw(&f("yaw"), yaw)?;
             }
             MissionItem::Waypoint {
                 position,
@@ -140,16 +129,10 @@ pub fn check(items: &[MissionItem], ground: bool) -> Result<(), CommandError> {
                 check_vector(C, &f("position"), position, MAX_DISTANCE)?;
                 below(position[2])?;
                 check_wait(&f("hold"), hold)?;
-                if let Some(r) = acceptance_radius
-                    && !(r.is_finite() && r > 0.0 && r <= MAX_DISTANCE)
-                {
-                    return Err(CommandError::new(
-                        C,
-                        f("acceptance_radius"),
-                        format!("must be a number in (0, {MAX_DISTANCE}] m, got {r}"),
-                    ));
+                if let Some(r) = acceptance_radius {
+                    check_positive(C, &f("acceptance_radius"), r, MAX_DISTANCE, "m")?;
                 }
-                check_yaw(&f("yaw"), yaw)?;
+                check_item_yaw(&f("yaw"), yaw)?;
             }
             MissionItem::LoiterTime {
                 position,
@@ -161,23 +144,17 @@ pub fn check(items: &[MissionItem], ground: bool) -> Result<(), CommandError> {
                     below(p[2])?;
                 }
                 check_wait(&f("time"), time)?;
-                check_yaw(&f("yaw"), yaw)?;
+                check_item_yaw(&f("yaw"), yaw)?;
             }
             MissionItem::Land { position, yaw } => {
                 if let Some([x, y]) = position {
                     check_vector(C, &f("position"), [x, y, 0.0], MAX_DISTANCE)?;
                 }
-                check_yaw(&f("yaw"), yaw)?;
+                check_item_yaw(&f("yaw"), yaw)?;
             }
             MissionItem::ReturnToLaunch => {}
             MissionItem::ChangeSpeed { speed } => {
-                if !(speed.is_finite() && speed > 0.0 && speed <= MAX_GO_TO_SPEED) {
-                    return Err(CommandError::new(
-                        C,
-                        f("speed"),
-                        format!("must be a number in (0, {MAX_GO_TO_SPEED}] m/s, got {speed}"),
-                    ));
-                }
+                check_positive(C, &f("speed"), speed, MAX_GO_TO_SPEED, "m/s")?;
             }
             MissionItem::Delay { time } => {
                 check_wait(&f("time"), time)?;
@@ -185,57 +162,6 @@ pub fn check(items: &[MissionItem], ground: bool) -> Result<(), CommandError> {
         }
     }
     Ok(())
-}
-
-/// How far a mission has come, as watchers see it.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct MissionView {
-    /// Items in the mission.
-    pub count: usize,
-    /// The item flown now (or next, when the mission is not flown).
-    pub current: usize,
-    /// Items reached since the session started, counted (a watcher that
-    /// remembers the count it last saw knows which of `reached` are new).
-    pub reached_total: u64,
-    /// The last [`REACHED_LOG`] items reached, oldest first.
-    pub reached: Vec<usize>,
-    /// Whether the last item has been reached (cleared by a new mission or
-    /// a new current item).
-    pub finished: bool,
-}
-
-/// A mission and how far it has come.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct MissionState {
-    pub(crate) items: Vec<MissionItem>,
-    pub(crate) current: usize,
-    pub(crate) reached_total: u64,
-    pub(crate) reached: VecDeque<usize>,
-    pub(crate) finished: bool,
-}
-
-impl MissionState {
-    /// Marks item `i` reached.
-    pub(crate) fn reach(&mut self, i: usize) {
-        self.reached_total += 1;
-        if self.reached.len() == REACHED_LOG {
-            self.reached.pop_front();
-        }
-        self.reached.push_back(i);
-        if i + 1 >= self.items.len() {
-            self.finished = true;
-        }
-    }
-
-    pub(crate) fn view(&self) -> MissionView {
-        MissionView {
-            count: self.items.len(),
-            current: self.current,
-            reached_total: self.reached_total,
-            reached: self.reached.iter().copied().collect(),
-            finished: self.finished,
-        }
-    }
 }
 
 #[cfg(test)]
@@ -275,21 +201,5 @@ mod tests {
         };
         assert_eq!(check(&bad, true).unwrap_err().field, "items[1].position[2]");
         assert!(check(&bad, false).is_ok());
-    }
-
-    #[test]
-    fn reached_log_is_bounded_and_counts() {
-        let mut m = MissionState {
-            items: vec![MissionItem::Delay { time: 0.0 }; 100],
-            ..MissionState::default()
-        };
-        for i in 0..100 {
-            m.reach(i);
-        }
-        let v = m.view();
-        assert_eq!(v.reached_total, 100);
-        assert_eq!(v.reached.len(), REACHED_LOG);
-        assert_eq!(*v.reached.last().unwrap(), 99);
-        assert!(v.finished);
     }
 }

@@ -8,12 +8,12 @@
 //! (named in each field's doc), so scripts written for PX4 see the numbers
 //! they expect.
 
-use crate::command::CommandError;
+use crate::error::{CommandError, MAX_TIMEOUT};
 use crate::params::{ParamValue, Parameter};
 
 /// The settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlightSettings {
+pub struct AutopilotSettings {
     /// Take-off height above home, m (PX4 `MIS_TAKEOFF_ALT`, 2.5).
     pub takeoff_altitude: f64,
     /// Peak climb speed of a take-off, m/s (PX4 `MPC_TKO_SPEED`, 1.5).
@@ -39,7 +39,7 @@ pub struct FlightSettings {
     pub disarm_after_landing: f64,
 }
 
-impl Default for FlightSettings {
+impl Default for AutopilotSettings {
     fn default() -> Self {
         Self {
             takeoff_altitude: 2.5,
@@ -63,7 +63,7 @@ struct Spec {
     max: f64,
     positive: bool,
     description: &'static str,
-    field: fn(&mut FlightSettings) -> &mut f64,
+    field: fn(&mut AutopilotSettings) -> &mut f64,
 }
 
 const SPECS: [Spec; 9] = [
@@ -126,7 +126,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         name: "setpoint_timeout",
         min: 0.0,
-        max: crate::command::MAX_TIMEOUT,
+        max: MAX_TIMEOUT,
         positive: true,
         description: "an offboard setpoint lapses (and the vehicle holds) after this long, s",
         field: |s| &mut s.setpoint_timeout,
@@ -141,7 +141,7 @@ const SPECS: [Spec; 9] = [
     },
 ];
 
-impl FlightSettings {
+impl AutopilotSettings {
     /// The settings as parameters.
     #[must_use]
     pub fn parameters(&self) -> Vec<Parameter> {
@@ -213,7 +213,7 @@ mod tests {
 
     #[test]
     fn set_reads_back_and_refuses_out_of_range() {
-        let mut s = FlightSettings::default();
+        let mut s = AutopilotSettings::default();
         let p = s.set("takeoff_altitude", &ParamValue::Number(5.0)).unwrap();
         assert_eq!(p.value, ParamValue::Number(5.0));
         assert_eq!(s.takeoff_altitude, 5.0);

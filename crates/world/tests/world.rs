@@ -6,40 +6,40 @@ use core::f64::consts::TAU;
 
 use quatcopter_core::sim::Sample;
 use quatcopter_world::{
-    Command, Engine, Mode, Options, Pacing, ParamValue, Reply, Session, StickFrame,
+    Command, Engine, FlightMode, Options, Pacing, ParamValue, Reply, StickFrame, World,
 };
 
 const HOVER: &str = include_str!("../../../scenarios/hover.toml");
 const CIRCLE_SCHEME: &str = include_str!("../../../scenarios/paper-circle-scheme.toml");
 const LOOP: &str = include_str!("../../../scenarios/paper-loop.toml");
 
-fn session(text: &str) -> Session {
-    Session::new(
+fn session(text: &str) -> World {
+    World::new(
         "test",
         quatcopter_scenario::parse(text, "test.toml").unwrap(),
     )
 }
 
-fn ticks(s: &mut Session, n: u64) {
+fn ticks(s: &mut World, n: u64) {
     for _ in 0..n {
         assert!(s.tick(), "the run ended: {:?}", s.run().status());
     }
 }
 
-fn seconds(s: &Session, t: f64) -> u64 {
+fn seconds(s: &World, t: f64) -> u64 {
     (t / s.scenario().simulation().clock().dt()).round() as u64
 }
 
-fn fly(s: &mut Session, t: f64) {
+fn fly(s: &mut World, t: f64) {
     let n = seconds(s, t);
     ticks(s, n);
 }
 
-fn ok(s: &mut Session, c: Command) {
+fn ok(s: &mut World, c: Command) {
     s.apply(c).unwrap();
 }
 
-fn position(s: &Session) -> nalgebra::Vector3<f64> {
+fn position(s: &World) -> nalgebra::Vector3<f64> {
     s.run().state().position_i
 }
 
@@ -73,7 +73,11 @@ fn go_to_arrives_and_holds() {
     let mut s = session(HOVER);
     fly(&mut s, 10.0);
     let target = [3.0, -2.0, 4.0];
-    let d = (position(&s) - nalgebra::Vector3::from(target)).norm();
+    // The segment starts where the vehicle is meant to be (the hover
+    // point it holds within centimetres).
+    let from = quatcopter_world::autopilot::here(s.run());
+    assert!((from - position(&s)).norm() < 0.05);
+    let d = (from - nalgebra::Vector3::from(target)).norm();
     ok(
         &mut s,
         Command::GoTo {
@@ -82,13 +86,13 @@ fn go_to_arrives_and_holds() {
             speed: None,
         },
     );
-    let Mode::GoTo { arrival, .. } = *s.mode() else {
+    let FlightMode::GoTo { arrival, .. } = *s.mode() else {
         panic!("{:?}", s.mode())
     };
     // 1.875 d / 2 m/s (the yaw turns 0.3 rad: 0.56 s at most).
     assert!((arrival - 10.0 - 1.875 * d / 2.0).abs() < 1e-9);
     fly(&mut s, arrival - 10.0 + 20.0);
-    assert!(matches!(s.mode(), Mode::Hold { .. }), "{:?}", s.mode());
+    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
     let err = (position(&s) - nalgebra::Vector3::from(target)).norm();
     assert!(err < 0.02, "{err} m from the target");
     let yaw = quatcopter_world::autopilot::heading(s.run().state());
@@ -140,7 +144,7 @@ fn velocity_mode_reaches_the_stick_velocity_then_lapses_to_hold() {
     assert!((along - yaw).abs() < 0.1, "flies at {along}, heads {yaw}");
     // No new stick for 0.5 s: it holds.
     fly(&mut s, 0.6);
-    assert!(matches!(s.mode(), Mode::Hold { .. }), "{:?}", s.mode());
+    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
 }
 
 #[test]
@@ -149,7 +153,7 @@ fn loop_from_here_turns_once_about_body_x_and_recovers() {
     fly(&mut s, 20.0);
     let start = position(&s);
     ok(&mut s, Command::Loop);
-    let Mode::Loop { recovery, .. } = *s.mode() else {
+    let FlightMode::Loop { recovery, .. } = *s.mode() else {
         panic!("{:?}", s.mode())
     };
     let yaw = quatcopter_world::autopilot::heading(s.run().state());
@@ -167,7 +171,7 @@ fn loop_from_here_turns_once_about_body_x_and_recovers() {
         ));
         ticks(&mut s, 1);
         if i == seconds(&s, 2.5) {
-            assert!(matches!(s.mode(), Mode::Hold { .. }), "{:?}", s.mode());
+            assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
         }
     }
     // Level again after one full turn (and the roll there and back).
@@ -185,7 +189,7 @@ fn loop_is_refused_for_a_scheme() {
     assert!(e.message.contains("scheme"), "{e}");
 }
 
-fn parameter(s: &mut Session, name: &str) -> ParamValue {
+fn parameter(s: &mut World, name: &str) -> ParamValue {
     let Reply::Parameters { parameters } = s.apply(Command::Parameters).unwrap() else {
         panic!()
     };
@@ -274,7 +278,7 @@ fn a_higher_position_gain_arrives_sooner() {
         }
         let target = position(&s) + nalgebra::Vector3::new(1.0, 0.0, 0.0);
         ok(&mut s, Command::Hold);
-        let Mode::Hold { yaw, .. } = *s.mode() else {
+        let FlightMode::Hold { yaw, .. } = *s.mode() else {
             panic!()
         };
         ok(
@@ -522,7 +526,7 @@ fn reset_starts_again_and_counts() {
     ok(&mut s, Command::Reset);
     assert_eq!(s.generation(), g + 1);
     assert_eq!(s.run().tick(), 0);
-    assert_eq!(*s.mode(), Mode::Scenario);
+    assert_eq!(*s.mode(), FlightMode::Scenario);
     let Reply::Recording(r) = s.apply(Command::Recording).unwrap() else {
         panic!()
     };
@@ -532,7 +536,7 @@ fn reset_starts_again_and_counts() {
 #[test]
 fn recording_stays_bounded_and_spans_the_session() {
     let scenario = quatcopter_scenario::parse(HOVER, "hover.toml").unwrap();
-    let mut s = Session::with_capacity("hover", scenario, 100);
+    let mut s = World::with_capacity("hover", scenario, 100);
     // 60 s at 100 log samples per second: 6001 samples seen.
     for _ in 0..60_000 {
         s.tick();
@@ -554,7 +558,7 @@ fn recording_stays_bounded_and_spans_the_session() {
 fn engine_in_lockstep_steps_on_request_and_answers_every_command() {
     let scenario = quatcopter_scenario::parse(HOVER, "hover.toml").unwrap();
     let engine = Engine::spawn(
-        Session::new("hover", scenario),
+        World::new("hover", scenario),
         Options {
             pacing: Pacing::Lockstep,
             ..Options::default()

@@ -1,58 +1,46 @@
-//! What a client may ask of a live session, and what it gets back.
+//! What a client may ask of the world, and what it gets back: the
+//! vocabulary every front end speaks ([`Command`], [`Reply`]), with the
+//! offboard [`Setpoint`]s ([`setpoint`]) and the [`MissionItem`]s
+//! ([`mission`]) commands carry.
 //!
 //! Every [`Command`] is answered exactly once: a [`Reply`] or a
 //! [`CommandError`] naming the field that is wrong and what would be valid.
 //! A refused command changes nothing. The serde form is the JSON API
 //! (`docs/live-api.md`): `{"command": "go_to", "position": [1, 2, 3]}`.
+//! A command is for one vehicle of the world: the first unless the front
+//! end names another ([`VehicleKey`]; in JSON an optional `"vehicle"`).
 
-use std::fmt;
+pub mod mission;
+pub mod setpoint;
 
 use serde::{Deserialize, Serialize};
 
-use crate::flight::Setpoint;
-use crate::mission::MissionItem;
+pub use mission::MissionItem;
+pub use setpoint::Setpoint;
+
 use crate::params::{ParamValue, Parameter};
 use crate::recording::Recording;
 
-/// Speeds a real-time session may run at: ×0.1 … ×10.
-pub const SPEED_RANGE: (f64, f64) = (0.1, 10.0);
-/// At most this many ticks per `step` command (10⁷: under a minute of
-/// computing even for a scheme with sensors).
-pub const MAX_STEP_TICKS: u64 = 10_000_000;
-/// Coordinates of a go-to target are at most this far from the origin, m.
-pub const MAX_DISTANCE: f64 = 10_000.0;
-/// Cruise speeds of a go-to: (0, 20] m/s.
-pub const MAX_GO_TO_SPEED: f64 = 20.0;
-/// Stick velocities: at most 20 m/s per axis.
-pub const MAX_STICK_SPEED: f64 = 20.0;
-/// Stick yaw rates: at most 2π rad/s.
-pub const MAX_YAW_RATE: f64 = core::f64::consts::TAU;
-/// A stick or setpoint times out after at most this long without a new one,
-/// simulated s.
-pub const MAX_TIMEOUT: f64 = 60.0;
-/// Mean wind, gust amplitude: at most 50 m/s per axis.
-pub const MAX_WIND: f64 = 50.0;
-/// Turbulence intensity `W20` (Dryden): at most 30 m/s.
-pub const MAX_TURBULENCE: f64 = 30.0;
-/// A gust or push lasts (0, 60] s.
-pub const MAX_PULSE: f64 = 60.0;
-/// A push's force at most 1000 N, its torque at most 100 N·m, per axis.
-pub const MAX_PUSH: (f64, f64) = (1000.0, 100.0);
+#[cfg(doc)]
+use crate::error::{CommandError, MAX_STEP_TICKS, MAX_TIMEOUT};
+#[cfg(doc)]
+use crate::pacing::SPEED_RANGE;
 
-/// How the session's clock advances.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "mode", rename_all = "snake_case")]
-pub enum Pacing {
-    /// Simulated time follows wall time × `speed` (in [`SPEED_RANGE`]).
-    RealTime {
-        /// Simulated seconds per wall second.
-        speed: f64,
-    },
-    /// As fast as the machine computes.
-    Fastest,
-    /// Only when a client asks ([`Command::Step`]): for tests and clients
-    /// that keep their own clock (MAVLink lockstep).
-    Lockstep,
+/// Which vehicle of the world a command is for: its index (0: the first)
+/// or its name. Without one, the first.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum VehicleKey {
+    /// Its place in the world's list, from 0.
+    Index(usize),
+    /// Its name.
+    Name(String),
+}
+
+impl Default for VehicleKey {
+    fn default() -> Self {
+        Self::Index(0)
+    }
 }
 
 /// The frame a stick's velocity is given in.
@@ -105,17 +93,18 @@ pub struct Loaded {
     pub scenario: quatcopter_scenario::Scenario,
 }
 
-/// A request to the session.
+/// A request to the world.
 ///
 /// Time: [`Play`](Self::Play), [`Pause`](Self::Pause), [`Step`](Self::Step),
 /// [`Reset`](Self::Reset), [`Speed`](Self::Speed),
 /// [`Fastest`](Self::Fastest), [`Lockstep`](Self::Lockstep). Autopilot
-/// modes ([`crate::Mode`]): [`Hold`](Self::Hold), [`GoTo`](Self::GoTo),
+/// modes ([`crate::FlightMode`]): [`Hold`](Self::Hold), [`GoTo`](Self::GoTo),
 /// [`Velocity`](Self::Velocity), [`Loop`](Self::Loop),
 /// [`Scenario`](Self::Scenario). Controller:
 /// [`Parameters`](Self::Parameters), [`SetParameter`](Self::SetParameter).
 /// World: [`Wind`](Self::Wind), [`Gust`](Self::Gust), [`Push`](Self::Push),
-/// [`RotorHealth`](Self::RotorHealth). Session: [`Load`](Self::Load),
+/// [`RotorHealth`](Self::RotorHealth). A vehicle flown from outside:
+/// [`MotorInputs`](Self::MotorInputs). Session: [`Load`](Self::Load),
 /// [`Recording`](Self::Recording) (front-end only, not in JSON).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(tag = "command", rename_all = "snake_case", deny_unknown_fields)]
@@ -240,7 +229,7 @@ pub enum Command {
     #[serde(skip)]
     Recording,
     /// Arm: the rotors get voltage (on the ground they idle; home moves
-    /// there). Automatic flight ([`crate::flight`]).
+    /// there). Automatic flight ([`crate::autopilot`]).
     Arm,
     /// Disarm: the rotors' voltage is cut. Refused unless landed, or
     /// `force`.
@@ -287,6 +276,13 @@ pub enum Command {
         #[serde(default)]
         timeout: Option<f64>,
     },
+    /// A vehicle flown from outside: its motor inputs `U1..U4`
+    /// (normalised voltages, each in [0, 1]) from the next tick on, held
+    /// until the next (refused for a vehicle the autopilot flies).
+    MotorInputs {
+        /// `U1..U4`.
+        inputs: [f64; 4],
+    },
 }
 
 impl Command {
@@ -323,6 +319,7 @@ impl Command {
             Self::StartMission => "start_mission",
             Self::SetMissionCurrent { .. } => "set_mission_current",
             Self::Setpoint { .. } => "setpoint",
+            Self::MotorInputs { .. } => "motor_inputs",
         }
     }
 }
@@ -349,74 +346,4 @@ pub enum Reply {
     /// The recording (front-end only).
     #[serde(skip)]
     Recording(Box<Recording>),
-}
-
-/// Why a command was refused: the field (or command) and what is wrong.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, thiserror::Error)]
-pub struct CommandError {
-    /// The command, as the JSON API names it.
-    pub command: String,
-    /// The field that is wrong (`speed`, `position[2]`, ...), or the
-    /// command's name when the command as a whole cannot be done now.
-    pub field: String,
-    /// What is wrong, with the value, and what would be valid.
-    pub message: String,
-}
-
-impl fmt::Display for CommandError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.field == self.command {
-            write!(f, "{}: {}", self.command, self.message)
-        } else {
-            write!(f, "{}: `{}` {}", self.command, self.field, self.message)
-        }
-    }
-}
-
-impl CommandError {
-    /// `command`'s `field` is wrong.
-    pub fn new(command: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            command: command.to_owned(),
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-
-    /// `command` cannot be done now.
-    pub fn refused(command: &str, message: impl Into<String>) -> Self {
-        Self::new(command, command, message)
-    }
-}
-
-/// Checks that `value` is finite and within `[lo, hi]`.
-pub(crate) fn check_range(
-    command: &str,
-    field: &str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-) -> Result<f64, CommandError> {
-    if value.is_finite() && (lo..=hi).contains(&value) {
-        Ok(value)
-    } else {
-        Err(CommandError::new(
-            command,
-            field,
-            format!("must be a number in [{lo}, {hi}], got {value}"),
-        ))
-    }
-}
-
-/// Checks every component of `v` finite and within `±limit`.
-pub(crate) fn check_vector(
-    command: &str,
-    field: &str,
-    v: [f64; 3],
-    limit: f64,
-) -> Result<nalgebra::Vector3<f64>, CommandError> {
-    for (i, c) in v.iter().enumerate() {
-        check_range(command, &format!("{field}[{i}]"), *c, -limit, limit)?;
-    }
-    Ok(nalgebra::Vector3::from(v))
 }
