@@ -126,7 +126,7 @@ pub enum Command {
         #[arg(long, default_value_t = 8080)]
         port: u16,
         #[command(flatten)]
-        pacing: PacingArgs,
+        pacing: crate::pacing::PacingArgs,
         /// Address to listen on [default: 127.0.0.1, this machine only].
         #[arg(long, default_value = "127.0.0.1")]
         bind: std::net::IpAddr,
@@ -136,72 +136,6 @@ pub enum Command {
         #[arg(long, value_name = "ENDPOINT")]
         mavlink: Vec<String>,
     },
-}
-
-/// How a live world's clock runs (`serve`, `mavlink`): one argument group,
-/// parsed here once for every command that flies live.
-#[derive(Debug, Clone, Copy, clap::Args)]
-#[group(multiple = false)]
-pub struct PacingArgs {
-    /// Simulated seconds per wall second, 0.1 to 10 (also `fastest` or
-    /// `lockstep`) [default: 1, real time].
-    #[arg(long, value_name = "X", value_parser = parse_speed)]
-    pub speed: Option<Speed>,
-    /// As fast as the machine computes.
-    #[arg(long)]
-    pub fastest: bool,
-    /// Advance the clock only when a client asks (the JSON API's `step`;
-    /// MAVLink's COMMAND_LONG MAV_CMD_USER_1, param1 = simulated seconds):
-    /// for tests.
-    #[arg(long)]
-    pub lockstep: bool,
-}
-
-/// A `--speed`: a factor of real time, or one of the other pacings by name.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Speed {
-    /// × real time (the world checks its range).
-    Times(f64),
-    /// `fastest` (or `max`).
-    Fastest,
-    /// `lockstep`.
-    Lockstep,
-}
-
-/// Reads a `--speed`.
-fn parse_speed(text: &str) -> Result<Speed, String> {
-    match text {
-        "fastest" | "max" => Ok(Speed::Fastest),
-        "lockstep" => Ok(Speed::Lockstep),
-        _ => match text.parse::<f64>() {
-            Ok(s) if s.is_finite() => Ok(Speed::Times(s)),
-            _ => Err(format!(
-                "expected a number (× real time), `fastest` or `lockstep`, got `{text}`"
-            )),
-        },
-    }
-}
-
-impl PacingArgs {
-    /// The pacing the arguments ask for: `--fastest`, `--lockstep`, or
-    /// real time × `--speed` (default 1).
-    ///
-    /// # Errors
-    /// A speed outside the world's range (`quatcopter_world::SPEED_RANGE`),
-    /// naming `--speed`.
-    #[cfg(any(feature = "serve", feature = "mavlink"))]
-    pub fn pacing(&self) -> Result<quatcopter_world::Pacing, crate::error::CliError> {
-        use quatcopter_world::Pacing;
-        let pacing = match (self.fastest, self.lockstep, self.speed) {
-            (true, _, _) | (_, _, Some(Speed::Fastest)) => Pacing::Fastest,
-            (_, true, _) | (_, _, Some(Speed::Lockstep)) => Pacing::Lockstep,
-            (_, _, Some(Speed::Times(speed))) => Pacing::RealTime { speed },
-            (false, false, None) => Pacing::REAL_TIME,
-        };
-        pacing
-            .checked("speed", "speed")
-            .map_err(|e| crate::error::CliError::Usage(format!("--speed: {}", e.message)))
-    }
 }
 
 /// How much work a scenario may ask for (`quatcopter_scenario::Limits`; the

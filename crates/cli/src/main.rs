@@ -4,6 +4,7 @@ mod cli;
 mod commands;
 mod error;
 mod output;
+mod pacing;
 mod progress;
 
 use std::process::ExitCode;

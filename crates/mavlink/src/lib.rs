@@ -56,4 +56,6 @@ pub use vehicle::Vehicle;
 
 /// The vehicle flown when no scenario is given: the world's default vehicle
 /// (`quatcopter_world::start`), by its former name here.
-pub use quatcopter_world::start::{DEFAULT_VEHICLE as DEFAULT_SCENARIO, default_vehicle as default_scenario};
+pub use quatcopter_world::start::{
+    DEFAULT_VEHICLE as DEFAULT_SCENARIO, default_vehicle as default_scenario,
+};

@@ -18,9 +18,9 @@ use mavlink::dialects::common::{
 };
 use quatcopter_core::environment::geodetic::to_e7;
 use quatcopter_core::math::EulerZyx;
-use quatcopter_world::{Pacing, World as Session};
 use quatcopter_mavlink::px4::Px4Mode;
 use quatcopter_mavlink::telemetry::id;
+use quatcopter_world::{Pacing, World as Session};
 
 const S: Duration = Duration::from_secs(5);
 

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use axum::extract::ws::Utf8Bytes;
-use quatcopter_world::{Engine, Handle, Options, Pacing, World};
 use quatcopter_replay::{SceneObject, VehicleGeometry};
 use quatcopter_scenario::Scenario;
+use quatcopter_world::{Engine, Handle, Options, Pacing, World};
 use serde::Serialize;
 use tokio::sync::watch;
 

@@ -9,8 +9,8 @@ use std::net::{IpAddr, Ipv4Addr, SocketAddr, TcpStream};
 use std::time::Duration;
 
 use futures_util::{SinkExt, StreamExt};
-use quatcopter_world::{Pacing, World};
 use quatcopter_serve::{Config, Server};
+use quatcopter_world::{Pacing, World};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
 
@@ -154,6 +154,21 @@ async fn api_does_what_the_page_does() {
     let t0 = state(addr).await["time"].as_f64().unwrap();
     tokio::time::sleep(Duration::from_millis(300)).await;
     assert_eq!(state(addr).await["time"].as_f64().unwrap(), t0);
+
+    // A command names its vehicle (default: the first), by index or name;
+    // the snapshot lists the world's vehicles.
+    let r = ask(&mut ws, json!({"command": "hold", "vehicle": 0})).await;
+    assert_eq!(r["ok"], true, "{r}");
+    let first = state(addr).await["vehicles"][0]["name"].clone();
+    assert_eq!(state(addr).await["vehicles"][0]["pilot"], "autopilot");
+    let r = ask(&mut ws, json!({"command": "hold", "vehicle": first})).await;
+    assert_eq!(r["ok"], true, "{r}");
+    for bad in [json!("nope"), json!(3), json!([1])] {
+        let r = ask(&mut ws, json!({"command": "hold", "vehicle": bad})).await;
+        assert_eq!(r["ok"], false, "{r}");
+        assert_eq!(r["error"]["field"], "vehicle", "{r}");
+        assert_eq!(r["error"]["command"], "hold", "{r}");
+    }
 
     // A gain, set and read back.
     let r = ask(

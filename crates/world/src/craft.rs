@@ -7,9 +7,9 @@
 use std::sync::Arc;
 
 use nalgebra::{Vector3, Vector4};
+use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::{Disturbance, DisturbanceFrame, DisturbanceKind};
 use quatcopter_core::sim::{Readings, Run, Sample};
-use quatcopter_core::dynamics::State;
 use quatcopter_scenario::Scenario;
 
 use crate::autopilot::{Autopilot, FlightMode};

@@ -406,7 +406,6 @@ impl Worker {
         }
     }
 
-
     /// A command as it arrives: a reset or a load cancels what is queued;
     /// anything else waits behind a queued step, or is applied now.
     fn handle(&mut self, vehicle: VehicleKey, command: Command, answer: Answer) {
@@ -422,7 +421,7 @@ impl Worker {
                     self.answered.push((a, Err(e)));
                 }
                 self.pacer.restart();
-                let result = self.to_world(&vehicle, command);
+                let result = self.send_to_world(&vehicle, command);
                 self.answered.push((answer, result));
             }
             other if !self.pending.is_empty() => {
@@ -434,7 +433,11 @@ impl Worker {
     }
 
     /// `command` for the vehicle `vehicle` names (or the world).
-    fn to_world(&mut self, vehicle: &VehicleKey, command: Command) -> Result<Reply, CommandError> {
+    fn send_to_world(
+        &mut self,
+        vehicle: &VehicleKey,
+        command: Command,
+    ) -> Result<Reply, CommandError> {
         let name = command.name();
         let i = self.world.find(vehicle).map_err(|mut e| {
             e.command = name.to_owned();
@@ -495,7 +498,7 @@ impl Worker {
                     return;
                 }
             }
-            other => self.to_world(vehicle, other),
+            other => self.send_to_world(vehicle, other),
         };
         self.answered.push((answer, result));
     }

@@ -110,14 +110,8 @@ impl Weather {
                 ),
             };
             Some(
-                DrydenConfig::new(
-                    self.turbulence,
-                    altitude,
-                    direction,
-                    speed,
-                    scenario.seed(),
-                )
-                .map_err(|e| CommandError::new(command, "turbulence", e.reason))?,
+                DrydenConfig::new(self.turbulence, altitude, direction, speed, scenario.seed())
+                    .map_err(|e| CommandError::new(command, "turbulence", e.reason))?,
             )
         } else {
             None

@@ -1,6 +1,6 @@
 //! The world, stepped by its caller: its vehicles ([`Craft`]s: a list, one
 //! today), each flown by quatcopter's autopilot or from outside, the air
-//! they fly in ([`crate::weather`]) and the tick. No threads and no clock:
+//! they fly in (`weather.rs`) and the tick. No threads and no clock:
 //! [`crate::Engine`] paces it, and a front end with its own loop (tests,
 //! lockstep clients, a firmware bridge) steps it directly, pacing it with a
 //! [`crate::Pacer`] if it wants. The same commands at the same ticks give
@@ -234,7 +234,11 @@ impl World {
     /// The simulated time, s.
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.crafts[0].scenario().simulation().clock().time(self.tick)
+        self.crafts[0]
+            .scenario()
+            .simulation()
+            .clock()
+            .time(self.tick)
     }
 
     /// Counts resets and loads.

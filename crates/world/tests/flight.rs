@@ -124,7 +124,9 @@ fn arm_take_off_hold_land_and_disarm_after_landing() {
     fly(&mut s, 1.0);
     assert_eq!(view(&s).landed, LandedState::Landing);
     // 5.1 m at up to 0.7 m/s: 13.7 s, touching down a little before.
-    let t = fly_until(&mut s, 16.0, |s| matches!(s.mode(), FlightMode::Ground { .. }));
+    let t = fly_until(&mut s, 16.0, |s| {
+        matches!(s.mode(), FlightMode::Ground { .. })
+    });
     assert!(t > 10.0, "{t}");
     assert_eq!(view(&s).landed, LandedState::OnGround);
     let down = p(&s);
@@ -311,7 +313,11 @@ fn offboard_setpoints_are_flown_and_lapse_into_hold() {
     // The stream stops: after the 1 s timeout the vehicle holds.
     assert_eq!(view(&s).setpoint_failsafes, 0);
     fly(&mut s, 1.01);
-    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
+    assert!(
+        matches!(s.mode(), FlightMode::Hold { .. }),
+        "{:?}",
+        s.mode()
+    );
     assert_eq!(view(&s).setpoint_failsafes, 1);
     let held = p(&s);
     fly(&mut s, 5.0);

@@ -74,7 +74,11 @@ fn fly_until(
         if k.is_multiple_of(every) && done(w) {
             return;
         }
-        assert!(w.time() - t0 < limit, "not done after {limit} s: {:?}", w.mode());
+        assert!(
+            w.time() - t0 < limit,
+            "not done after {limit} s: {:?}",
+            w.mode()
+        );
         assert!(w.tick(), "the run ended: {:?}", w.run().status());
         if watch {
             *worst = worst.max(drop_below(w));
@@ -215,7 +219,10 @@ fn the_default_vehicle_holds_its_altitude_through_the_offboard_steps_at_every_sp
         );
         // The tilt limit (35°) holds, within the attitude loop's lag.
         assert!(f.worst_tilt < 45_f64.to_radians(), "{speed}: {f:?}");
-        assert!((f.end - Vector3::from(ned(5.0, 0.0, -5.0))).norm() < 0.05, "{speed}: {f:?}");
+        assert!(
+            (f.end - Vector3::from(ned(5.0, 0.0, -5.0))).norm() < 0.05,
+            "{speed}: {f:?}"
+        );
     }
     // The same flight at each speed, within the stream's timing: the
     // approach is bounded at 5 m/s, so the 7.8 m leg takes about the same
@@ -228,7 +235,10 @@ fn the_default_vehicle_holds_its_altitude_through_the_offboard_steps_at_every_sp
             f.arrival,
             base.arrival
         );
-        assert!((f.worst_drop - base.worst_drop).abs() < 0.1, "{speed}: {f:?} vs {base:?}");
+        assert!(
+            (f.worst_drop - base.worst_drop).abs() < 0.1,
+            "{speed}: {f:?} vs {base:?}"
+        );
         assert!(f.offboard_start > 0.0);
     }
 }

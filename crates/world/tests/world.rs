@@ -92,7 +92,11 @@ fn go_to_arrives_and_holds() {
     // 1.875 d / 2 m/s (the yaw turns 0.3 rad: 0.56 s at most).
     assert!((arrival - 10.0 - 1.875 * d / 2.0).abs() < 1e-9);
     fly(&mut s, arrival - 10.0 + 20.0);
-    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
+    assert!(
+        matches!(s.mode(), FlightMode::Hold { .. }),
+        "{:?}",
+        s.mode()
+    );
     let err = (position(&s) - nalgebra::Vector3::from(target)).norm();
     assert!(err < 0.02, "{err} m from the target");
     let yaw = quatcopter_world::autopilot::heading(s.run().state());
@@ -144,7 +148,11 @@ fn velocity_mode_reaches_the_stick_velocity_then_lapses_to_hold() {
     assert!((along - yaw).abs() < 0.1, "flies at {along}, heads {yaw}");
     // No new stick for 0.5 s: it holds.
     fly(&mut s, 0.6);
-    assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
+    assert!(
+        matches!(s.mode(), FlightMode::Hold { .. }),
+        "{:?}",
+        s.mode()
+    );
 }
 
 #[test]
@@ -171,7 +179,11 @@ fn loop_from_here_turns_once_about_body_x_and_recovers() {
         ));
         ticks(&mut s, 1);
         if i == seconds(&s, 2.5) {
-            assert!(matches!(s.mode(), FlightMode::Hold { .. }), "{:?}", s.mode());
+            assert!(
+                matches!(s.mode(), FlightMode::Hold { .. }),
+                "{:?}",
+                s.mode()
+            );
         }
     }
     // Level again after one full turn (and the roll there and back).

@@ -7,11 +7,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_world::{Engine, Options, Pacing, World};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+use quatcopter_world::{Engine, Options, Pacing, World};
 
-use crate::cli::PacingArgs;
 use crate::error::CliError;
+use crate::pacing::PacingArgs;
 
 const AFTER_HELP: &str = "\
 Examples:

@@ -6,8 +6,8 @@ use std::net::IpAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use crate::cli::PacingArgs;
 use crate::error::CliError;
+use crate::pacing::PacingArgs;
 
 /// The scenario flown when none is named (and no MAVLink vehicle is asked:
 /// then the world's default vehicle, as `quatcopter mavlink` flies it).
@@ -27,8 +27,6 @@ pub struct ServeArgs {
 
 #[cfg(feature = "serve")]
 pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
-    use quatcopter_world::World;
-
     let ServeArgs {
         scenario,
         mut folders,
@@ -53,16 +51,7 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         }
         other => other,
     };
-    let world = match scenario.as_deref() {
-        // A MAVLink vehicle and no scenario: the world's default vehicle,
-        // on the ground at home, disarmed (as `quatcopter mavlink` starts).
-        None if !mavlink.is_empty() => World::default_vehicle(),
-        named => {
-            let source = super::load(named.unwrap_or(DEFAULT_SCENARIO))?;
-            let parsed = quatcopter_scenario::parse(&source.text, &source.label)?;
-            World::new(&quatcopter_serve::catalog::name_of(&source), parsed)
-        }
-    };
+    let world = world_for(scenario.as_deref(), !mavlink.is_empty())?;
     let config = quatcopter_serve::Config {
         world,
         folders,
@@ -71,10 +60,7 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         pacing,
     };
     let served = quatcopter_serve::serve_with(config, |at| {
-        println!(
-            "quatcopter serve: flying {}; open {}",
-            at.scenario, at.url
-        );
+        println!("quatcopter serve: flying {}; open {}", at.scenario, at.url);
         if at.loopback {
             println!(
                 "  listening on {}, this machine only (--bind ADDR to serve others)",
@@ -107,6 +93,44 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
             eprintln!("error: {e}");
             Ok(ExitCode::from(1))
         }
+    }
+}
+
+/// The world `serve` flies: the named scenario; without one, the world's
+/// default vehicle when a MAVLink vehicle is asked (on the ground at home,
+/// disarmed, as `quatcopter mavlink` starts it), else [`DEFAULT_SCENARIO`].
+#[cfg(feature = "serve")]
+fn world_for(scenario: Option<&str>, mavlink: bool) -> Result<quatcopter_world::World, CliError> {
+    use quatcopter_world::World;
+    if scenario.is_none() && mavlink {
+        return Ok(World::default_vehicle());
+    }
+    let source = super::load(scenario.unwrap_or(DEFAULT_SCENARIO))?;
+    let parsed = quatcopter_scenario::parse(&source.text, &source.label)?;
+    Ok(World::new(
+        &quatcopter_serve::catalog::name_of(&source),
+        parsed,
+    ))
+}
+
+#[cfg(all(test, feature = "serve"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serve_mavlink_without_a_scenario_starts_as_mavlink_does() {
+        let w = world_for(None, true).unwrap();
+        let mavlink = quatcopter_world::World::default_vehicle();
+        assert_eq!(w.name(), mavlink.name());
+        assert_eq!(w.state(0), mavlink.state(0));
+        let s = w.snapshot(0, quatcopter_world::Pacing::Lockstep, false, None);
+        assert!(!s.flight.armed);
+        assert_eq!(s.flight.landed, quatcopter_world::LandedState::OnGround);
+        assert_eq!(s.vehicle.position_i, [0.0; 3]);
+        // Without MAVLink, the paper's circle, armed; a scenario named is
+        // flown either way.
+        assert_eq!(world_for(None, false).unwrap().name(), DEFAULT_SCENARIO);
+        assert_eq!(world_for(Some("hover"), true).unwrap().name(), "hover");
     }
 }
 

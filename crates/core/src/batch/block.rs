@@ -357,7 +357,9 @@ fn circle_target(circles: Option<(&Circle<V>, M)>, t: V) -> Target<V> {
 /// lanes ([`given_steering`]).
 #[inline(always)]
 fn voltage_steering(u: [&Vector4<f64>; LANES]) -> Steering<V> {
-    given_steering(Vector4::from_fn(|r, _| V(core::array::from_fn(|i| u[i][r]))))
+    given_steering(Vector4::from_fn(|r, _| {
+        V(core::array::from_fn(|i| u[i][r]))
+    }))
 }
 
 /// One step of every vehicle of `block`, block `k` of its batch, flown on

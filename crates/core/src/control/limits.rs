@@ -337,7 +337,11 @@ mod tests {
                 [0.3, -0.2, 0.1],
                 point([1.2, 2.1, 3.0], [1.0, 0.5, 0.2]),
             ),
-            ([0.0; 3], [1.0, 1.0, 0.0], point([0.0; 3], [-1.0, 1.0, -0.5])),
+            (
+                [0.0; 3],
+                [1.0, 1.0, 0.0],
+                point([0.0; 3], [-1.0, 1.0, -0.5]),
+            ),
         ] {
             let (r, v) = (Vector3::from(r), Vector3::from(v));
             let sp = velocity_setpoint(&gains, &r, &reference, false, &speeds());

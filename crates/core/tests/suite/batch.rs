@@ -678,9 +678,18 @@ fn position_limits_fly_in_the_batch_as_they_do_alone() {
         if i % 2 == 1 || i == 8 {
             config.limits = Some(limits);
         }
-        let trajectory = if i == 4 { sim.trajectory().clone() } else { far };
+        let trajectory = if i == 4 {
+            sim.trajectory().clone()
+        } else {
+            far
+        };
         flown.push((
-            simulation(sim.vehicle().clone(), sim.environment().clone(), config, trajectory),
+            simulation(
+                sim.vehicle().clone(),
+                sim.environment().clone(),
+                config,
+                trajectory,
+            ),
             s,
         ));
     }
@@ -688,7 +697,11 @@ fn position_limits_fly_in_the_batch_as_they_do_alone() {
     let alone: Vec<_> = flown.iter().map(|(s, x)| scalar_samples(s, *x)).collect();
     for k in 0..=(STEPS / EVERY) as usize {
         for (v, (samples, _)) in alone.iter().enumerate() {
-            assert_close(&batch.state(v), &samples[k], &format!("vehicle {v} at step {k}"));
+            assert_close(
+                &batch.state(v),
+                &samples[k],
+                &format!("vehicle {v} at step {k}"),
+            );
         }
         if k < (STEPS / EVERY) as usize {
             batch.run(EVERY);

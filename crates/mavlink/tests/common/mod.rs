@@ -13,8 +13,8 @@ use mavlink::dialects::common::{
 use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_world::{Engine, Options, Pacing, World as Session};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+use quatcopter_world::{Engine, Options, Pacing, World as Session};
 
 /// The vehicle's system id in the tests.
 pub const SYSTEM: u8 = 1;

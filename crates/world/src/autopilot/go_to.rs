@@ -8,8 +8,8 @@ use crate::autopilot::mode::FlightMode;
 use crate::autopilot::path::segment;
 use crate::autopilot::state::{AutopilotState, has_ground};
 use crate::error::{
-    CommandError, MAX_DISTANCE, MAX_GO_TO_SPEED, check_above_ground, check_positive,
-    check_vector, check_yaw,
+    CommandError, MAX_DISTANCE, MAX_GO_TO_SPEED, check_above_ground, check_positive, check_vector,
+    check_yaw,
 };
 
 /// A go-to's cruise speed unless the command gives one, m/s.
@@ -49,4 +49,3 @@ pub(crate) fn go_to(
         s.trajectory,
     ))
 }
-

@@ -79,10 +79,7 @@ pub(crate) fn disarm(
 /// The ground mode's update: the disarm after landing.
 pub(crate) fn update(state: &mut AutopilotState, run: &Run) -> Transition {
     let after = state.settings.disarm_after_landing;
-    if state.armed
-        && after > 0.0
-        && state.landed_at.is_some_and(|l| run.time() - l >= after)
-    {
+    if state.armed && after > 0.0 && state.landed_at.is_some_and(|l| run.time() - l >= after) {
         state.armed = false;
         state.landed_at = None;
     }

@@ -92,7 +92,10 @@ pub(crate) fn update(
     match phase {
         LandPhase::Approach if run.time() >= until => {
             let s = descend(state, run)?;
-            Ok(Transition::Go(mode(LandPhase::Descend, s.arrival), s.trajectory))
+            Ok(Transition::Go(
+                mode(LandPhase::Descend, s.arrival),
+                s.trajectory,
+            ))
         }
         LandPhase::Descend if state.landed(run) => {
             state.landed_at = Some(run.time());

@@ -10,7 +10,7 @@ use quatcopter_core::sim::Run;
 use quatcopter_core::trajectory::{PathPoint, Reference, Trajectory};
 
 use crate::autopilot::mode::{FlightMode, LandPhase, MissionPhase, ReturnPhase, Transition};
-use crate::autopilot::path::{hold_at, here, segment, yaw_now};
+use crate::autopilot::path::{here, hold_at, segment, yaw_now};
 use crate::autopilot::state::{AutopilotState, has_ground, touching};
 use crate::autopilot::{ground, land, rtl};
 use crate::command::{MissionItem, mission};
@@ -78,7 +78,11 @@ pub(crate) fn start(
     let current = state.mission.current;
     if touching(run) && !matches!(state.mission.items[current], MissionItem::Takeoff { .. }) {
         let p = run.state().position_i;
-        let target = Vector3::new(p.x, p.y, state.home(run).z + state.settings.takeoff_altitude);
+        let target = Vector3::new(
+            p.x,
+            p.y,
+            state.home(run).z + state.settings.takeoff_altitude,
+        );
         let s = segment(run, C, target, None, state.settings.takeoff_speed)?;
         return Ok((
             FlightMode::Mission {
@@ -199,9 +203,7 @@ pub(crate) fn update(
             next(state, run, current)
         }
         MissionPhase::Land(lp) => {
-            let step = land::update(state, run, lp, until, |p, u| {
-                mode(MissionPhase::Land(p), u)
-            })?;
+            let step = land::update(state, run, lp, until, |p, u| mode(MissionPhase::Land(p), u))?;
             after_phase(state, run, current, step)
         }
         MissionPhase::Return(rp) => {

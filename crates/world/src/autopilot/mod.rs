@@ -55,11 +55,13 @@ pub use go_to::DEFAULT_GO_TO_SPEED;
 pub use ground::IDLE_THRUST;
 pub use land::LANDING_DEPTH;
 pub use mission::TAKEOFF_ACCEPTANCE;
-pub use mode::{FlightMode, HeldSetpoint, LandPhase, LandedState, MissionPhase, ReturnPhase, Stick};
-pub use paper_loop::{
-    LOOP_APPROACH_ROLL, LOOP_MIN_HEIGHT, LOOP_RECOVERY, LOOP_THRUST, LOOP_TIMES,
+pub use mode::{
+    FlightMode, HeldSetpoint, LandPhase, LandedState, MissionPhase, ReturnPhase, Stick,
 };
-pub use path::{MIN_SEGMENT_TIME, NEAR_REFERENCE, SEGMENT_YAW_RATE, heading, here, unwrap_near, yaw_now};
+pub use paper_loop::{LOOP_APPROACH_ROLL, LOOP_MIN_HEIGHT, LOOP_RECOVERY, LOOP_THRUST, LOOP_TIMES};
+pub use path::{
+    MIN_SEGMENT_TIME, NEAR_REFERENCE, SEGMENT_YAW_RATE, heading, here, unwrap_near, yaw_now,
+};
 pub use plan::{MissionView, REACHED_LOG};
 pub use rtl::RETURN_TOLERANCE;
 pub use settings::AutopilotSettings;
@@ -153,7 +155,9 @@ impl Autopilot {
                 yaw,
                 arrival,
             } => hold::on_arrival(run, target, yaw, arrival),
-            FlightMode::Velocity { until, stick: s, .. } => stick::update(run, until, &s),
+            FlightMode::Velocity {
+                until, stick: s, ..
+            } => stick::update(run, until, &s),
             FlightMode::Loop {
                 turn_end, recovery, ..
             } => paper_loop::update(run, turn_end, recovery),
@@ -168,9 +172,8 @@ impl Autopilot {
             })
             .unwrap_or(Transition::Hold),
             FlightMode::Return { phase, until } => {
-                rtl::update(state, run, phase, until, |phase, until| FlightMode::Return {
-                    phase,
-                    until,
+                rtl::update(state, run, phase, until, |phase, until| {
+                    FlightMode::Return { phase, until }
                 })
                 .unwrap_or(Transition::Hold)
             }

@@ -45,4 +45,3 @@ pub(crate) fn takeoff(
         s.trajectory,
     ))
 }
-

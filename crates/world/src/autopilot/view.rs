@@ -57,7 +57,8 @@ pub(crate) fn landed_state(state: &AutopilotState, mode: &FlightMode) -> LandedS
             ..
         }
         | FlightMode::Mission {
-            phase: MissionPhase::Land(LandPhase::Descend) | MissionPhase::Return(ReturnPhase::Descend),
+            phase:
+                MissionPhase::Land(LandPhase::Descend) | MissionPhase::Return(ReturnPhase::Descend),
             ..
         } => LandedState::Landing,
         FlightMode::Mission {
