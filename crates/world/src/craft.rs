@@ -46,7 +46,7 @@ pub enum PilotKind {
 
 /// How a vehicle starts, and starts again after a reset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Start {
+pub enum Startup {
     /// As the scenario says: armed, flying its trajectory.
     #[default]
     Armed,
@@ -67,7 +67,7 @@ pub struct Craft {
     run: Run,
     flown_by: FlownBy,
     recorder: Recorder,
-    start: Start,
+    start: Startup,
     /// The rotors' health as clients set it (the run gets it × armed).
     health: Vector4<f64>,
     /// Whether the run's rotors get `health` (armed) or nothing.
@@ -83,7 +83,7 @@ impl Craft {
         name: &str,
         scenario_name: &str,
         scenario: Arc<Scenario>,
-        start: Start,
+        start: Startup,
         capacity: usize,
     ) -> Self {
         let mut run = scenario.simulation().start(scenario.initial());
@@ -101,8 +101,8 @@ impl Craft {
             powered: true,
         };
         match start {
-            Start::Armed => {}
-            Start::Disarmed => {
+            Startup::Armed => {}
+            Startup::Disarmed => {
                 if let FlownBy::Autopilot(a) = &mut craft.flown_by {
                     // Disarming may be refused only in the air, which
                     // `force` allows.
@@ -110,7 +110,7 @@ impl Craft {
                 }
                 craft.power();
             }
-            Start::Outside => {
+            Startup::Outside => {
                 craft.flown_by = FlownBy::Outside { inputs: [0.0; 4] };
                 craft.run.set_motor_inputs(Some(Vector4::zeros()));
             }

@@ -85,7 +85,7 @@ pub use autopilot::{
 pub use command::{
     Command, Loaded, MissionItem, PushFrame, PushKind, Reply, Setpoint, StickFrame, VehicleKey,
 };
-pub use craft::{Craft, FlownBy, PilotKind, Start};
+pub use craft::{Craft, FlownBy, PilotKind, Startup};
 pub use engine::{Answer, Engine, Handle, Options, Subscriber};
 pub use error::CommandError;
 pub use pacing::{Pacer, Pacing, SPEED_RANGE};

@@ -14,7 +14,7 @@ use quatcopter_scenario::Scenario;
 
 use crate::autopilot::FlightMode;
 use crate::command::{Command, Reply, VehicleKey};
-use crate::craft::{Craft, Start};
+use crate::craft::{Craft, Startup};
 use crate::error::CommandError;
 use crate::pacing::Pacing;
 use crate::recording::DEFAULT_CAPACITY;
@@ -43,12 +43,12 @@ impl World {
     /// As [`World::new`], keeping at most `capacity` samples (at least 2).
     #[must_use]
     pub fn with_capacity(name: &str, scenario: Scenario, capacity: usize) -> Self {
-        Self::starting(name, scenario, Start::Armed, capacity)
+        Self::starting(name, scenario, Startup::Armed, capacity)
     }
 
     /// One vehicle flying `scenario`, started as `start`.
     #[must_use]
-    pub fn starting(name: &str, scenario: Scenario, start: Start, capacity: usize) -> Self {
+    pub fn starting(name: &str, scenario: Scenario, start: Startup, capacity: usize) -> Self {
         let weather = Weather::of(&scenario);
         let craft = Craft::new(name, name, Arc::new(scenario), start, capacity);
         Self {
@@ -68,7 +68,7 @@ impl World {
         Self::starting(
             DEFAULT_VEHICLE_NAME,
             default_vehicle(),
-            Start::Disarmed,
+            Startup::Disarmed,
             DEFAULT_CAPACITY,
         )
     }
@@ -77,17 +77,17 @@ impl World {
     /// after a reset) disarmed: at rest on the ground it waits to be armed.
     #[must_use]
     pub fn disarmed(self) -> Self {
-        self.restart_first_as(Start::Disarmed)
+        self.restart_first_as(Startup::Disarmed)
     }
 
     /// The same world, its first vehicle flown from outside
     /// ([`World::set_motor_inputs`]), its inputs 0 until set.
     #[must_use]
     pub fn flown_from_outside(self) -> Self {
-        self.restart_first_as(Start::Outside)
+        self.restart_first_as(Startup::Outside)
     }
 
-    fn restart_first_as(mut self, start: Start) -> Self {
+    fn restart_first_as(mut self, start: Startup) -> Self {
         let c = &self.crafts[0];
         self.crafts[0] = Craft::new(
             c.name(),
@@ -109,7 +109,7 @@ impl World {
         &mut self,
         name: &str,
         scenario: Scenario,
-        start: Start,
+        start: Startup,
     ) -> Result<usize, CommandError> {
         const C: &str = "add_vehicle";
         if self.crafts.iter().any(|c| c.name() == name) {
@@ -329,7 +329,7 @@ impl World {
                     c.name(),
                     &loaded.name,
                     Arc::new(loaded.scenario),
-                    Start::Armed,
+                    Startup::Armed,
                     c.recorder().capacity(),
                 );
                 self.reset();

@@ -7,7 +7,8 @@
 
 use nalgebra::Vector3;
 use quatcopter_world::{
-    Command, Engine, FlightMode, Options, Pacer, Pacing, PilotKind, Reply, Start, VehicleKey, World,
+    Command, Engine, FlightMode, Options, Pacer, Pacing, PilotKind, Reply, Startup, VehicleKey,
+    World,
 };
 
 const HOVER: &str = include_str!("../../../scenarios/hover.toml");
@@ -111,15 +112,17 @@ fn a_front_end_reads_the_sensors_of_the_vehicle_it_flies() {
 fn several_vehicles_fly_in_one_world_each_addressed_by_index_or_name() {
     let mut w = World::new("first", scenario(HOVER));
     let i = w
-        .add_vehicle("second", scenario(HOVER), Start::Outside)
+        .add_vehicle("second", scenario(HOVER), Startup::Outside)
         .unwrap();
     assert_eq!(i, 1);
     let e = w
-        .add_vehicle("second", scenario(HOVER), Start::Armed)
+        .add_vehicle("second", scenario(HOVER), Startup::Armed)
         .unwrap_err();
     assert_eq!(e.field, "name");
     let other_dt = scenario(&HOVER.replacen("dt = 0.001", "dt = 0.002", 1));
-    let e = w.add_vehicle("third", other_dt, Start::Armed).unwrap_err();
+    let e = w
+        .add_vehicle("third", other_dt, Startup::Armed)
+        .unwrap_err();
     assert_eq!(e.field, "scenario");
     assert_eq!(w.find(&VehicleKey::Name("second".into())).unwrap(), 1);
     assert_eq!(w.find(&VehicleKey::Index(0)).unwrap(), 0);
@@ -154,7 +157,7 @@ fn several_vehicles_fly_in_one_world_each_addressed_by_index_or_name() {
     assert_eq!(s.mode, FlightMode::Outside);
     // A vehicle joins at the start only.
     assert!(
-        w.add_vehicle("late", scenario(HOVER), Start::Armed)
+        w.add_vehicle("late", scenario(HOVER), Startup::Armed)
             .unwrap_err()
             .message
             .contains("start")

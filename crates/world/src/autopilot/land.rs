@@ -11,7 +11,7 @@ use quatcopter_core::trajectory::Trajectory;
 
 use crate::autopilot::ground;
 use crate::autopilot::mode::{FlightMode, LandPhase, Transition};
-use crate::autopilot::path::{Segment, here, segment};
+use crate::autopilot::path::{Leg, here, segment};
 use crate::autopilot::state::{AutopilotState, has_ground};
 use crate::error::{CommandError, MAX_DISTANCE, check_vector};
 
@@ -67,7 +67,7 @@ pub(crate) fn land(
 }
 
 /// The descent from here to the ground below (to z = 0 without one).
-pub(crate) fn descend(state: &AutopilotState, run: &Run) -> Result<Segment, CommandError> {
+pub(crate) fn descend(state: &AutopilotState, run: &Run) -> Result<Leg, CommandError> {
     let p = here(run);
     let bottom = if has_ground(run) { -LANDING_DEPTH } else { 0.0 };
     segment(

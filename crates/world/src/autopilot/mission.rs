@@ -113,7 +113,7 @@ fn enter(state: &mut AutopilotState, run: &Run, i: usize) -> Result<Transition, 
         until,
     };
     let p = here(run);
-    let fly = |s: crate::autopilot::path::Segment, phase| {
+    let fly = |s: crate::autopilot::path::Leg, phase| {
         Transition::Go(mode(phase, s.arrival), s.trajectory)
     };
     Ok(match item {

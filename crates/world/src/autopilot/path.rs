@@ -83,9 +83,9 @@ pub fn here(run: &Run) -> Vector3<f64> {
     }
 }
 
-/// A segment: the path, when it arrives (s), the yaw it ends at (rad).
+/// A leg: one segment's path, when it arrives (s), the yaw it ends at (rad).
 #[derive(Debug, Clone)]
-pub(crate) struct Segment {
+pub(crate) struct Leg {
     pub trajectory: Trajectory,
     pub arrival: f64,
     pub yaw: f64,
@@ -101,7 +101,7 @@ pub(crate) fn segment(
     to: Vector3<f64>,
     yaw: Option<f64>,
     speed: f64,
-) -> Result<Segment, CommandError> {
+) -> Result<Leg, CommandError> {
     let t0 = run.time();
     let from = here(run);
     let yaw0 = yaw_now(run);
@@ -122,7 +122,7 @@ pub(crate) fn segment(
         },
     ])
     .map_err(|e| CommandError::new(command, "position", e.reason))?;
-    Ok(Segment {
+    Ok(Leg {
         trajectory: Trajectory::Waypoints(path),
         arrival: t0 + duration,
         yaw: yaw1,

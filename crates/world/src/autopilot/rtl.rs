@@ -9,7 +9,7 @@ use quatcopter_core::trajectory::Trajectory;
 
 use crate::autopilot::land;
 use crate::autopilot::mode::{FlightMode, LandPhase, ReturnPhase, Transition};
-use crate::autopilot::path::{Segment, here, segment};
+use crate::autopilot::path::{Leg, here, segment};
 use crate::autopilot::state::AutopilotState;
 use crate::error::CommandError;
 
@@ -45,7 +45,7 @@ pub(crate) fn first_phase(
     state: &AutopilotState,
     run: &Run,
     phase: ReturnPhase,
-) -> Result<(ReturnPhase, Segment), CommandError> {
+) -> Result<(ReturnPhase, Leg), CommandError> {
     const C: &str = "return_to_launch";
     let p = here(run);
     let home = state.home(run);

@@ -120,7 +120,7 @@ pub enum Command {
         #[serde(default = "one")]
         ticks: u64,
     },
-    /// Start the scenario again from its initial state (the recording is
+    /// Startup the scenario again from its initial state (the recording is
     /// cleared; the pacing and play/pause stay).
     Reset,
     /// Real time × `speed` ([`SPEED_RANGE`]).
