@@ -1,5 +1,5 @@
 //! A [`World`] on its own thread: paced, steered through a channel,
-//! watched through the latest [`Snapshot`].
+//! watched through the latest [`Snapshot`](crate::Snapshot).
 //!
 //! The thread owns the world. Commands arrive on an unbounded channel
 //! and each is answered through the callback that came with it. The clock
@@ -17,15 +17,15 @@
 //! watcher that does not look misses frames; nothing queues up for it.
 
 use std::collections::VecDeque;
-use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, channel};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::command::{Command, Reply, VehicleKey};
 use crate::error::{CommandError, MAX_STEP_TICKS};
+use crate::handle::{Answer, Handle, Message, Shared};
 use crate::pacing::{Pacer, Pacing};
-use crate::snapshot::Snapshot;
 use crate::world::World;
 
 /// Wall time the thread computes between looks at its channel, at most.
@@ -55,126 +55,12 @@ impl Default for Options {
     }
 }
 
-/// The answer's way back to whoever asked.
-pub type Answer = Box<dyn FnOnce(Result<Reply, CommandError>) + Send>;
-/// A snapshot subscriber (called on the engine's thread: keep it short).
-pub type Subscriber = Box<dyn Fn(&Arc<Snapshot>) + Send + Sync>;
-
-enum Message {
-    Command(VehicleKey, Command, Answer),
-    Shutdown,
-}
-
 /// Work queued in arrival order, the step being run at its front.
 enum Pending {
     /// A step: the ticks it has left.
     Step(u64, Answer),
     /// A command (a step too) that arrived while a step was queued.
     Command(VehicleKey, Command, Answer),
-}
-
-struct Shared {
-    latest: Mutex<Arc<Snapshot>>,
-    fresh: Condvar,
-    subscribers: Mutex<Vec<Subscriber>>,
-}
-
-/// A way to talk to a running engine; cheap to clone, usable from any
-/// thread.
-#[derive(Clone)]
-pub struct Handle {
-    tx: Sender<Message>,
-    shared: Arc<Shared>,
-}
-
-impl std::fmt::Debug for Handle {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Handle").finish_non_exhaustive()
-    }
-}
-
-impl Handle {
-    /// Sends `command` for the first vehicle (or the world); `answer` is
-    /// called (on the engine's thread) with its reply. When the engine has
-    /// stopped, `answer` gets an error.
-    pub fn submit(&self, command: Command, answer: Answer) {
-        self.submit_to(VehicleKey::default(), command, answer);
-    }
-
-    /// As [`Handle::submit`], for the vehicle `vehicle` names.
-    pub fn submit_to(&self, vehicle: VehicleKey, command: Command, answer: Answer) {
-        let name = command.name();
-        if let Err(e) = self.tx.send(Message::Command(vehicle, command, answer))
-            && let Message::Command(_, _, answer) = e.0
-        {
-            answer(Err(CommandError::refused(name, "the world has stopped")));
-        }
-    }
-
-    /// Sends `command` for the first vehicle (or the world) and waits for
-    /// its reply.
-    ///
-    /// # Errors
-    /// What the world says is wrong with it.
-    pub fn request(&self, command: Command) -> Result<Reply, CommandError> {
-        self.request_to(VehicleKey::default(), command)
-    }
-
-    /// As [`Handle::request`], for the vehicle `vehicle` names.
-    ///
-    /// # Errors
-    /// No such vehicle, or what the world says is wrong with the command.
-    pub fn request_to(&self, vehicle: VehicleKey, command: Command) -> Result<Reply, CommandError> {
-        let name = command.name();
-        let (tx, rx) = channel();
-        self.submit_to(
-            vehicle,
-            command,
-            Box::new(move |r| {
-                let _ = tx.send(r);
-            }),
-        );
-        rx.recv()
-            .unwrap_or_else(|_| Err(CommandError::refused(name, "the world has stopped")))
-    }
-
-    /// The latest snapshot.
-    #[must_use]
-    pub fn latest(&self) -> Arc<Snapshot> {
-        Arc::clone(
-            &self
-                .shared
-                .latest
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner),
-        )
-    }
-
-    /// The latest snapshot once its version is past `version`, or the
-    /// latest when `timeout` passes first.
-    #[must_use]
-    pub fn wait_newer(&self, version: u64, timeout: Duration) -> Arc<Snapshot> {
-        let guard = self
-            .shared
-            .latest
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner);
-        let (guard, _) = self
-            .shared
-            .fresh
-            .wait_timeout_while(guard, timeout, |s| s.version <= version)
-            .unwrap_or_else(PoisonError::into_inner);
-        Arc::clone(&guard)
-    }
-
-    /// Calls `subscriber` with every snapshot published from now on.
-    pub fn subscribe(&self, subscriber: Subscriber) {
-        self.shared
-            .subscribers
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .push(subscriber);
-    }
 }
 
 /// A world flying on its own thread.

@@ -26,7 +26,8 @@
 //! The files, bottom up (each imports only those above it in this list):
 //! `error.rs` (refusals, range checks, limits), `pacing.rs`, `params.rs`,
 //! `recording.rs`, `command/` (the vocabulary), `autopilot/`, `start.rs`,
-//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `engine.rs`.
+//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `handle.rs`,
+//! `engine.rs`.
 //!
 //! ```
 //! use quatcopter_world::{Command, Engine, Options, Pacing, Reply, World};
@@ -67,6 +68,7 @@ pub mod command;
 pub mod craft;
 pub mod engine;
 pub mod error;
+pub mod handle;
 pub mod pacing;
 pub mod params;
 pub mod recording;
@@ -86,8 +88,9 @@ pub use command::{
     Command, Loaded, MissionItem, PushFrame, PushKind, Reply, Setpoint, StickFrame, VehicleKey,
 };
 pub use craft::{Craft, FlownBy, PilotKind, Startup};
-pub use engine::{Answer, Engine, Handle, Options, Subscriber};
+pub use engine::{Engine, Options};
 pub use error::CommandError;
+pub use handle::{Answer, Handle, Subscriber};
 pub use pacing::{Pacer, Pacing, SPEED_RANGE};
 pub use params::{ParamValue, Parameter};
 pub use recording::{RecordedSample, Recording};

@@ -119,45 +119,30 @@ pub struct VehicleEntry {
     pub pilot: PilotKind,
 }
 
-/// One vehicle's part of a [`Snapshot`].
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct VehicleSnapshot {
-    pub status: StatusView,
-    pub mode: FlightMode,
-    pub controller: &'static str,
-    pub flight: AutopilotView,
-    pub vehicle: VehicleView,
-    pub reference: ReferenceView,
-    pub wind_i: Option<[f64; 3]>,
-    pub recording: RecordingView,
+/// What watchers see of `craft`'s pilot: the autopilot's view, or (flown
+/// from outside) the view of an armed vehicle with no mission.
+pub(crate) fn pilot_view(craft: &Craft) -> AutopilotView {
+    match craft.flown_by() {
+        FlownBy::Autopilot(a) => a.view(craft.run()),
+        FlownBy::Outside { .. } => crate::autopilot::outside_view(craft.run()),
+    }
 }
 
-/// `craft`'s part of a snapshot.
-pub(crate) fn vehicle_snapshot(craft: &Craft) -> VehicleSnapshot {
-    let run = craft.run();
-    let (vehicle, reference, wind_i, status) = views(run);
-    let flight = match craft.flown_by() {
-        FlownBy::Autopilot(a) => a.view(run),
-        FlownBy::Outside { .. } => crate::autopilot::outside_view(run),
-    };
-    let mode = craft.mode().clone();
+/// `cascade` or `scheme`.
+pub(crate) fn controller_name(run: &Run) -> &'static str {
+    match run.simulation().controller() {
+        quatcopter_core::sim::Controller::Preset(_) => "cascade",
+        quatcopter_core::sim::Controller::Scheme(_) => "scheme",
+    }
+}
+
+/// The size of `craft`'s recording.
+pub(crate) fn recording_view(craft: &Craft) -> RecordingView {
     let r = craft.recorder();
-    VehicleSnapshot {
-        status,
-        mode,
-        controller: match run.simulation().controller() {
-            quatcopter_core::sim::Controller::Preset(_) => "cascade",
-            quatcopter_core::sim::Controller::Scheme(_) => "scheme",
-        },
-        flight,
-        vehicle,
-        reference,
-        wind_i,
-        recording: RecordingView {
-            samples: r.len(),
-            capacity: r.capacity(),
-            stride: r.stride(),
-        },
+    RecordingView {
+        samples: r.len(),
+        capacity: r.capacity(),
+        stride: r.stride(),
     }
 }
 
@@ -206,7 +191,7 @@ fn status_view(status: Status) -> StatusView {
 }
 
 /// The parts of a snapshot the run gives.
-fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>, StatusView) {
+pub(crate) fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>, StatusView) {
     let s = run.state();
     let c = run.control();
     let r = run.reference();

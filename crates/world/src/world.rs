@@ -18,7 +18,7 @@ use crate::craft::{Craft, Startup};
 use crate::error::CommandError;
 use crate::pacing::Pacing;
 use crate::recording::DEFAULT_CAPACITY;
-use crate::snapshot::{Snapshot, VehicleEntry, vehicle_snapshot};
+use crate::snapshot::{Snapshot, VehicleEntry, controller_name, pilot_view, recording_view, views};
 use crate::start::{DEFAULT_VEHICLE_NAME, default_vehicle};
 use crate::weather::Weather;
 
@@ -400,7 +400,7 @@ impl World {
         real_time_factor: Option<f64>,
     ) -> Snapshot {
         let craft = &self.crafts[i];
-        let v = vehicle_snapshot(craft);
+        let (vehicle, reference, wind_i, status) = views(craft.run());
         Snapshot {
             version,
             session: self.generation,
@@ -411,14 +411,14 @@ impl World {
             pacing,
             running,
             real_time_factor,
-            status: v.status,
-            mode: v.mode,
-            controller: v.controller,
-            flight: v.flight,
-            vehicle: v.vehicle,
-            reference: v.reference,
-            wind_i: v.wind_i,
-            recording: v.recording,
+            status,
+            mode: craft.mode().clone(),
+            controller: controller_name(craft.run()),
+            flight: pilot_view(craft),
+            vehicle,
+            reference,
+            wind_i,
+            recording: recording_view(craft),
             vehicles: self
                 .crafts
                 .iter()

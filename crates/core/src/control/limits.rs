@@ -38,6 +38,7 @@ use crate::trajectory::PathPoint;
 /// The limits as a scenario or a front end sets them (PX4's parameter for
 /// each in brackets).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PositionLimits {
     /// The most the body z axis tilts from the vertical, rad, in
     /// `(0, π/2)` (`MPC_TILTMAX_AIR`, 45°).

@@ -92,41 +92,11 @@ pub struct RawLimits {
     pub thrust_min: Option<f64>,
 }
 
-/// `[controller.limits]`, resolved.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ControlLimits {
-    /// rad.
-    pub tilt: f64,
-    /// m/s.
-    pub speed_horizontal: f64,
-    /// m/s.
-    pub speed_up: f64,
-    /// m/s.
-    pub speed_down: f64,
-    /// × full thrust.
-    pub thrust_max: f64,
-    /// × full thrust.
-    pub thrust_min: f64,
-}
-
-impl From<ControlLimits> for PositionLimits {
-    fn from(l: ControlLimits) -> Self {
-        Self {
-            tilt: l.tilt,
-            speed_horizontal: l.speed_horizontal,
-            speed_up: l.speed_up,
-            speed_down: l.speed_down,
-            thrust_max: l.thrust_max,
-            thrust_min: l.thrust_min,
-        }
-    }
-}
-
 /// `[controller.limits]` resolved: PX4's defaults for what it leaves out,
 /// each checked (the core's ranges, named by their keys).
-fn limits(raw: &RawLimits, cx: &Ctx<'_>) -> Result<ControlLimits, ScenarioError> {
+fn limits(raw: &RawLimits, cx: &Ctx<'_>) -> Result<PositionLimits, ScenarioError> {
     let px4 = PositionLimits::px4();
-    let l = ControlLimits {
+    let l = PositionLimits {
         tilt: raw.tilt.unwrap_or(px4.tilt),
         speed_horizontal: raw.speed_horizontal.unwrap_or(px4.speed_horizontal),
         speed_up: raw.speed_up.unwrap_or(px4.speed_up),
@@ -134,9 +104,7 @@ fn limits(raw: &RawLimits, cx: &Ctx<'_>) -> Result<ControlLimits, ScenarioError>
         thrust_max: raw.thrust_max.unwrap_or(px4.thrust_max),
         thrust_min: raw.thrust_min.unwrap_or(px4.thrust_min),
     };
-    PositionLimits::from(l)
-        .check()
-        .map_err(|e| cx.param("controller.limits", e))?;
+    l.check().map_err(|e| cx.param("controller.limits", e))?;
     Ok(l)
 }
 
@@ -178,7 +146,7 @@ pub struct Controller {
     pub rate: Option<f64>,
     /// The position-control limits, when the cascade flies with them.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub limits: Option<ControlLimits>,
+    pub limits: Option<PositionLimits>,
     /// `K_pt, K_vt`.
     pub position_gains: Gains,
     /// `K_pr, K_vr`.
@@ -293,7 +261,7 @@ pub(crate) fn build(
             AllocationName::Clamp => Allocation::Clamp,
             AllocationName::Prioritized => Allocation::Prioritized,
         },
-        limits: c.limits.map(PositionLimits::from),
+        limits: c.limits,
     };
     Ok(ControllerChoice::Preset(config))
 }
