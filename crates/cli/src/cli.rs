@@ -141,10 +141,8 @@ pub enum Command {
         /// Port to listen on (0: any free one; the URL printed says which).
         #[arg(long, default_value_t = 8080)]
         port: u16,
-        /// Simulated seconds per wall second (0.1 to 10), `fastest` or
-        /// `lockstep`.
-        #[arg(long, default_value = "1")]
-        speed: String,
+        #[command(flatten)]
+        pacing: crate::pacing::PacingArgs,
         /// Address to listen on [default: 127.0.0.1, this machine only].
         #[arg(long, default_value = "127.0.0.1")]
         bind: std::net::IpAddr,
