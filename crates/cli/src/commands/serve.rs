@@ -14,8 +14,10 @@ use crate::pacing::PacingArgs;
 #[cfg(feature = "serve")]
 pub const DEFAULT_SCENARIO: &str = "paper-circle";
 
-/// `quatcopter serve`'s arguments.
+/// `quatcopter serve`'s arguments (read only in a build with the `serve`
+/// feature).
 #[derive(Debug)]
+#[cfg_attr(not(feature = "serve"), allow(dead_code))]
 pub struct ServeArgs {
     pub scenario: Option<String>,
     pub folders: Vec<PathBuf>,
