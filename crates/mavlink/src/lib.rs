@@ -6,12 +6,25 @@
 //! QGroundControl, MAVSDK apps and pymavlink scripts written for PX4 fly it
 //! unchanged — faster than real time if asked, with nothing else installed.
 //!
-//! It is a protocol layer over the live session engine
-//! ([`quatcopter_live`]): what each mode flies is the live autopilot's; here
-//! are the transports ([`link`]), telemetry ([`telemetry`]), commands and modes
-//! ([`commands`], [`px4`]), the mission ([`mission`], [`mission_service`])
-//! and parameter ([`params`], [`param_service`]) protocols, offboard
-//! setpoints ([`offboard`]). `docs/mavlink.md` is the user's guide.
+//! It is an adapter over the live session engine ([`quatcopter_live`]):
+//! what each mode flies is the live autopilot's; here MAVLink is
+//! translated, in three layers that point one way:
+//!
+//! - the **link layer** (`link`): endpoints ([`Endpoint`]), UDP sockets
+//!   and TCP connections, the inbox, the open links and their peers — it
+//!   moves frames and knows nothing of what a message means;
+//! - the **router** (`router`): one thread that takes each frame (after
+//!   the target check) to the service that owns it, and each answer of
+//!   the world back to the service that asked;
+//! - the **services** (`services`), one per protocol as MAVSDK's server
+//!   plugins and PX4's mavlink streams are: telemetry, command, mission,
+//!   param, offboard, time, data link — each owns its messages and what it
+//!   waits for from the world.
+//!
+//! Beside them, the pure conversions they share: the snapshot in NED /
+//! FRD (`ned`, over core's frames), where the world is on Earth (`site`,
+//! over core's geodetic projection), STATUSTEXT chunks (`statustext`) and
+//! PX4's modes ([`px4`]). `docs/mavlink.md` is the user's guide.
 //!
 //! ```no_run
 //! use quatcopter_live::{Engine, Options, Session};
@@ -38,22 +51,18 @@
 // them is part of the job.
 #![allow(deprecated)]
 
-pub mod commands;
-pub mod endpoint;
-pub mod link;
-pub mod mission;
-pub mod mission_service;
-pub mod offboard;
-pub mod param_service;
-pub mod params;
-pub mod protocol;
+mod link;
+mod ned;
 pub mod px4;
-pub mod telemetry;
-pub mod vehicle;
+mod router;
+mod services;
+mod site;
+mod statustext;
+mod vehicle;
+mod world;
 
-pub use endpoint::Endpoint;
-pub use protocol::Config;
-pub use vehicle::Vehicle;
+pub use link::Endpoint;
+pub use vehicle::{Config, Vehicle};
 
 /// The vehicle flown when no scenario is given (`vehicle.toml`): PX4 SIH's
 /// generic 1 kg quad-X at rest on the ground at the origin, ground contact

@@ -18,7 +18,8 @@
 //! ```
 
 use mavlink::dialects::common::MavModeFlag;
-use quatcopter_live::Mode;
+
+use crate::world::Mode;
 
 /// PX4's main modes.
 pub mod main {

@@ -1,4 +1,4 @@
-//! The vehicle: its links opened, its protocol thread started, over a
+//! The vehicle: its links opened and its router thread started, over a
 //! running live session ([`quatcopter_live::Engine`]).
 
 use std::net::SocketAddr;
@@ -6,17 +6,35 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::thread::JoinHandle;
 
-use quatcopter_live::Handle;
+use quatcopter_core::environment::geodetic::Origin;
 
-use crate::link::{self, Inbox};
-use crate::protocol::{Config, Protocol};
+use crate::link::Endpoint;
+use crate::link::inbox::Inbox;
+use crate::link::transport;
+use crate::router::Router;
+use crate::services::{Answered, Identity};
+use crate::world::Handle;
+
+/// How the vehicle presents itself and where it listens.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// The links, at least one.
+    pub endpoints: Vec<Endpoint>,
+    /// MAVLink system id (1–255; PX4's default 1).
+    pub system_id: u8,
+    /// MAVLink component id (PX4's autopilot: 1).
+    pub component_id: u8,
+    /// The geodetic point of the local origin (until the world carries
+    /// its own: see the crate's `site` module).
+    pub origin: Origin,
+}
 
 /// A MAVLink vehicle over a live session; stops when dropped.
 pub struct Vehicle {
     stop: Arc<AtomicBool>,
     threads: Vec<JoinHandle<()>>,
     addrs: Vec<SocketAddr>,
-    inbox: Inbox,
+    inbox: Inbox<Answered>,
 }
 
 impl std::fmt::Debug for Vehicle {
@@ -46,14 +64,22 @@ impl Vehicle {
         let stop = Arc::new(AtomicBool::new(false));
         let next_id = Arc::new(AtomicUsize::new(0));
         let (inbox, rx) = Inbox::new();
-        let opened = link::open(&config.endpoints, &inbox, &stop, &next_id)?;
+        let opened = transport::open(&config.endpoints, &inbox, &stop, &next_id)?;
         let mut threads = opened.threads;
-        let protocol = Protocol::new(config, live, inbox.clone(), opened.outs);
+        let identity = Identity {
+            system: config.system_id,
+            component: config.component_id,
+            origin: config.origin,
+            start_unix_us: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_micros() as u64),
+        };
+        let router = Router::new(identity, live, inbox.clone(), opened.outs);
         let stop2 = Arc::clone(&stop);
         threads.push(
             std::thread::Builder::new()
                 .name("mavlink".into())
-                .spawn(move || protocol.serve(&rx, &stop2))
+                .spawn(move || router.serve(&rx, &stop2))
                 .map_err(|e| format!("cannot start the MAVLink thread: {e}"))?,
         );
         Ok(Self {
@@ -71,7 +97,7 @@ impl Vehicle {
         &self.addrs
     }
 
-    /// Frames dropped because the protocol thread's queue was full.
+    /// Frames dropped because the router thread's queue was full.
     #[must_use]
     pub fn dropped(&self) -> usize {
         self.inbox.dropped()

@@ -9,14 +9,14 @@ mod common;
 use std::time::{Duration, Instant};
 
 use common::*;
+use mavlink::MessageData;
 use mavlink::dialects::common::{
-    COMMAND_LONG_DATA, HEARTBEAT_DATA, MavCmd, MavMessage, MavModeFlag, MavParamType, MavResult,
-    MavState, PARAM_SET_DATA, PositionTargetTypemask, SET_ATTITUDE_TARGET_DATA,
-    SET_POSITION_TARGET_LOCAL_NED_DATA,
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, LOCAL_POSITION_NED_DATA, MavCmd, MavMessage, MavModeFlag,
+    MavParamType, MavResult, MavState, PARAM_SET_DATA, PositionTargetTypemask,
+    SET_ATTITUDE_TARGET_DATA, SET_POSITION_TARGET_LOCAL_NED_DATA,
 };
 use quatcopter_live::Pacing;
 use quatcopter_mavlink::px4::Px4Mode;
-use quatcopter_mavlink::telemetry::id;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -74,7 +74,7 @@ fn mode(c: &Client) -> Option<(Option<Px4Mode>, MavState)> {
 }
 
 fn position(c: &mut Client) -> [f32; 3] {
-    match c.request(id::LOCAL_POSITION_NED) {
+    match c.request(LOCAL_POSITION_NED_DATA::ID) {
         MavMessage::LOCAL_POSITION_NED(p) => [p.x, p.y, p.z],
         _ => unreachable!(),
     }

@@ -10,17 +10,18 @@ mod common;
 use std::time::Duration;
 
 use common::*;
+use mavlink::MessageData;
 use mavlink::dialects::common::{
-    MISSION_COUNT_DATA, MISSION_ITEM_INT_DATA, MISSION_REQUEST_LIST_DATA, MavCmd, MavFrame,
+    ATTITUDE_DATA, ATTITUDE_QUATERNION_DATA, EXTENDED_SYS_STATE_DATA, GLOBAL_POSITION_INT_DATA,
+    HIGHRES_IMU_DATA, LOCAL_POSITION_NED_DATA, MISSION_REQUEST_LIST_DATA, MavCmd, MavFrame,
     MavLandedState, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavParamType,
     MavResult, PARAM_REQUEST_READ_DATA, PARAM_SET_DATA, PositionTargetTypemask as P,
-    SET_POSITION_TARGET_LOCAL_NED_DATA,
+    SET_POSITION_TARGET_LOCAL_NED_DATA, VFR_HUD_DATA,
 };
 use quatcopter_core::environment::geodetic::to_e7;
 use quatcopter_core::math::EulerZyx;
 use quatcopter_live::{Pacing, Session};
 use quatcopter_mavlink::px4::Px4Mode;
-use quatcopter_mavlink::telemetry::id;
 
 const S: Duration = Duration::from_secs(5);
 
@@ -38,14 +39,14 @@ fn heartbeat_mode(c: &Client) -> (Option<Px4Mode>, bool) {
 }
 
 fn local_position(c: &mut Client) -> [f32; 6] {
-    match c.request(id::LOCAL_POSITION_NED) {
+    match c.request(LOCAL_POSITION_NED_DATA::ID) {
         MavMessage::LOCAL_POSITION_NED(p) => [p.x, p.y, p.z, p.vx, p.vy, p.vz],
         _ => unreachable!(),
     }
 }
 
 fn landed(c: &mut Client) -> MavLandedState {
-    match c.request(id::EXTENDED_SYS_STATE) {
+    match c.request(EXTENDED_SYS_STATE_DATA::ID) {
         MavMessage::EXTENDED_SYS_STATE(e) => e.landed_state,
         _ => unreachable!(),
     }
@@ -76,7 +77,7 @@ fn a_known_attitude_and_position_read_back_as_ned_and_frd() {
     // NED: north 4, east 3, down −5; velocity north −2, east 1, down −0.5.
     assert_eq!([x, y, z], [4.0, 3.0, -5.0]);
     assert_eq!([vx, vy, vz], [-2.0, 1.0, -0.5]);
-    let MavMessage::ATTITUDE(a) = c.request(id::ATTITUDE) else {
+    let MavMessage::ATTITUDE(a) = c.request(ATTITUDE_DATA::ID) else {
         unreachable!()
     };
     // FRD: roll 0.1, pitch −0.2 (nose down), heading −0.3 (west of north);
@@ -91,7 +92,7 @@ fn a_known_attitude_and_position_read_back_as_ned_and_frd() {
     ] {
         assert!((f64::from(got) - want).abs() < 1e-6, "{a:?}");
     }
-    let MavMessage::ATTITUDE_QUATERNION(aq) = c.request(id::ATTITUDE_QUATERNION) else {
+    let MavMessage::ATTITUDE_QUATERNION(aq) = c.request(ATTITUDE_QUATERNION_DATA::ID) else {
         unreachable!()
     };
     let want = EulerZyx {
@@ -108,7 +109,7 @@ fn a_known_attitude_and_position_read_back_as_ned_and_frd() {
     ] {
         assert!((f64::from(got) - want).abs() < 1e-6, "{aq:?} vs {want:?}");
     }
-    let MavMessage::GLOBAL_POSITION_INT(g) = c.request(id::GLOBAL_POSITION_INT) else {
+    let MavMessage::GLOBAL_POSITION_INT(g) = c.request(GLOBAL_POSITION_INT_DATA::ID) else {
         unreachable!()
     };
     let want = origin().to_geodetic(&nalgebra::Vector3::new(3.0, 4.0, 5.0));
@@ -119,7 +120,7 @@ fn a_known_attitude_and_position_read_back_as_ned_and_frd() {
     assert_eq!((g.alt, g.relative_alt), (493_000, 5_000));
     assert_eq!(g.hdg, 36_000 - 1719, "heading −0.3 rad = 342.81°");
     assert_eq!((g.vx, g.vy, g.vz), (-200, 100, -50));
-    let MavMessage::VFR_HUD(h) = c.request(id::VFR_HUD) else {
+    let MavMessage::VFR_HUD(h) = c.request(VFR_HUD_DATA::ID) else {
         unreachable!()
     };
     assert_eq!(h.heading, 343);
@@ -176,50 +177,12 @@ fn heartbeat_arm_take_off_fly_a_mission_land_in_lockstep() {
     assert_eq!(landed(&mut c), MavLandedState::MAV_LANDED_STATE_IN_AIR);
 
     // A three-waypoint mission around home at 5 m above it.
-    let o = origin();
-    let wp = |seq: u16, e: f64, n: f64| {
-        let g = o.to_geodetic(&nalgebra::Vector3::new(e, n, 0.0));
-        MISSION_ITEM_INT_DATA {
-            param1: 0.0,
-            param2: 0.5,
-            param3: 0.0,
-            param4: f32::NAN,
-            x: to_e7(g.latitude),
-            y: to_e7(g.longitude),
-            z: 5.0,
-            seq,
-            command: MavCmd::MAV_CMD_NAV_WAYPOINT,
-            target_system: SYSTEM,
-            target_component: 1,
-            frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
-            current: u8::from(seq == 0),
-            autocontinue: 1,
-            mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
-        }
-    };
-    let items = [wp(0, 10.0, 0.0), wp(1, 10.0, 10.0), wp(2, 0.0, 10.0)];
-    c.send(&MavMessage::MISSION_COUNT(MISSION_COUNT_DATA {
-        count: 3,
-        target_system: SYSTEM,
-        target_component: 1,
-        mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
-        opaque_id: 0,
-    }));
-    let ack = loop {
-        let got = c
-            .wait(S, |m| match m {
-                MavMessage::MISSION_REQUEST_INT(q) => Some(Err(q.seq)),
-                MavMessage::MISSION_ACK(a) => Some(Ok(a.mavtype)),
-                _ => None,
-            })
-            .expect("a request or an ack");
-        match got {
-            Err(seq) => c.send(&MavMessage::MISSION_ITEM_INT(
-                items[usize::from(seq)].clone(),
-            )),
-            Ok(result) => break result,
-        }
-    };
+    let items = [
+        waypoint(0, 10.0, 0.0),
+        waypoint(1, 10.0, 10.0),
+        waypoint(2, 0.0, 10.0),
+    ];
+    let ack = c.upload(&items);
     assert_eq!(ack, MavMissionResult::MAV_MISSION_ACCEPTED);
     // Downloaded back equal.
     c.send(&MavMessage::MISSION_REQUEST_LIST(
@@ -642,7 +605,7 @@ fn highres_imu_comes_from_the_virtual_sensors_when_there_are_some() {
     let r = rig(Session::new("noisy", scenario), Pacing::Lockstep);
     let mut c = Client::new(r.addr);
     c.step(1.0);
-    let MavMessage::HIGHRES_IMU(imu) = c.request(id::HIGHRES_IMU) else {
+    let MavMessage::HIGHRES_IMU(imu) = c.request(HIGHRES_IMU_DATA::ID) else {
         unreachable!()
     };
     assert!((imu.zacc + 9.81).abs() < 1.0, "{imu:?}");
@@ -652,4 +615,93 @@ fn highres_imu_comes_from_the_virtual_sensors_when_there_are_some() {
         "{imu:?}"
     );
     assert_eq!(imu.time_usec, 1_000_000);
+}
+
+fn currents(messages: &[MavMessage]) -> Vec<u16> {
+    messages
+        .iter()
+        .filter_map(|m| match m {
+            MavMessage::MISSION_CURRENT(c) => Some(c.seq),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn setting_the_current_item_says_mission_current_once() {
+    // Lockstep: no stream runs while the clock stands, so every
+    // MISSION_CURRENT seen is one the mission service sent.
+    let r = rig(ground_session(), Pacing::Lockstep);
+    let mut c = Client::new(r.addr);
+    let items = [
+        waypoint(0, 10.0, 0.0),
+        waypoint(1, 10.0, 10.0),
+        waypoint(2, 0.0, 10.0),
+    ];
+    assert_eq!(c.upload(&items), MavMissionResult::MAV_MISSION_ACCEPTED);
+    let quiet = Duration::from_millis(400);
+    c.drain(quiet);
+    let set_current = |c: &mut Client, seq: u16| {
+        c.send(&MavMessage::MISSION_SET_CURRENT(
+            mavlink::dialects::common::MISSION_SET_CURRENT_DATA {
+                seq,
+                target_system: SYSTEM,
+                target_component: 1,
+            },
+        ));
+        currents(&c.drain(quiet))
+    };
+    // A change, and the same item again: one MISSION_CURRENT each.
+    assert_eq!(set_current(&mut c, 1), [1]);
+    assert_eq!(set_current(&mut c, 1), [1]);
+    // The command: one MISSION_CURRENT, before its COMMAND_ACK, none after.
+    for _ in 0..2 {
+        let (result, before) = c.command_told(
+            MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT,
+            [2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        );
+        assert_eq!(result, MavResult::MAV_RESULT_ACCEPTED);
+        assert_eq!(currents(&before), [2]);
+        assert_eq!(currents(&c.drain(quiet)), Vec::<u16>::new());
+    }
+    // Past the end: refused, with the reason.
+    c.send(&MavMessage::MISSION_SET_CURRENT(
+        mavlink::dialects::common::MISSION_SET_CURRENT_DATA {
+            seq: 7,
+            target_system: SYSTEM,
+            target_component: 1,
+        },
+    ));
+    let told = c.drain(quiet);
+    assert!(told.iter().any(|m| matches!(
+        m,
+        MavMessage::MISSION_ACK(a) if a.mavtype == MavMissionResult::MAV_MISSION_INVALID_SEQUENCE
+    )));
+    assert!(
+        texts(&told).contains("MISSION_SET_CURRENT refused"),
+        "{}",
+        texts(&told)
+    );
+    assert_eq!(currents(&told), Vec::<u16>::new());
+}
+
+#[test]
+fn the_battery_is_a_full_4s_pack_in_both_messages() {
+    let r = rig(ground_session(), Pacing::Lockstep);
+    let mut c = Client::new(r.addr);
+    let MavMessage::SYS_STATUS(s) = c.request(mavlink::dialects::common::SYS_STATUS_DATA::ID)
+    else {
+        unreachable!()
+    };
+    assert_eq!(
+        (s.voltage_battery, s.current_battery, s.battery_remaining),
+        (16_800, -1, 100)
+    );
+    let MavMessage::BATTERY_STATUS(b) =
+        c.request(mavlink::dialects::common::BATTERY_STATUS_DATA::ID)
+    else {
+        unreachable!()
+    };
+    assert_eq!(b.voltages[..5], [4200, 4200, 4200, 4200, u16::MAX]);
+    assert_eq!((b.battery_remaining, b.current_battery), (100, -1));
 }

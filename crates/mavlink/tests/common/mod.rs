@@ -7,12 +7,14 @@ use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
 use mavlink::dialects::common::{
-    COMMAND_LONG_DATA, HEARTBEAT_DATA, MavAutopilot, MavCmd, MavMessage, MavModeFlag, MavResult,
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, MISSION_COUNT_DATA, MISSION_ITEM_INT_DATA, MavAutopilot,
+    MavCmd, MavFrame, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavResult,
     MavState, MavType,
 };
 use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 use quatcopter_core::environment::geodetic::Origin;
+use quatcopter_core::environment::geodetic::to_e7;
 use quatcopter_live::{Engine, Options, Pacing, Session};
 use quatcopter_mavlink::{Config, Endpoint, Vehicle};
 
@@ -273,6 +275,58 @@ impl Client {
         })
         .expect("a STATUSTEXT");
         out
+    }
+}
+
+impl Client {
+    /// Uploads `items` (MISSION_COUNT, then each item the vehicle asks
+    /// for); the MISSION_ACK's result.
+    pub fn upload(&mut self, items: &[MISSION_ITEM_INT_DATA]) -> MavMissionResult {
+        self.send(&MavMessage::MISSION_COUNT(MISSION_COUNT_DATA {
+            count: items.len() as u16,
+            target_system: SYSTEM,
+            target_component: 1,
+            mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+            opaque_id: 0,
+        }));
+        loop {
+            let got = self
+                .wait(Duration::from_secs(5), |m| match m {
+                    MavMessage::MISSION_REQUEST_INT(q) => Some(Err(q.seq)),
+                    MavMessage::MISSION_ACK(a) => Some(Ok(a.mavtype)),
+                    _ => None,
+                })
+                .expect("a request or an ack");
+            match got {
+                Err(seq) => self.send(&MavMessage::MISSION_ITEM_INT(
+                    items[usize::from(seq)].clone(),
+                )),
+                Ok(result) => return result,
+            }
+        }
+    }
+}
+
+/// A waypoint `seq` at east `e`, north `n` of the origin, 5 m above home,
+/// holding 0 s, reached within 0.5 m, heading kept.
+pub fn waypoint(seq: u16, e: f64, n: f64) -> MISSION_ITEM_INT_DATA {
+    let g = origin().to_geodetic(&nalgebra::Vector3::new(e, n, 0.0));
+    MISSION_ITEM_INT_DATA {
+        param1: 0.0,
+        param2: 0.5,
+        param3: 0.0,
+        param4: f32::NAN,
+        x: to_e7(g.latitude),
+        y: to_e7(g.longitude),
+        z: 5.0,
+        seq,
+        command: MavCmd::MAV_CMD_NAV_WAYPOINT,
+        target_system: SYSTEM,
+        target_component: 1,
+        frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+        current: u8::from(seq == 0),
+        autocontinue: 1,
+        mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
     }
 }
 

@@ -1,5 +1,5 @@
 //! The live session's parameters under MAVLink names (at most 16
-//! characters), for the PARAM protocol.
+//! characters) and their encoding in PARAM_VALUE / PARAM_SET (pure).
 //!
 //! - The cascade's gains `K_pt.x` … `K_vr.z` are `QC_KPT_X` … `QC_KVR_Z`,
 //!   `k_m` is `QC_KM` (REAL32); the attitude-error law `QC_ATT_ERR` (INT32:
@@ -11,21 +11,20 @@
 //! - The flight settings have PX4's names: `MIS_TAKEOFF_ALT`,
 //!   `MPC_TKO_SPEED`, `MPC_LAND_SPEED`, `MPC_XY_CRUISE`, `MPC_Z_VEL_MAX_UP`,
 //!   `RTL_RETURN_ALT`, `NAV_ACC_RAD`, `COM_OF_LOSS_T`, `COM_DISARM_LAND`.
-//! - The MAVLink layer's own: `NAV_DLL_ACT` (INT32: what a lost link does;
-//!   0 nothing (PX4's default), 1 hold, 2 return, 3 land) and
-//!   `COM_DL_LOSS_T` (REAL32: after how many simulated seconds without a
-//!   message from any client the link is lost; 10).
+//! - The MAVLink layer's own ([`own`](crate::services::param::own)):
+//!   `NAV_DLL_ACT` and `COM_DL_LOSS_T`, after the live session's.
 //!
 //! Integers travel byte-wise in `param_value` (the float's bits are the
 //! integer's), as PX4 sends them; a REAL32 value sent for an integer
 //! parameter is rounded.
 
 use mavlink::dialects::common::MavParamType;
-use quatcopter_live::{ParamValue, Parameter};
+
+use crate::world::{ParamValue, Parameter};
 
 /// How a parameter's value travels.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Kind {
+pub(crate) enum Encoding {
     /// A number, REAL32.
     Real,
     /// On or off, INT32 0 or 1.
@@ -36,24 +35,24 @@ pub enum Kind {
 
 /// One MAVLink parameter.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Entry {
+pub(crate) struct MavParam {
     /// The MAVLink `param_id`.
-    pub id: String,
+    pub(crate) id: String,
     /// The live session's name (or the layer's own, the same as `id`).
-    pub live: String,
+    pub(crate) live: String,
     /// Its type.
-    pub kind: Kind,
+    pub(crate) kind: Encoding,
     /// Its value, as `param_value` carries it.
-    pub value: f32,
+    pub(crate) value: f32,
 }
 
-impl Entry {
+impl MavParam {
     /// The MAVLink type.
     #[must_use]
-    pub fn mav_type(&self) -> MavParamType {
+    pub(crate) fn mav_type(&self) -> MavParamType {
         match self.kind {
-            Kind::Real => MavParamType::MAV_PARAM_TYPE_REAL32,
-            Kind::Flag | Kind::Choice(_) => MavParamType::MAV_PARAM_TYPE_INT32,
+            Encoding::Real => MavParamType::MAV_PARAM_TYPE_REAL32,
+            Encoding::Flag | Encoding::Choice(_) => MavParamType::MAV_PARAM_TYPE_INT32,
         }
     }
 }
@@ -77,16 +76,8 @@ const NAMES: &[(&str, &str)] = &[
 
 /// The MAVLink name of live parameter `name`, or `None` when it does not
 /// fit in 16 characters.
-///
-/// ```
-/// use quatcopter_mavlink::params::mavlink_name;
-/// assert_eq!(mavlink_name("K_pt.x").as_deref(), Some("QC_KPT_X"));
-/// assert_eq!(mavlink_name("takeoff_altitude").as_deref(), Some("MIS_TAKEOFF_ALT"));
-/// assert_eq!(mavlink_name("position.kp.x").as_deref(), Some("QC_POSITION_KP_X"));
-/// assert_eq!(mavlink_name("a_long_block_name.kp"), None);
-/// ```
 #[must_use]
-pub fn mavlink_name(name: &str) -> Option<String> {
+pub(crate) fn mavlink_name(name: &str) -> Option<String> {
     if let Some((_, id)) = NAMES.iter().find(|(n, _)| *n == name) {
         return Some((*id).to_owned());
     }
@@ -110,24 +101,24 @@ fn int_value(i: i32) -> f32 {
 /// `own` (already MAVLink entries), in that order: the order gives the
 /// `param_index`.
 #[must_use]
-pub fn table(parameters: &[Parameter], own: &[Entry]) -> Vec<Entry> {
-    let mut out: Vec<Entry> = parameters
+pub(crate) fn table(parameters: &[Parameter], own: &[MavParam]) -> Vec<MavParam> {
+    let mut out: Vec<MavParam> = parameters
         .iter()
         .filter_map(|p| {
             let id = mavlink_name(&p.name)?;
             let (kind, value) = match &p.value {
-                ParamValue::Number(v) => (Kind::Real, *v as f32),
-                ParamValue::Flag(b) => (Kind::Flag, int_value(i32::from(*b))),
+                ParamValue::Number(v) => (Encoding::Real, *v as f32),
+                ParamValue::Flag(b) => (Encoding::Flag, int_value(i32::from(*b))),
                 ParamValue::Choice(c) => {
                     let choices: Vec<String> = p
                         .choices
                         .map(|cs| cs.iter().map(|s| (*s).to_owned()).collect())
                         .unwrap_or_default();
                     let i = choices.iter().position(|x| x == c).unwrap_or(0);
-                    (Kind::Choice(choices), int_value(i as i32))
+                    (Encoding::Choice(choices), int_value(i as i32))
                 }
             };
-            Some(Entry {
+            Some(MavParam {
                 id,
                 live: p.name.clone(),
                 kind,
@@ -144,7 +135,11 @@ pub fn table(parameters: &[Parameter], own: &[Entry]) -> Vec<Entry> {
 /// # Errors
 /// A value that is not finite, not an integer for an integer parameter, or
 /// not one of a choice's indices: the message says what would be valid.
-pub fn decode(entry: &Entry, value: f32, mav_type: MavParamType) -> Result<ParamValue, String> {
+pub(crate) fn decode(
+    entry: &MavParam,
+    value: f32,
+    mav_type: MavParamType,
+) -> Result<ParamValue, String> {
     let integer = || -> Result<i64, String> {
         match mav_type {
             MavParamType::MAV_PARAM_TYPE_REAL32 | MavParamType::MAV_PARAM_TYPE_REAL64 => {
@@ -158,7 +153,7 @@ pub fn decode(entry: &Entry, value: f32, mav_type: MavParamType) -> Result<Param
         }
     };
     match &entry.kind {
-        Kind::Real => {
+        Encoding::Real => {
             let v = match mav_type {
                 MavParamType::MAV_PARAM_TYPE_REAL32 | MavParamType::MAV_PARAM_TYPE_REAL64 => {
                     f64::from(value)
@@ -171,12 +166,12 @@ pub fn decode(entry: &Entry, value: f32, mav_type: MavParamType) -> Result<Param
                 Err(format!("{} takes a finite number, got {v}", entry.id))
             }
         }
-        Kind::Flag => match integer()? {
+        Encoding::Flag => match integer()? {
             0 => Ok(ParamValue::Flag(false)),
             1 => Ok(ParamValue::Flag(true)),
             other => Err(format!("{} takes 0 or 1, got {other}", entry.id)),
         },
-        Kind::Choice(choices) => {
+        Encoding::Choice(choices) => {
             let i = integer()?;
             usize::try_from(i)
                 .ok()
@@ -196,29 +191,29 @@ pub fn decode(entry: &Entry, value: f32, mav_type: MavParamType) -> Result<Param
 
 /// An integer entry of the layer's own, taking 0 to `max`.
 #[must_use]
-pub fn own_int(id: &str, value: i32, max: i32) -> Entry {
-    Entry {
+pub(crate) fn own_int(id: &str, value: i32, max: i32) -> MavParam {
+    MavParam {
         id: id.to_owned(),
         live: id.to_owned(),
-        kind: Kind::Choice((0..=max).map(|i| i.to_string()).collect()),
+        kind: Encoding::Choice((0..=max).map(|i| i.to_string()).collect()),
         value: int_value(value),
     }
 }
 
 /// A real entry of the layer's own.
 #[must_use]
-pub fn own_real(id: &str, value: f64) -> Entry {
-    Entry {
+pub(crate) fn own_real(id: &str, value: f64) -> MavParam {
+    MavParam {
         id: id.to_owned(),
         live: id.to_owned(),
-        kind: Kind::Real,
+        kind: Encoding::Real,
         value: value as f32,
     }
 }
 
 /// The integer a bytewise INT32 `param_value` carries.
-#[must_use]
-pub fn int_of(value: f32) -> i32 {
+#[cfg(test)]
+pub(crate) fn int_of(value: f32) -> i32 {
     value.to_bits() as i32
 }
 
@@ -234,6 +229,20 @@ mod tests {
             choices: None,
             description: String::new(),
         }
+    }
+
+    #[test]
+    fn names_map_as_documented() {
+        assert_eq!(mavlink_name("K_pt.x").as_deref(), Some("QC_KPT_X"));
+        assert_eq!(
+            mavlink_name("takeoff_altitude").as_deref(),
+            Some("MIS_TAKEOFF_ALT")
+        );
+        assert_eq!(
+            mavlink_name("position.kp.x").as_deref(),
+            Some("QC_POSITION_KP_X")
+        );
+        assert_eq!(mavlink_name("a_long_block_name.kp"), None);
     }
 
     #[test]

@@ -1,196 +1,30 @@
 //! The transports: UDP sockets and TCP connections, each a *link* with its
-//! own peers, telemetry streams and sequence numbers. Receiving threads
-//! parse MAVLink 1 and 2 frames (bad CRCs, unknown message ids, wrong
-//! lengths and bad enum values are skipped by the parser) and queue them
-//! for the protocol thread; at most [`MAX_QUEUED`] wait, further frames
-//! are dropped, as a saturated radio drops them. Writing never blocks the
-//! protocol: UDP sends are fire-and-forget, a TCP connection has a writer
-//! thread behind a bounded queue that drops when a client stalls.
+//! own peers. Receiving threads parse MAVLink 1 and 2 frames (bad CRCs,
+//! unknown message ids, wrong lengths and bad enum values are skipped by
+//! the parser) and queue them in the router thread's [`Inbox`]. A TCP
+//! connection has a writer thread behind a bounded queue
+//! ([`MAX_TCP_BACKLOG`]) that drops when a client stalls.
 
 use std::io::{ErrorKind, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream, UdpSocket};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::{Receiver, Sender, SyncSender, TrySendError, sync_channel};
+use std::sync::mpsc::sync_channel;
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use mavlink::dialects::common::MavMessage;
 use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 
-use crate::endpoint::{Endpoint, MAX_UDP_PEERS};
+use crate::link::endpoint::Endpoint;
+use crate::link::inbox::{Event, Inbox, Peer};
+use crate::link::peers::Out;
 
-/// Frames waiting for the protocol thread, at most.
-pub const MAX_QUEUED: usize = 4096;
 /// A TCP connection's unsent frames, at most.
 pub const MAX_TCP_BACKLOG: usize = 1024;
 /// Receiving threads look at the stop flag this often.
 const POLL: Duration = Duration::from_millis(50);
-
-/// Who sent a frame: the link, and on UDP the address.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Peer {
-    /// The link.
-    pub link: usize,
-    /// The sender's address (UDP).
-    pub addr: Option<SocketAddr>,
-}
-
-/// What the protocol thread is told.
-pub enum Event {
-    /// A frame arrived.
-    Frame {
-        /// From whom.
-        peer: Peer,
-        /// Its header.
-        header: MavHeader,
-        /// The message.
-        message: Box<MavMessage>,
-    },
-    /// A TCP connection opened: its link and writer.
-    Opened {
-        /// The new link.
-        link: usize,
-        /// Its writer's queue.
-        writer: SyncSender<Vec<u8>>,
-    },
-    /// A TCP connection closed.
-    Closed {
-        /// The link.
-        link: usize,
-    },
-    /// A live session command was answered (see `protocol`).
-    Answer(Box<crate::protocol::Answered>),
-}
-
-/// The protocol thread's inbox, shared with the receiving threads.
-#[derive(Clone)]
-pub struct Inbox {
-    tx: Sender<Event>,
-    queued: Arc<AtomicUsize>,
-    dropped: Arc<AtomicUsize>,
-}
-
-impl Inbox {
-    /// An inbox and its receiving end.
-    pub fn new() -> (Self, Receiver<Event>) {
-        let (tx, rx) = std::sync::mpsc::channel();
-        (
-            Self {
-                tx,
-                queued: Arc::new(AtomicUsize::new(0)),
-                dropped: Arc::new(AtomicUsize::new(0)),
-            },
-            rx,
-        )
-    }
-
-    /// Queues a frame unless [`MAX_QUEUED`] wait already.
-    pub fn frame(&self, peer: Peer, header: MavHeader, message: MavMessage) {
-        if self.queued.load(Ordering::Relaxed) >= MAX_QUEUED {
-            self.dropped.fetch_add(1, Ordering::Relaxed);
-            return;
-        }
-        self.queued.fetch_add(1, Ordering::Relaxed);
-        if self
-            .tx
-            .send(Event::Frame {
-                peer,
-                header,
-                message: Box::new(message),
-            })
-            .is_err()
-        {
-            self.queued.fetch_sub(1, Ordering::Relaxed);
-        }
-    }
-
-    /// The protocol thread took a frame.
-    pub fn took_frame(&self) {
-        self.queued.fetch_sub(1, Ordering::Relaxed);
-    }
-
-    /// Frames dropped because the queue was full.
-    #[must_use]
-    pub fn dropped(&self) -> usize {
-        self.dropped.load(Ordering::Relaxed)
-    }
-
-    /// Queues anything else (never dropped).
-    pub fn send(&self, event: Event) {
-        let _ = self.tx.send(event);
-    }
-}
-
-/// A link's way out.
-pub enum Out {
-    /// A UDP socket: to a fixed target (udpout) and to the peers heard.
-    Udp {
-        /// Its socket.
-        socket: UdpSocket,
-        /// Where udpout sends from the start.
-        fixed: Option<SocketAddr>,
-        /// Peers heard, with when (most recent last).
-        peers: Vec<(SocketAddr, Instant)>,
-    },
-    /// A TCP connection's writer queue.
-    Tcp(SyncSender<Vec<u8>>),
-}
-
-impl Out {
-    /// Sends `bytes` to every peer of the link.
-    pub fn send_all(&mut self, bytes: &[u8]) {
-        match self {
-            Self::Udp {
-                socket,
-                fixed,
-                peers,
-            } => {
-                if let Some(f) = fixed
-                    && !peers.iter().any(|(p, _)| p == f)
-                {
-                    let _ = socket.send_to(bytes, *f);
-                }
-                for (p, _) in peers.iter() {
-                    let _ = socket.send_to(bytes, p);
-                }
-            }
-            Self::Tcp(w) => Self::tcp(w, bytes),
-        }
-    }
-
-    /// Sends `bytes` to one peer (`addr` on UDP).
-    pub fn send_to(&mut self, addr: Option<SocketAddr>, bytes: &[u8]) {
-        match (self, addr) {
-            (Self::Udp { socket, .. }, Some(a)) => {
-                let _ = socket.send_to(bytes, a);
-            }
-            (Self::Udp { .. }, None) => {}
-            (Self::Tcp(w), _) => Self::tcp(w, bytes),
-        }
-    }
-
-    fn tcp(w: &SyncSender<Vec<u8>>, bytes: &[u8]) {
-        match w.try_send(bytes.to_vec()) {
-            Ok(()) | Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {}
-        }
-    }
-
-    /// Remembers a UDP peer heard now (keeping the [`MAX_UDP_PEERS`] most
-    /// recent).
-    pub fn heard(&mut self, addr: SocketAddr) {
-        if let Self::Udp { peers, .. } = self {
-            let now = Instant::now();
-            if let Some(i) = peers.iter().position(|(p, _)| *p == addr) {
-                peers.remove(i);
-            } else if peers.len() >= MAX_UDP_PEERS {
-                peers.remove(0);
-            }
-            peers.push((addr, now));
-        }
-    }
-}
 
 /// Parses every frame of `bytes` (one UDP datagram), skipping what does
 /// not parse.
@@ -221,9 +55,9 @@ pub struct Opened {
 ///
 /// # Errors
 /// An endpoint that cannot be bound, naming it and why.
-pub fn open(
+pub fn open<P: Send + 'static>(
     endpoints: &[Endpoint],
-    inbox: &Inbox,
+    inbox: &Inbox<P>,
     stop: &Arc<AtomicBool>,
     next_id: &Arc<AtomicUsize>,
 ) -> Result<Opened, String> {
@@ -338,10 +172,10 @@ fn spawn(name: &str, f: impl FnOnce() + Send + 'static) -> Result<JoinHandle<()>
 
 /// Serves one TCP connection: a writer thread behind a bounded queue, and
 /// this reading thread.
-fn connection(
+fn connection<P: Send + 'static>(
     stream: TcpStream,
     link: usize,
-    inbox: &Inbox,
+    inbox: &Inbox<P>,
     stop: &Arc<AtomicBool>,
 ) -> Result<JoinHandle<()>, String> {
     let _ = stream.set_nonblocking(false);
@@ -378,7 +212,7 @@ fn connection(
         }
         let _ = reader.get_ref().shutdown(std::net::Shutdown::Both);
         inbox.send(Event::Closed { link });
-        // The writer ends once the protocol drops its queue.
+        // The writer ends once the router drops its queue.
         let _ = writer.join();
     })
 }

@@ -1,5 +1,7 @@
-//! The MAVLink mission protocol's items, as the live autopilot's
-//! [`MissionItem`]s, and an upload in progress.
+//! The mission protocol's items, as the live autopilot's [`MissionItem`]s
+//! (pure conversions; positions through
+//! [`quatcopter_core::environment::geodetic`], headings through
+//! [`quatcopter_core::math::frames`]).
 //!
 //! Items keep their order and count (MAVLink item `i` is live item `i`, so
 //! MISSION_CURRENT and MISSION_ITEM_REACHED carry the live mission's
@@ -18,32 +20,30 @@
 //! Positions are in `MAV_FRAME_GLOBAL(_INT)` (altitude above mean sea
 //! level) or `MAV_FRAME_GLOBAL_RELATIVE_ALT(_INT)` (above home);
 //! `MAV_FRAME_MISSION` for the items without one. Yaws are MAVLink headings
-//! (degrees from north, clockwise), converted by [`quatcopter_core::math::frames`]. Any
+//! (degrees from north, clockwise). Any
 //! other command or frame makes the upload fail with
 //! `MAV_MISSION_UNSUPPORTED` / `MAV_MISSION_UNSUPPORTED_FRAME`, naming the
 //! item.
-
-use std::time::Instant;
 
 use mavlink::dialects::common::{
     MISSION_ITEM_DATA, MISSION_ITEM_INT_DATA, MavCmd, MavFrame, MavMissionResult,
 };
 use nalgebra::Vector3;
-use quatcopter_live::MissionItem;
-
 use quatcopter_core::environment::geodetic::{Geodetic, Origin, from_e7, to_e7};
 use quatcopter_core::math::frames;
+
+use crate::world::MissionItem;
 
 /// An item the conversion refused: its sequence number, the result to
 /// acknowledge with and why.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Refused {
+pub(crate) struct Refused {
     /// The item's `seq`.
-    pub seq: u16,
+    pub(crate) seq: u16,
     /// `MAV_MISSION_UNSUPPORTED`, `..._UNSUPPORTED_FRAME`, `..._INVALID_PARAMn`.
-    pub result: MavMissionResult,
+    pub(crate) result: MavMissionResult,
     /// What is wrong.
-    pub reason: String,
+    pub(crate) reason: String,
 }
 
 fn yaw(deg: f32) -> Option<f64> {
@@ -89,7 +89,7 @@ fn local(
 /// # Errors
 /// The first item with an unsupported command or frame, or a parameter
 /// out of range.
-pub fn to_live(
+pub(crate) fn to_live(
     items: &[MISSION_ITEM_INT_DATA],
     origin: &Origin,
     home: &Vector3<f64>,
@@ -229,7 +229,7 @@ fn item_to_live(
 
 /// A legacy MISSION_ITEM (degrees as floats) as a MISSION_ITEM_INT.
 #[must_use]
-pub fn from_float(i: &MISSION_ITEM_DATA) -> MISSION_ITEM_INT_DATA {
+pub(crate) fn from_float(i: &MISSION_ITEM_DATA) -> MISSION_ITEM_INT_DATA {
     let positioned = global(i.frame).is_some();
     let e7 = |v: f32| {
         if positioned {
@@ -263,7 +263,7 @@ pub fn from_float(i: &MISSION_ITEM_DATA) -> MISSION_ITEM_INT_DATA {
 
 /// A MISSION_ITEM_INT as a legacy MISSION_ITEM (for MISSION_REQUEST).
 #[must_use]
-pub fn to_float(i: &MISSION_ITEM_INT_DATA) -> MISSION_ITEM_DATA {
+pub(crate) fn to_float(i: &MISSION_ITEM_INT_DATA) -> MISSION_ITEM_DATA {
     let positioned = global(i.frame).is_some();
     let deg = |v: i32| {
         if positioned {
@@ -292,38 +292,6 @@ pub fn to_float(i: &MISSION_ITEM_INT_DATA) -> MISSION_ITEM_DATA {
         current: i.current,
         autocontinue: i.autocontinue,
         mission_type: i.mission_type,
-    }
-}
-
-/// An upload in progress: the items received, the next one asked for.
-#[derive(Debug, Clone)]
-pub struct Upload {
-    /// Items expected.
-    pub count: u16,
-    /// Items received, in order.
-    pub items: Vec<MISSION_ITEM_INT_DATA>,
-    /// When the last request went out.
-    pub asked: Instant,
-    /// Requests of the current item sent again.
-    pub retries: u8,
-}
-
-impl Upload {
-    /// Asks again after this long without the item, s (wall).
-    pub const RETRY: f64 = 0.5;
-    /// Gives up after this many requests again.
-    pub const MAX_RETRIES: u8 = 10;
-
-    /// The next item's `seq`.
-    #[must_use]
-    pub fn next(&self) -> u16 {
-        self.items.len() as u16
-    }
-
-    /// Whether every item has arrived.
-    #[must_use]
-    pub fn done(&self) -> bool {
-        self.items.len() == usize::from(self.count)
     }
 }
 

@@ -5,26 +5,22 @@
 //!   chosen by the system.
 //! - `udpin://HOST:PORT`: listen there (`0.0.0.0` for every interface);
 //!   answer, and stream telemetry to, whoever sends (up to
-//!   [`MAX_UDP_PEERS`] of them).
+//!   [`MAX_UDP_PEERS`](crate::link::peers::MAX_UDP_PEERS) of them).
 //! - `tcpin://HOST:PORT`: accept TCP connections there, each its own link.
-//!
-//! ```
-//! use quatcopter_mavlink::Endpoint;
-//! let e: Endpoint = "udpout://127.0.0.1:14540".parse().unwrap();
-//! assert_eq!(e.to_string(), "udpout://127.0.0.1:14540");
-//! let err = "udp://:14540".parse::<Endpoint>().unwrap_err();
-//! assert!(err.contains("udpin://"), "{err}");
-//! ```
 
 use std::fmt;
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::str::FromStr;
 
-/// A `udpin` endpoint streams to at most this many peers (the most recently
-/// heard are kept).
-pub const MAX_UDP_PEERS: usize = 8;
-
 /// A MAVLink endpoint.
+///
+/// ```
+/// use quatcopter_mavlink::Endpoint;
+/// let e: Endpoint = "udpout://127.0.0.1:14540".parse().unwrap();
+/// assert_eq!(e.to_string(), "udpout://127.0.0.1:14540");
+/// let err = "udp://:14540".parse::<Endpoint>().unwrap_err();
+/// assert!(err.contains("udpin://"), "{err}");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Endpoint {
     /// Send to a listener at this address.

@@ -1,5 +1,6 @@
-//! Offboard setpoints: SET_POSITION_TARGET_LOCAL_NED and SET_ATTITUDE_TARGET
-//! as the live autopilot's [`Setpoint`]s, at the cascade stage they name.
+//! Offboard setpoints, converted: SET_POSITION_TARGET_LOCAL_NED and
+//! SET_ATTITUDE_TARGET as the live autopilot's [`Setpoint`]s, at the
+//! cascade stage they name (pure functions of the message and the vehicle).
 //!
 //! SET_POSITION_TARGET_LOCAL_NED, by its `type_mask` (a set bit ignores a
 //! field):
@@ -27,19 +28,31 @@ use mavlink::dialects::common::{
     SET_POSITION_TARGET_LOCAL_NED_DATA,
 };
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
-use quatcopter_live::Setpoint;
-
 use quatcopter_core::math::frames;
+
+use crate::ned::NedState;
+use crate::world::{Setpoint, Snapshot};
 
 /// The vehicle as a setpoint's frame needs it.
 #[derive(Debug, Clone, Copy)]
-pub struct Here {
+pub(crate) struct Here {
     /// m, inertial (ENU).
-    pub position_i: Vector3<f64>,
+    pub(crate) position_i: Vector3<f64>,
     /// Heading, quatcopter's yaw, rad.
-    pub yaw: f64,
+    pub(crate) yaw: f64,
     /// Full collective thrust, × m g.
-    pub max_thrust_to_weight: f64,
+    pub(crate) max_thrust_to_weight: f64,
+}
+
+impl Here {
+    /// The vehicle of snapshot `s`.
+    pub(crate) fn of(s: &Snapshot) -> Self {
+        Self {
+            position_i: s.vehicle.position_i.into(),
+            yaw: NedState::of(s).yaw(),
+            max_thrust_to_weight: s.flight.max_thrust_to_weight,
+        }
+    }
 }
 
 fn all_finite(v: &[f32]) -> bool {
@@ -55,7 +68,7 @@ fn given(mask: P, bits: P) -> bool {
 /// # Errors
 /// An unsupported frame or field combination, or a value that is not
 /// finite: the message says which.
-pub fn position_target(
+pub(crate) fn position_target(
     m: &SET_POSITION_TARGET_LOCAL_NED_DATA,
     here: &Here,
 ) -> Result<Setpoint, String> {
@@ -143,7 +156,10 @@ pub fn position_target(
 /// # Errors
 /// Ignored thrust, no attitude and no rates, or a value that is not
 /// finite.
-pub fn attitude_target(m: &SET_ATTITUDE_TARGET_DATA, here: &Here) -> Result<Setpoint, String> {
+pub(crate) fn attitude_target(
+    m: &SET_ATTITUDE_TARGET_DATA,
+    here: &Here,
+) -> Result<Setpoint, String> {
     let mask = m.type_mask;
     let thrust = if mask.contains(A::ATTITUDE_TARGET_TYPEMASK_THRUST_BODY_SET) {
         -m.thrust_body[2]

@@ -1,0 +1,11 @@
+//! The world engine as this crate speaks to it: every name the MAVLink
+//! side takes from the live session engine, in one place. A front end is
+//! an adapter over the world: it translates the world's vocabulary, it
+//! does not add its own, and when the engine is renamed or reshaped this
+//! is the file the MAVLink side follows it in.
+
+pub(crate) use quatcopter_live::mission::MAX_ITEMS as MAX_MISSION_ITEMS;
+pub(crate) use quatcopter_live::{
+    Command, CommandError, Handle, LandedState, MissionItem, Mode, ParamValue, Parameter, Reply,
+    Setpoint, Snapshot,
+};
