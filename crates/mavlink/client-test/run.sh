@@ -25,3 +25,7 @@ here=crates/mavlink/client-test
 "$venv/bin/python" "$here/test_pymavlink.py" target/release/quatcopter
 "$venv/bin/python" "$here/test_mavsdk.py" target/release/quatcopter 2> target/mavlink-mavsdk.log \
   || { cat target/mavlink-mavsdk.log; exit 1; }
+# Issue 20, point 6: the same drone-app flight at --speed 1, 4 and 10 (about
+# 70 s of wall time; fails until the autopilot flies like PX4's position
+# controller).
+"$venv/bin/python" "$here/test_mavsdk_speeds.py" target/release/quatcopter
