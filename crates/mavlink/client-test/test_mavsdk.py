@@ -42,6 +42,11 @@ try:
     check(abs(param.get_param_float("QC_KPT_X") - 1.2) < 1e-6, "param set QC_KPT_X = 1.2, read back")
     param.set_param_float("QC_KPT_X", 1.0)
 
+    # MAVSDK re-sends offboard setpoints at 20 Hz of wall time, 2 per
+    # simulated second at --speed 10: PX4's default COM_OF_LOSS_T of 1 s
+    # would leave 0.1 s of wall time, a stall of a loaded machine (the
+    # failsafe itself is tested in lockstep, crates/mavlink/tests).
+    param.set_param_float("COM_OF_LOSS_T", 3.0)
     action.set_takeoff_altitude(5.0)
     action.arm()
     until("armed", 10, telemetry.armed)
