@@ -62,10 +62,10 @@ ALTITUDE = 5.0  # m above home: every setpoint after the take-off
 MAX_SAG = 0.3  # m below it, at most
 RATE = 50.0  # LOCAL_POSITION_NED, Hz of simulated time
 # The steps, simulated s after T0: take-off 1 s after arming (5 m at
-# MPC_TKO_SPEED takes about 6 s); the mission (3 legs of 6 m at 5 m/s,
-# about 8 s) from 11 s; offboard from 25 s, its second setpoint at 35 s;
-# the end at 45 s.
-OFFSETS = {"arm": 0.0, "takeoff": 1.0, "mission": 11.0, "offboard": 25.0, "north": 35.0, "end": 45.0}
+# MPC_TKO_SPEED takes 4 to 7 s); the mission (3 legs of 6 m at up to
+# 5 m/s, 8 s today, 12 s with PX4's 3 m/s² and its 0.5 s stops) from 11 s;
+# offboard from 28 s, its second setpoint at 38 s; the end at 48 s.
+OFFSETS = {"arm": 0.0, "takeoff": 1.0, "mission": 11.0, "offboard": 28.0, "north": 38.0, "end": 48.0}
 WAYPOINTS = [(6.0, 0.0), (6.0, 6.0), (0.0, 6.0)]  # north, east, m from home
 FIRST = (0.0, 0.0, -ALTITUDE)  # NED
 SECOND = (5.0, 0.0, -ALTITUDE)
