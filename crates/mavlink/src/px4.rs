@@ -1,4 +1,4 @@
-//! PX4's flight modes as MAVLink carries them, and how the live autopilot's
+//! PX4's flight modes as MAVLink carries them, and how the world autopilot's
 //! modes map onto them.
 //!
 //! PX4 puts its mode in HEARTBEAT's `custom_mode` as `main_mode` in byte 2
@@ -18,7 +18,8 @@
 //! ```
 
 use mavlink::dialects::common::MavModeFlag;
-use quatcopter_world::FlightMode as Mode;
+
+use crate::world::Mode;
 
 /// PX4's main modes.
 pub mod main {
@@ -57,7 +58,7 @@ pub mod auto {
 /// The PX4 modes this vehicle reports and accepts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Px4Mode {
-    /// Position control (here: hold, or a pilot's stick through the live
+    /// Position control (here: hold, or a pilot's stick through the world
     /// page).
     Position,
     /// Hold (auto loiter).
@@ -158,7 +159,7 @@ impl Px4Mode {
             }
     }
 
-    /// The PX4 mode that describes what the live autopilot flies. On the
+    /// The PX4 mode that describes what the world autopilot flies. On the
     /// ground (and for a hold or go-to) it is the mode a client selected
     /// last (`selected`: position or hold; PX4 keeps a selected mode while
     /// landed).
