@@ -92,6 +92,11 @@ pub enum Command {
         /// Print one JSON object (keys documented in `commands/bench.rs`).
         #[arg(long)]
         json: bool,
+        /// Also run this built plain-kernel binary (`shared/bench/plain-kernel`,
+        /// the bar for one vehicle) interleaved with one vehicle's
+        /// `Simulation::run`, and print the ratio.
+        #[arg(long, value_name = "PATH")]
+        plain_kernel: Option<PathBuf>,
     },
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
     /// scripts written for PX4 connect to (see docs/mavlink.md).

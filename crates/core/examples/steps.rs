@@ -12,6 +12,12 @@
 //!
 //! The difference of the two counts over 100 000 is the cost of one step
 //! (the set-up cancels).
+//!
+//! `steps N world` flies the built-in `paper-circle-turbulence-noisy`'s
+//! world instead (Dryden turbulence in a 3 m/s mean wind, body drag, the
+//! ICM-20602 IMU, RTK fixes at 10 Hz 0.1 s late, barometer, compass, the
+//! EKF), `steps N world batch M` a batch of `M` of them (seeds 1..=M): the
+//! world's cost per vehicle-step, without building the command line.
 
 use quatcopter_core::control::CascadeConfig;
 use quatcopter_core::dynamics::State;
@@ -50,17 +56,23 @@ fn main() {
         None,
     )
     .unwrap();
+    let world = std::env::args().nth(2).as_deref() == Some("world");
+    let (simulation, rest) = if world {
+        (world_of(&simulation, steps), 3)
+    } else {
+        (simulation, 2)
+    };
+    let arg = |k: usize| std::env::args().nth(rest + k - 2);
     // N steps of a batch of M of these vehicles: `steps N batch M`.
-    if std::env::args().nth(2).as_deref() == Some("batch") {
-        let n: usize = std::env::args()
-            .nth(3)
-            .map_or(1000, |a| a.parse().expect("a number of vehicles"));
+    if arg(2).as_deref() == Some("batch") {
+        let n: usize = arg(3).map_or(1000, |a| a.parse().expect("a number of vehicles"));
         let spec = quatcopter_core::batch::VehicleSpec::from_simulation(&simulation, initial, 1)
             .expect("spec");
         let specs: Vec<_> = (0..n)
             .map(|i| {
                 let mut s = spec.clone();
                 s.initial.position_i.x += 1e-3 * i as f64;
+                s.seed = 1 + i as u64;
                 s
             })
             .collect();
@@ -77,7 +89,7 @@ fn main() {
         return;
     }
     // Parts alone, for instruction counts: `steps N rk4|cascade|reference`.
-    if let Some(part) = std::env::args().nth(2) {
+    if let Some(part) = arg(2) {
         use std::hint::black_box;
         let plant =
             quatcopter_core::dynamics::Plant::new(simulation.vehicle(), simulation.environment());
@@ -148,6 +160,70 @@ fn main() {
         outcome.status.name(),
         outcome.final_state.position_i
     );
+}
+
+/// `simulation`'s vehicle and circle for `steps` steps in the world of the
+/// built-in `paper-circle-turbulence-noisy` (its figures, as its file
+/// gives them).
+fn world_of(simulation: &Simulation, steps: u64) -> Simulation {
+    use quatcopter_core::environment::wind::{DrydenAltitude, DrydenConfig, WindConfig};
+    use quatcopter_core::estimation::EstimatorConfig;
+    use quatcopter_core::sensors::{
+        AccelerometerParams, BarometerParams, GyroParams, MagnetometerParams, PositionParams,
+        SensorsConfig,
+    };
+    use quatcopter_core::sim::Sensing;
+    use quatcopter_core::vehicle::Aero;
+    let clock = Clock::new(0.001, steps as f64 * 0.001, 100.0, None).expect("clock");
+    let vehicle = simulation.vehicle().clone().with_aero(Aero {
+        body_drag_linear: Vector3::zeros(),
+        body_drag_quadratic: Vector3::repeat(0.01),
+        rotor_drag: 0.0,
+        rotor_drag_axial: 0.0,
+        gyroscopic_inertia: None,
+        reaction_inertia: None,
+    });
+    let dryden = DrydenConfig::new(15.4, DrydenAltitude::Vehicle, 0.0, 3.0, 1).expect("dryden");
+    let wind = WindConfig::new(Vector3::new(3.0, 0.0, 0.0), vec![], Some(dryden)).expect("wind");
+    let environment = simulation.environment().clone().with_wind(wind);
+    let sensors = SensorsConfig {
+        imu_rate: 1000.0,
+        gyro: GyroParams {
+            noise_density: 6.98e-5,
+            bias_random_walk: 1.94e-5,
+            initial_bias: Vector3::new(0.002, -0.0015, 0.001),
+        },
+        accelerometer: AccelerometerParams {
+            noise_density: 9.81e-4,
+            bias_random_walk: 3.0e-3,
+            initial_bias: Vector3::new(0.02, -0.015, 0.05),
+        },
+        position: Some(PositionParams {
+            noise_std: Vector3::new(0.02, 0.02, 0.03),
+            rate: 10.0,
+            latency: 0.1,
+        }),
+        barometer: Some(BarometerParams {
+            noise_std: 0.1,
+            rate: 50.0,
+        }),
+        magnetometer: Some(MagnetometerParams {
+            heading_std: 0.03,
+            rate: 50.0,
+        }),
+    };
+    let sensing =
+        Sensing::new(sensors, EstimatorConfig::default(), 1, &clock).expect("the sensing");
+    Simulation::new(
+        vehicle,
+        environment,
+        CascadeConfig::paper(),
+        simulation.trajectory().clone(),
+        clock,
+        50.0,
+        Some(sensing),
+    )
+    .expect("the world")
 }
 
 /// For reading the machine code of the project's `sin_cos` on `f64`.

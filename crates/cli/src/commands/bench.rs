@@ -16,8 +16,14 @@
 //!   observer: reference, cascade, RK4 and the run statistics;
 //! - **world**: the built-in `paper-circle-turbulence-noisy` (Dryden
 //!   turbulence, body drag, virtual sensors and the EKF) for 1 000 vehicles
-//!   of about 2 000 steps each, flown by the batch engine and, side by side,
-//!   by `Simulation::run` of each vehicle on rayon's threads;
+//!   of about 2 000 steps each, flown by the batch engine, by
+//!   `Simulation::run` of each vehicle on rayon's threads, and beside them
+//!   the bare batch of `paper-circle` (the same vehicle and circle, no
+//!   world), in interleaved rounds: the world batch over the bare batch and
+//!   over `Simulation::run` are ratios taken within each round;
+//! - **plain kernel** (with `--plain-kernel PATH`): one vehicle's
+//!   `Simulation::run` beside the built `shared/bench/plain-kernel` binary,
+//!   runs alternating, the ratio per pair (`bench_kernel.rs`);
 //! - **end to end**: "file to log", as `quatcopter run` does it: parse the
 //!   built-in scenario text, fly it while writing `log.csv` (6 001 rows)
 //!   through the same `LogWriter`, then write `summary.json`, into a fresh
@@ -43,7 +49,8 @@
 //! | `paper_circle_real_time_factor` | `{"median", "min", "max"}`: simulated time over that wall time |
 //! | `paper_circle_log_rows` | rows written to log.csv |
 //! | `batch` | the batch engine's figures: see `bench_batch.rs` for its keys |
-//! | `world` | the turbulent, noisy circle both ways: `{"scenario": "paper-circle-turbulence-noisy", "vehicles": 1000, "steps", "batch_vehicle_steps_per_s": {"median", "min", "max"}, "single_vehicle_steps_per_s": {"median", "min", "max"}, "batch_over_single"}`: the same vehicles (seeds `seed + i`, vehicle `i` starting `i mod 1000` mm further out) flown `steps` steps by one batch and by `Simulation::run` of each vehicle's own simulation shared over rayon's threads; `batch_over_single` is the ratio of the medians |
+//! | `world` | the turbulent, noisy circle three ways, interleaved: see `bench_batch.rs` |
+//! | `plain_kernel` | with `--plain-kernel PATH`: one vehicle beside the plain kernel, interleaved (see `bench_kernel.rs`); `null` without |
 //!
 //! `min` and `max` are the extremes of the runs in the key's own unit (so
 //! the slowest run gives the `min` steps per second).
@@ -141,14 +148,28 @@ pub struct Report {
     pub batch: Option<super::bench_batch::BatchReport>,
     /// `None` only in the short runs of the tests.
     pub world: Option<super::bench_batch::WorldFigure>,
+    /// With `--plain-kernel`.
+    pub plain_kernel: Option<super::bench_kernel::KernelFigure>,
 }
 
-pub fn bench(json: bool) -> Result<ExitCode, CliError> {
+pub fn bench(json: bool, plain_kernel: Option<&Path>) -> Result<ExitCode, CliError> {
     let text = crate::builtin::get(SCENARIO).expect("paper-circle is built in");
-    let mut report = measure(text, REPEATS)?;
     let s = quatcopter_scenario::parse(text, &format!("{SCENARIO} (built-in)"))?;
+    // The kernel first: a bad path fails before the long measurements.
+    let kernel = plain_kernel
+        .map(|path| {
+            super::bench_kernel::measure(
+                &s,
+                path,
+                super::bench_kernel::STEPS,
+                super::bench_kernel::PAIRS,
+            )
+        })
+        .transpose()?;
+    let mut report = measure(text, REPEATS)?;
+    report.plain_kernel = kernel;
     report.batch = Some(super::bench_batch::measure_default(&s)?);
-    report.world = Some(super::bench_batch::measure_world_default()?);
+    report.world = Some(super::bench_batch::measure_world_default(&s)?);
     if json {
         let line =
             serde_json::to_string(&report).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
@@ -211,6 +232,7 @@ fn measure(text: &str, repeats: usize) -> Result<Report, CliError> {
         paper_circle_log_rows: rows,
         batch: None,
         world: None,
+        plain_kernel: None,
     })
 }
 
@@ -391,6 +413,9 @@ fn print_table(r: &Report) {
     if let Some(w) = &r.world {
         super::bench_batch::print_world(w);
     }
+    if let Some(k) = &r.plain_kernel {
+        super::bench_kernel::print(k);
+    }
 }
 
 #[cfg(test)]
@@ -454,6 +479,7 @@ mod tests {
             "paper_circle_log_rows",
             "batch",
             "world",
+            "plain_kernel",
         ] {
             assert!(json.get(key).is_some(), "missing {key}");
         }

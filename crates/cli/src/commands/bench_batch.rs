@@ -154,24 +154,44 @@ pub const WORLD_SCENARIO: &str = "paper-circle-turbulence-noisy";
 pub const WORLD_VEHICLES: usize = 1_000;
 
 /// The world figure: the same vehicles flown by the batch and by
-/// `Simulation::run`, one run per vehicle over the cores.
+/// `Simulation::run`, one run per vehicle over the cores, beside the bare
+/// batch of the same vehicles without the world, in rounds.
+///
+/// `--json` keys, under `world` (stable): `scenario`
+/// (`"paper-circle-turbulence-noisy"`), `bare_scenario` (`"paper-circle"`:
+/// the same vehicle and circle without turbulence, drag, sensors and EKF),
+/// `vehicles`, `steps`, `batch_vehicle_steps_per_s`,
+/// `bare_batch_vehicle_steps_per_s`, `single_vehicle_steps_per_s`
+/// (`{"median", "min", "max"}` over the rounds), `world_over_bare`
+/// (`{"median", "min", "max"}` of each round's world batch over its bare
+/// batch), `batch_over_single` (the median of each round's world batch
+/// over its `Simulation::run`) and `batch_over_single_rounds` (their
+/// `{"median", "min", "max"}`).
 #[derive(Debug, Clone, Serialize)]
 pub struct WorldFigure {
     pub scenario: &'static str,
+    pub bare_scenario: &'static str,
     pub vehicles: usize,
     pub steps: u64,
     pub batch_vehicle_steps_per_s: Spread,
+    pub bare_batch_vehicle_steps_per_s: Spread,
     pub single_vehicle_steps_per_s: Spread,
+    pub world_over_bare: Spread,
     pub batch_over_single: f64,
+    pub batch_over_single_rounds: Spread,
 }
 
 /// `n` vehicles of scenario `s` (as [`specs`]) flown `steps` steps, about
-/// `work / n`, `repeats` timed runs each after a warm-up: by one batch
-/// (continuing its flight from run to run) and by `Simulation::run` of
-/// each vehicle's own simulation ([`VehicleSpec::simulation`], its clock
-/// cut to `steps`), the runs shared over rayon's threads (each run from
-/// the start).
+/// `work / n`, in `repeats` timed rounds after a warm-up. Each round flies
+/// them once by one batch (continuing its flight from round to round), once
+/// by `Simulation::run` of each vehicle's own simulation
+/// ([`VehicleSpec::simulation`], its clock cut to `steps`; the runs shared
+/// over rayon's threads, each from the start), and `n` vehicles of the bare
+/// scenario `bare` once by a batch, the three in an order that turns from
+/// round to round: a machine whose speed drifts, or that others share,
+/// slows the three alike, and the ratios are taken within each round.
 pub fn measure_world(
+    bare: &Scenario,
     s: &Scenario,
     name: &'static str,
     n: usize,
@@ -181,26 +201,13 @@ pub fn measure_world(
     let clock = s.simulation().clock();
     let dt = clock.dt();
     let steps = (work / n as u64).max(MIN_STEPS);
+    let bare_specs = specs(bare, n)?;
     let specs = specs(s, n)?;
     let vehicle_steps = (n as u64 * steps) as f64;
 
     let mut batch = Batch::new(dt, &specs).map_err(bench_error)?;
-    let mut batch_rates = Vec::with_capacity(repeats);
-    for i in 0..=repeats {
-        let start = Instant::now();
-        batch.run(black_box(steps));
-        let seconds = start.elapsed().as_secs_f64();
-        if i > 0 {
-            batch_rates.push(vehicle_steps / seconds);
-        }
-    }
-    if let Some(v) = (0..n).find(|&v| !batch.status(v).is_flying()) {
-        return Err(bench_error(format!(
-            "{name}: batch vehicle {v} of {n} stopped: {:?}",
-            batch.status(v)
-        )));
-    }
-
+    let mut bare_batch =
+        Batch::new(bare.simulation().clock().dt(), &bare_specs).map_err(bench_error)?;
     let log_rate = 1.0 / (clock.log_every() as f64 * dt);
     let short = Clock::new(dt, steps as f64 * dt, log_rate, None).map_err(bench_error)?;
     let simulations = specs
@@ -208,17 +215,13 @@ pub fn measure_world(
         .map(|spec| spec.simulation(short))
         .collect::<Result<Vec<_>, _>>()
         .map_err(bench_error)?;
-    let fly = || -> Vec<Outcome> {
-        simulations
+    let fly = || -> Result<f64, CliError> {
+        let start = Instant::now();
+        let outcomes: Vec<Outcome> = simulations
             .par_iter()
             .zip(&specs)
             .map(|(sim, spec)| sim.run(black_box(spec.initial), &mut ()))
-            .collect()
-    };
-    let mut single_rates = Vec::with_capacity(repeats);
-    for i in 0..=repeats {
-        let start = Instant::now();
-        let outcomes = fly();
+            .collect();
         let seconds = start.elapsed().as_secs_f64();
         if let Some((v, o)) = outcomes.iter().enumerate().find(|(_, o)| !o.status.is_ok()) {
             return Err(bench_error(format!(
@@ -227,50 +230,100 @@ pub fn measure_world(
             )));
         }
         black_box(outcomes);
-        if i > 0 {
-            single_rates.push(vehicle_steps / seconds);
+        Ok(seconds)
+    };
+    let run = |b: &mut Batch| {
+        let start = Instant::now();
+        b.run(black_box(steps));
+        start.elapsed().as_secs_f64()
+    };
+    let (mut world, mut plain, mut single) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..=repeats {
+        let mut t = [0.0; 3];
+        for k in 0..3 {
+            match (round + k) % 3 {
+                0 => t[0] = run(&mut batch),
+                1 => t[1] = run(&mut bare_batch),
+                _ => t[2] = fly()?,
+            }
+        }
+        if round > 0 {
+            world.push(vehicle_steps / t[0]);
+            plain.push(vehicle_steps / t[1]);
+            single.push(vehicle_steps / t[2]);
         }
     }
-    let batch_rate = Spread::of(&batch_rates);
-    let single_rate = Spread::of(&single_rates);
+    for (b, what) in [(&batch, name), (&bare_batch, "the bare batch")] {
+        if let Some(v) = (0..n).find(|&v| !b.status(v).is_flying()) {
+            return Err(bench_error(format!(
+                "{what}: batch vehicle {v} of {n} stopped: {:?}",
+                b.status(v)
+            )));
+        }
+    }
+    let over_bare: Vec<f64> = world.iter().zip(&plain).map(|(w, b)| w / b).collect();
+    let over_single: Vec<f64> = world.iter().zip(&single).map(|(w, s)| w / s).collect();
+    let rounds = Spread::of(&over_single);
     Ok(WorldFigure {
         scenario: name,
+        bare_scenario: BARE_SCENARIO,
         vehicles: n,
         steps,
-        batch_over_single: batch_rate.median / single_rate.median,
-        batch_vehicle_steps_per_s: batch_rate,
-        single_vehicle_steps_per_s: single_rate,
+        batch_vehicle_steps_per_s: Spread::of(&world),
+        bare_batch_vehicle_steps_per_s: Spread::of(&plain),
+        single_vehicle_steps_per_s: Spread::of(&single),
+        world_over_bare: Spread::of(&over_bare),
+        batch_over_single: rounds.median,
+        batch_over_single_rounds: rounds,
     })
 }
 
+/// The bare scenario beside the world's: the same vehicle and circle.
+pub const BARE_SCENARIO: &str = "paper-circle";
+
 /// The world figure at its defaults: [`WORLD_VEHICLES`] vehicles of
-/// [`WORLD_SCENARIO`].
-pub fn measure_world_default() -> Result<WorldFigure, CliError> {
+/// [`WORLD_SCENARIO`], beside as many of `bare` ([`BARE_SCENARIO`]).
+pub fn measure_world_default(bare: &Scenario) -> Result<WorldFigure, CliError> {
     let text = crate::builtin::get(WORLD_SCENARIO).expect("the world scenario is built in");
     let s = quatcopter_scenario::parse(text, &format!("{WORLD_SCENARIO} (built-in)"))?;
-    measure_world(&s, WORLD_SCENARIO, WORLD_VEHICLES, WORK, REPEATS)
+    measure_world(bare, &s, WORLD_SCENARIO, WORLD_VEHICLES, WORK, REPEATS)
 }
 
 /// Prints the world figure.
 pub fn print_world(w: &WorldFigure) {
     let line = |name: &str, s: &Spread| {
         println!(
-            "    {name:<22} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step",
+            "    {name:<32} {:>7.2} M vehicle-steps/s [{:.2}, {:.2}]  {:>6.1} ns/vehicle-step",
             s.median / 1e6,
             s.min / 1e6,
             s.max / 1e6,
             1e9 / s.median
         );
     };
+    let ratio = |name: &str, s: &Spread, goal: &str| {
+        println!(
+            "    {name:<32} {:>7.2}x [{:.2}, {:.2}]  (goal >= {goal})",
+            s.median, s.min, s.max
+        );
+    };
     println!(
-        "  {} (Dryden, drag, sensors + EKF), N = {}, {} steps, median of {REPEATS} runs [min, max]:",
+        "  {} (Dryden, drag, sensors + EKF), N = {}, {} steps, {REPEATS} interleaved rounds, median [min, max]:",
         w.scenario, w.vehicles, w.steps
     );
-    line("batch (Batch::run)", &w.batch_vehicle_steps_per_s);
-    line("Simulation::run, rayon", &w.single_vehicle_steps_per_s);
-    println!(
-        "    {:<22} {:>7.2}x",
-        "batch over single", w.batch_over_single
+    line("world batch (Batch::run)", &w.batch_vehicle_steps_per_s);
+    line(
+        &format!("bare batch ({})", w.bare_scenario),
+        &w.bare_batch_vehicle_steps_per_s,
+    );
+    line(
+        "world, Simulation::run on rayon",
+        &w.single_vehicle_steps_per_s,
+    );
+    ratio("world batch over bare batch", &w.world_over_bare, "0.4");
+    ratio(
+        "world batch over Simulation::run",
+        &w.batch_over_single_rounds,
+        "3",
     );
 }
 
@@ -335,9 +388,17 @@ mod tests {
     fn measures_the_world_both_ways_and_reports_every_key() {
         let text = crate::builtin::get(WORLD_SCENARIO).unwrap();
         let s = quatcopter_scenario::parse(text, WORLD_SCENARIO).unwrap();
-        let w = measure_world(&s, WORLD_SCENARIO, 9, 900, 2).unwrap();
+        let bare = crate::builtin::get(BARE_SCENARIO).unwrap();
+        let bare = quatcopter_scenario::parse(bare, BARE_SCENARIO).unwrap();
+        let w = measure_world(&bare, &s, WORLD_SCENARIO, 9, 900, 2).unwrap();
         assert_eq!((w.vehicles, w.steps), (9, 100));
-        for r in [w.batch_vehicle_steps_per_s, w.single_vehicle_steps_per_s] {
+        for r in [
+            w.batch_vehicle_steps_per_s,
+            w.bare_batch_vehicle_steps_per_s,
+            w.single_vehicle_steps_per_s,
+            w.world_over_bare,
+            w.batch_over_single_rounds,
+        ] {
             assert!(
                 r.min > 0.0 && r.min <= r.median && r.median <= r.max,
                 "{r:?}"
@@ -347,11 +408,15 @@ mod tests {
         let json = serde_json::to_value(&w).unwrap();
         for key in [
             "scenario",
+            "bare_scenario",
             "vehicles",
             "steps",
             "batch_vehicle_steps_per_s",
+            "bare_batch_vehicle_steps_per_s",
             "single_vehicle_steps_per_s",
+            "world_over_bare",
             "batch_over_single",
+            "batch_over_single_rounds",
         ] {
             assert!(json.get(key).is_some(), "missing {key}");
         }

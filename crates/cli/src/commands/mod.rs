@@ -2,6 +2,7 @@
 
 mod bench;
 mod bench_batch;
+mod bench_kernel;
 mod check;
 #[cfg(feature = "mavlink")]
 pub mod mavlink;
@@ -31,7 +32,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
         Command::Sweep(args) => sweep::sweep(&args),
-        Command::Bench { json } => bench::bench(json),
+        Command::Bench { json, plain_kernel } => bench::bench(json, plain_kernel.as_deref()),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
         Command::Serve {

@@ -55,25 +55,26 @@ impl<T: Real> Covariance<T> {
     }
 
     /// `P ← Φ P Φᵀ + diag(q)` in the lanes `m` (the others unchanged), in
-    /// place, for the prediction's transition (rows and columns in the
-    /// order `δr, δv, δθ, δb_a, δb_g`) and the noise `q[g]` added to the
-    /// diagonal of group `g`:
+    /// place, for the prediction's transition over an interval `dt` (rows
+    /// and columns in the order `δr, δv, δθ, δb_a, δb_g`) and the noise
+    /// `q[g]` added to the diagonal of group `g`:
     ///
     /// ```text
-    /// Φ = [ I  I·dt  0   0   0    ]
-    ///     [ 0  I     A   B   0    ]
-    ///     [ 0  0     C   0  −I·dt ]
-    ///     [ 0  0     0   I   0    ]
-    ///     [ 0  0     0   0   I    ]
+    /// Φ = [ I  I·dt  0   0   0 ]
+    ///     [ 0  I     A   B   0 ]
+    ///     [ 0  0     C   0   D ]
+    ///     [ 0  0     0   I   0 ]
+    ///     [ 0  0     0   0   I ]
     /// ```
     ///
     /// With `M = Φ P` by block rows (`M₀ⱼ = P₀ⱼ + dt P₁ⱼ`,
-    /// `M₁ⱼ = P₁ⱼ + A P₂ⱼ + B P₃ⱼ`, `M₂ⱼ = C P₂ⱼ − dt P₄ⱼ`, `M₃ⱼ = P₃ⱼ`,
+    /// `M₁ⱼ = P₁ⱼ + A P₂ⱼ + B P₃ⱼ`, `M₂ⱼ = C P₂ⱼ + D P₄ⱼ`, `M₃ⱼ = P₃ⱼ`,
     /// `M₄ⱼ = P₄ⱼ`), the upper blocks of `M Φᵀ` are `P'ᵢ₀ = Mᵢ₀ + dt Mᵢ₁`,
-    /// `P'ᵢ₁ = Mᵢ₁ + Mᵢ₂ Aᵀ + Mᵢ₃ Bᵀ`, `P'ᵢ₂ = Mᵢ₂ Cᵀ − dt Mᵢ₄`, `P'ᵢ₃ = Mᵢ₃`,
+    /// `P'ᵢ₁ = Mᵢ₁ + Mᵢ₂ Aᵀ + Mᵢ₃ Bᵀ`, `P'ᵢ₂ = Mᵢ₂ Cᵀ + Mᵢ₄ Dᵀ`, `P'ᵢ₃ = Mᵢ₃`,
     /// `P'ᵢ₄ = Mᵢ₄`; the diagonal blocks are made symmetric. Every new block
     /// is a function of `M` alone, so `M` is formed first and the blocks
     /// are then overwritten where they stand (no copy of `P`).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn propagate_in(
         &mut self,
@@ -81,6 +82,7 @@ impl<T: Real> Covariance<T> {
         a: &Matrix3<T>,
         b: &Matrix3<T>,
         c: &Matrix3<T>,
+        d: &Matrix3<T>,
         dt: T,
         q: [T; GROUPS],
     ) {
@@ -99,7 +101,7 @@ impl<T: Real> Covariance<T> {
             self.m1(a, b, 3),
             self.m1(a, b, 4),
         );
-        let (m22, m23, m24) = (self.m2(c, dt, 2), self.m2(c, dt, 3), self.m2(c, dt, 4));
+        let (m22, m23, m24) = (self.m2(c, d, 2), self.m2(c, d, 3), self.m2(c, d, 4));
         self.put(m, 0, 0, sym(&plus(&m00, &scaled(&m01, dt))));
         self.put(
             m,
@@ -116,13 +118,13 @@ impl<T: Real> Covariance<T> {
                 &mat3_mul_t(&m13, b),
             )),
         );
-        self.put(m, 0, 2, minus(&mat3_mul_t(&m02, c), &scaled(&m04, dt)));
-        self.put(m, 1, 2, minus(&mat3_mul_t(&m12, c), &scaled(&m14, dt)));
+        self.put(m, 0, 2, plus(&mat3_mul_t(&m02, c), &mat3_mul_t(&m04, d)));
+        self.put(m, 1, 2, plus(&mat3_mul_t(&m12, c), &mat3_mul_t(&m14, d)));
         self.put(
             m,
             2,
             2,
-            sym(&minus(&mat3_mul_t(&m22, c), &scaled(&m24, dt))),
+            sym(&plus(&mat3_mul_t(&m22, c), &mat3_mul_t(&m24, d))),
         );
         self.put(m, 0, 3, m03);
         self.put(m, 1, 3, m13);
@@ -156,12 +158,12 @@ impl<T: Real> Covariance<T> {
         )
     }
 
-    /// `M₂ⱼ = C P₂ⱼ − dt P₄ⱼ`.
+    /// `M₂ⱼ = C P₂ⱼ + D P₄ⱼ`.
     #[inline(always)]
-    fn m2(&self, c: &Matrix3<T>, dt: T, j: usize) -> Matrix3<T> {
-        minus(
+    fn m2(&self, c: &Matrix3<T>, d: &Matrix3<T>, j: usize) -> Matrix3<T> {
+        plus(
             &mat3_mul(c, &self.block(2, j)),
-            &scaled(&self.block(4, j), dt),
+            &mat3_mul(d, &self.block(4, j)),
         )
     }
 
@@ -211,12 +213,6 @@ impl<T: Real> Covariance<T> {
 #[inline(always)]
 fn plus<T: Real>(x: &Matrix3<T>, y: &Matrix3<T>) -> Matrix3<T> {
     matrix(|r, c| x[(r, c)] + y[(r, c)])
-}
-
-/// `x − y`, entry by entry.
-#[inline(always)]
-fn minus<T: Real>(x: &Matrix3<T>, y: &Matrix3<T>) -> Matrix3<T> {
-    matrix(|r, c| x[(r, c)] - y[(r, c)])
 }
 
 /// `x s`.

@@ -1,6 +1,6 @@
 //! The error-state EKF: its state, covariance and output.
 
-use nalgebra::{SMatrix, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3, Vector4};
 
 use super::EstimatorConfig;
 use super::covariance::Covariance;
@@ -52,9 +52,23 @@ pub struct Ekf<T: Real = f64> {
     pub(crate) gyro_bias_b: Vector3<T>,
     /// `ω_m − b̂_g` of the last IMU sample, rad/s.
     pub(crate) rates_b: Vector3<T>,
+    /// The covariance, as of the last covariance prediction (`pending`
+    /// IMU samples ago).
     pub(crate) covariance: Covariance<T>,
     pub(crate) noise: ImuNoiseModel<T>,
     pub(crate) gravity: T,
+    /// The covariance is predicted every this many IMU samples (and before
+    /// any fusion).
+    pub(crate) covariance_every: T,
+    /// What the samples since the last covariance prediction add up to:
+    /// their count, their time `Δ` (s), the specific force's inertial
+    /// velocity change `Δv = Σ R̂ₖ (f − b̂_a)ₖ dtₖ` (m/s), `Σ R̂ₖ dtₖ` (s),
+    /// and the attitude at the first, `q̂₀`.
+    pub(crate) pending: T,
+    pub(crate) pending_time: T,
+    pub(crate) pending_velocity_i: Vector3<T>,
+    pub(crate) pending_rotation: Matrix3<T>,
+    pub(crate) pending_attitude_ib: UnitQuaternion<T>,
 }
 
 lanes_fields!(Ekf {
@@ -66,12 +80,20 @@ lanes_fields!(Ekf {
     rates_b,
     covariance,
     noise,
-    gravity
+    gravity,
+    covariance_every,
+    pending,
+    pending_time,
+    pending_velocity_i,
+    pending_rotation,
+    pending_attitude_ib
 });
 
 impl Ekf {
     /// A filter at `initial` (position, velocity, attitude, rates), zero bias
-    /// estimates, covariance diagonal from `config`, gravity `g` (m/s²).
+    /// estimates, covariance diagonal from `config`, gravity `g` (m/s²),
+    /// predicting its covariance at every IMU sample (see
+    /// [`Ekf::with_covariance_every`]).
     #[must_use]
     pub fn new(
         initial: &State,
@@ -96,6 +118,25 @@ impl Ekf {
             ]),
             noise,
             gravity,
+            covariance_every: 1.0,
+            pending: 0.0,
+            pending_time: 0.0,
+            pending_velocity_i: Vector3::zeros(),
+            pending_rotation: Matrix3::zeros(),
+            pending_attitude_ib: initial.attitude_ib,
+        }
+    }
+
+    /// The same filter predicting its covariance once every `samples` IMU
+    /// samples (at least 1) instead of at each, from the samples' sums
+    /// (PX4 EKF2's filter rate below the IMU rate, `EKF2_PREDICT_US`), and
+    /// always before a fusion, so that every fusion sees the covariance of
+    /// its instant. The nominal state is still integrated at every sample.
+    #[must_use]
+    pub fn with_covariance_every(self, samples: u32) -> Self {
+        Self {
+            covariance_every: f64::from(samples.max(1)),
+            ..self
         }
     }
 
@@ -117,10 +158,13 @@ impl Ekf {
         &self.accelerometer_bias_b
     }
 
-    /// The error-state covariance, in the order `δr, δv, δθ, δb_a, δb_g`.
+    /// The error-state covariance now (predicted over the samples since
+    /// its last prediction, on a copy), in the order `δr, δv, δθ, δb_a, δb_g`.
     #[must_use]
     pub fn covariance(&self) -> SMatrix<f64, ERROR_STATES, ERROR_STATES> {
-        self.covariance.to_matrix()
+        let mut now = self.clone();
+        now.predict_covariance_in(true);
+        now.covariance.to_matrix()
     }
 }
 
@@ -149,6 +193,9 @@ impl<T: Real> Ekf<T> {
         let turn = from_rotation_vector(&v(TH));
         let q = normalize(&qmul(self.attitude_ib.as_ref(), turn.as_ref()));
         self.attitude_ib = select(m, q, self.attitude_ib);
+        // A fusion predicts the covariance first (no sample pending): the
+        // next samples' rotations start from the corrected attitude.
+        self.pending_attitude_ib = select(m, q, self.pending_attitude_ib);
         self.accelerometer_bias_b = select(
             m,
             self.accelerometer_bias_b + v(9),

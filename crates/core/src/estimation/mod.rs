@@ -8,8 +8,12 @@
 //! prediction, the aiding sensors correct it:
 //!
 //! - **predict** at each IMU sample ([`Ekf::predict`], `predict.rs`):
-//!   strapdown integration of `ω_m − b̂_g` and `R̂ (f_m − b̂_a) + g_i`, and
-//!   the covariance through the linearised error dynamics;
+//!   strapdown integration of `ω_m − b̂_g` and `R̂ (f_m − b̂_a) + g_i`; the
+//!   covariance through the linearised error dynamics, as PX4's EKF2 does
+//!   it at a filter rate below the IMU rate: from the samples' sums (delta
+//!   velocity, attitude change) every few samples and before each fusion
+//!   ([`Ekf::with_covariance_every`]; the simulation's sensing predicts it
+//!   every [`COVARIANCE_PERIOD`] s);
 //! - **correct** ([`Ekf::fuse_position`], [`Ekf::fuse_altitude`],
 //!   [`Ekf::fuse_heading`], `update.rs`): sequential scalar updates,
 //!   the position fix against the estimate of the instant it was measured
@@ -31,4 +35,9 @@ mod predict;
 mod update;
 
 pub use config::EstimatorConfig;
+
+/// How often the simulation's filter predicts its covariance, s: PX4
+/// EKF2's default filter period (`EKF2_PREDICT_US` = 10 000 µs). With IMU
+/// samples further apart, at each sample.
+pub const COVARIANCE_PERIOD: f64 = 0.01;
 pub use ekf::{ERROR_STATES, Ekf, ImuNoiseModel};

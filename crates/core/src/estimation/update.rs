@@ -50,7 +50,8 @@ impl<T: Real> Ekf<T> {
     /// indices `at[k]`, zero elsewhere), innovation `y` (against the nominal
     /// state before any of this batch), variance `r`.
     /// `S = hᵀPh + r`, `K = Ph/S`, `dx += K (y − hᵀ dx)`, `P ← P − K hᵀ P`
-    /// (symmetrised); skipped where `S` is not finite and positive.
+    /// (symmetrised); skipped where `S` is not finite and positive. The
+    /// covariance has been predicted up to now (no sample pending).
     #[inline(always)]
     fn scalar_update<const K: usize>(
         &mut self,
@@ -93,6 +94,7 @@ impl<T: Real> Ekf<T> {
         estimate_then: &Vector3<T>,
         std: &Vector3<T>,
     ) -> Vector3<T> {
+        self.predict_covariance_in(m);
         let mut dx = [T::splat(0.0); ERROR_STATES];
         for i in 0..3 {
             let y = z[i] - estimate_then[i];
@@ -105,6 +107,7 @@ impl<T: Real> Ekf<T> {
     /// [`Ekf::fuse_altitude`] in the lanes `m`.
     #[inline(always)]
     pub(crate) fn fuse_altitude_in(&mut self, m: T::Mask, z: T, std: T) -> Vector3<T> {
+        self.predict_covariance_in(m);
         let mut dx = [T::splat(0.0); ERROR_STATES];
         let y = z - self.position_i.z;
         self.scalar_update(m, [P + 2], [T::splat(1.0)], y, std * std, &mut dx);
@@ -115,6 +118,7 @@ impl<T: Real> Ekf<T> {
     /// [`Ekf::fuse_heading`] in the lanes `m`.
     #[inline(always)]
     pub(crate) fn fuse_heading_in(&mut self, m: T::Mask, psi: T, std: T) -> Vector3<T> {
+        self.predict_covariance_in(m);
         let r = rotation_matrix(&self.attitude_ib);
         let n = r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)];
         let m = m & !n.lt(T::splat(1e-4));

@@ -143,11 +143,17 @@ impl Sensing {
             magnetometer: s.magnetometer.map(|m| Magnetometer::new(&m, self.seed)),
             in_flight: VecDeque::with_capacity(in_flight),
             room: in_flight,
+            next: [0; 3],
             config: self.clone(),
             gravity,
             readings: Readings::default(),
         };
-        (lane, Ekf::new(initial, &self.estimator, noise, gravity))
+        let imu_period = self.ticks.imu_every as f64 * self.dt;
+        // Whole samples per period (10 at 1 kHz), at least 1.
+        let samples = (crate::estimation::COVARIANCE_PERIOD / imu_period + 1e-9).floor();
+        let ekf = Ekf::new(initial, &self.estimator, noise, gravity)
+            .with_covariance_every(samples.clamp(1.0, 1e6) as u32);
+        (lane, ekf)
     }
 }
 
@@ -174,6 +180,9 @@ pub(crate) struct SensorLane {
     /// The most fixes in flight at once (a clone of the queue may hold less
     /// capacity).
     room: usize,
+    /// The next tick each aiding sensor (position, barometer, magnetometer)
+    /// samples at.
+    next: [u64; 3],
     readings: Readings,
 }
 
@@ -194,6 +203,17 @@ pub struct Readings {
 }
 
 impl SensorLane {
+    /// Whether aiding sensor `aid` (sampling every `n` ticks, 0: none)
+    /// samples at `tick`, a multiple of `n`: a comparison with the next
+    /// multiple, kept in [`SensorLane::next`] ([`multiple`]: no 64-bit
+    /// division at each tick).
+    #[inline(always)]
+    fn due(&mut self, aid: usize, tick: u64) -> bool {
+        let t = &self.config.ticks;
+        let n = [t.position_every, t.barometer_every, t.magnetometer_every][aid];
+        n > 0 && multiple(&mut self.next[aid], n, tick)
+    }
+
     /// A correction of the position estimate moves the past estimates the
     /// fixes in flight will be compared with by as much.
     fn shift_in_flight(&mut self, dp: &Vector3<f64>) {
@@ -399,7 +419,7 @@ impl<T: Real> SensingRun<T> {
             self.ekf.predict_in(imu, &gyro, &accelerometer, dt);
         }
         // Position fixes: measured on their ticks, fused `latency` later.
-        let fixes = due::<T>(on, lanes, ticks, |t| t.position_every);
+        let fixes = aid_due::<T>(on, lanes, ticks, POSITION);
         if fixes.any() {
             for (i, lane) in lanes.iter_mut().enumerate() {
                 if let Some(l) = lane
@@ -451,7 +471,7 @@ impl<T: Real> SensingRun<T> {
             shift(lanes, arrived, &dp);
         }
         // Barometer and magnetometer, on their ticks.
-        let baro = due::<T>(on, lanes, ticks, |t| t.barometer_every);
+        let baro = aid_due::<T>(on, lanes, ticks, BAROMETER);
         if baro.any() {
             let (mut z, mut std) = (T::splat(0.0), T::splat(0.0));
             for (i, lane) in lanes.iter_mut().enumerate() {
@@ -469,7 +489,7 @@ impl<T: Real> SensingRun<T> {
             let dp = self.ekf.fuse_altitude_in(baro, z, std);
             shift(lanes, baro, &dp);
         }
-        let compass = due::<T>(on, lanes, ticks, |t| t.magnetometer_every);
+        let compass = aid_due::<T>(on, lanes, ticks, MAGNETOMETER);
         if compass.any() {
             let (mut psi, mut std) = (T::splat(0.0), T::splat(0.0));
             for (i, lane) in lanes.iter_mut().enumerate() {
@@ -513,6 +533,58 @@ fn due<T: Real>(
                 e > 0 && every(ticks[i], e)
             })
     })
+}
+
+/// Whether `tick` is a multiple of `n > 0`, `next` being the next multiple
+/// at or after the last tick asked about (moved on when `tick` is one, set
+/// again by a division only when the ticks jump ahead or back).
+#[inline(always)]
+fn multiple(next: &mut u64, n: u64, tick: u64) -> bool {
+    if tick != *next && (tick > *next || tick + n <= *next) {
+        resync(next, n, tick);
+    }
+    if tick == *next {
+        *next += n;
+        true
+    } else {
+        false
+    }
+}
+
+/// The first multiple of `n` at or after `tick`, into `next`: out of line
+/// (a jump of the ticks is rare), so that [`multiple`] inlines small.
+#[cold]
+#[inline(never)]
+fn resync(next: &mut u64, n: u64, tick: u64) {
+    *next = tick.div_ceil(n) * n;
+}
+
+/// The aiding sensors, by their index in [`SensorLane::next`].
+const POSITION: usize = 0;
+const BAROMETER: usize = 1;
+const MAGNETOMETER: usize = 2;
+
+/// The lanes of `on` whose aiding sensor `aid` samples at their tick
+/// ([`SensorLane::due`]).
+#[inline(always)]
+fn aid_due<T: Real>(
+    on: T::Mask,
+    lanes: &mut [Option<SensorLane>],
+    ticks: &[u64],
+    aid: usize,
+) -> T::Mask {
+    // A plain loop, then a trivial `from_fn`: a closure this size inside
+    // `from_fn` is left out of line (and so out of the batch's CPU build).
+    let mut due = T::each(|_| false);
+    for (i, (d, lane)) in due.as_mut().iter_mut().zip(lanes.iter_mut()).enumerate() {
+        if let Some(l) = lane
+            && on.lane(i)
+        {
+            *d = l.due(aid, ticks[i]);
+        }
+    }
+    let due = due.as_ref();
+    T::Mask::from_fn(|i| due[i])
 }
 
 /// Moves the fixes in flight of the lanes `m` by their correction `dp`.
@@ -600,6 +672,24 @@ impl EstimationAccumulator<f64> {
             rms_velocity_estimate_error: (self.velocity_sq / n).sqrt(),
             rms_attitude_estimate_error: (self.attitude_sq / n).sqrt(),
             max_attitude_estimate_error: self.attitude_max,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::multiple;
+
+    #[test]
+    fn the_next_multiple_says_what_the_remainder_says() {
+        for n in 1..8u64 {
+            let mut next = 0;
+            let mut ticks: Vec<u64> = (0..40).collect();
+            // Jumps ahead, back (a reset), back by exactly n, and repeats.
+            ticks.extend([100, 101, 3, 4, 4, 57, 57 - n, 60, 0, 1, 2, 999, 1000]);
+            for t in ticks {
+                assert_eq!(multiple(&mut next, n, t), t % n == 0, "n {n} tick {t}");
+            }
         }
     }
 }

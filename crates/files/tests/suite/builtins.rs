@@ -17,11 +17,11 @@ const PINNED: [(&str, f64, f64, f64, f64, f64); 11] = [
     ),
     (
         "paper-circle-noisy",
-        1.961405e-01,
-        3.042401e-01,
-        3.140620e-02,
+        1.959431e-01,
+        3.039388e-01,
+        3.143787e-02,
         0.0,
-        1.957915e+00,
+        1.957954e+00,
     ),
     (
         "paper-loop",
@@ -89,45 +89,60 @@ const PINNED: [(&str, f64, f64, f64, f64, f64); 11] = [
     ),
     (
         "paper-circle-turbulence-noisy",
-        1.121868e+00,
-        2.221266e+00,
-        7.110536e-02,
+        1.122159e+00,
+        2.221907e+00,
+        7.110763e-02,
         0.0,
-        1.566621e+00,
+        1.566643e+00,
     ),
 ];
 
-fn close(what: &str, got: f64, want: f64) {
+/// `got` against the pinned `want` (2e-6 relative); a mismatch is noted in
+/// `wrong`.
+fn close(wrong: &mut Vec<String>, what: &str, got: f64, want: f64) {
     let tol = 2e-6 * want.abs().max(1e-9);
-    assert!(
-        (got - want).abs() <= tol,
-        "{what}: {got:.6e}, pinned {want:.6e}"
-    );
+    if (got - want).abs() > tol {
+        wrong.push(format!("{what}: {got:.6e}, pinned {want:.6e}"));
+    }
 }
 
 #[test]
 fn every_builtin_flies_as_pinned() {
     assert_eq!(PINNED.len(), quatcopter_files::builtin::SCENARIOS.len());
+    let mut wrong = Vec::new();
     for (name, rms, max, tilt, saturated, min_z) in PINNED {
         let text = quatcopter_files::builtin::get(name).unwrap();
         let s = quatcopter_scenario::parse(text, name).unwrap();
         let out = s.simulation().run(s.initial(), &mut ());
         let sm = &out.summary;
         assert!(out.status.is_ok(), "{name}: {:?}", out.status);
-        close(&format!("{name} rms"), sm.rms_position_error.unwrap(), rms);
-        close(&format!("{name} max"), sm.max_position_error.unwrap(), max);
-        close(&format!("{name} max tilt"), sm.max_tilt, tilt);
+        let w = &mut wrong;
         close(
+            w,
+            &format!("{name} rms"),
+            sm.rms_position_error.unwrap(),
+            rms,
+        );
+        close(
+            w,
+            &format!("{name} max"),
+            sm.max_position_error.unwrap(),
+            max,
+        );
+        close(w, &format!("{name} max tilt"), sm.max_tilt, tilt);
+        close(
+            w,
             &format!("{name} saturated"),
             sm.saturated_fraction,
             saturated,
         );
-        close(&format!("{name} min altitude"), sm.min_altitude, min_z);
+        close(w, &format!("{name} min altitude"), sm.min_altitude, min_z);
         // Only the loop saturates, in its turn (the point of the demo).
         if !name.starts_with("paper-loop") {
             assert_eq!(sm.saturated_fraction, 0.0, "{name} saturates");
         }
     }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
 #[test]

@@ -23,8 +23,8 @@ const GOLDEN: &[(&str, &str, &str)] = &[
     ),
     (
         "paper-circle-noisy",
-        "f1538d53d24125ec886bf8fcc0170dde70acb6bf",
-        "8dd7306bdca97831dfd31bfe4d366c5a14d4fd82",
+        "773db3a522c41ef55e03e0cc0f5511d687607017",
+        "cb5b11862dc3c28d3b32ab273d83ad39c9c76296",
     ),
     (
         "paper-loop",
@@ -68,8 +68,8 @@ const GOLDEN: &[(&str, &str, &str)] = &[
     ),
     (
         "paper-circle-turbulence-noisy",
-        "c82da60cf67bdde133bdd2795393910e964d81ed",
-        "96dacbeafb74dc566c70b920192eaa4647b9280b",
+        "d026d4390cc562d5a11b22caef0c2e48885870c9",
+        "93c8dc2d06926fda78a6d5c452826cd0d4c5c7b8",
     ),
 ];
 
