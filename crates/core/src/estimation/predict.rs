@@ -37,11 +37,16 @@ impl Ekf {
     /// one-sample step `Φ = I + F dt`.
     pub fn predict(&mut self, gyro: &Vector3<f64>, accelerometer: &Vector3<f64>, dt: f64) {
         self.predict_in(true, gyro, accelerometer, dt);
+        self.predict_covariance_in(self.covariance_due());
     }
 }
 
 impl<T: Real> Ekf<T> {
-    /// [`Ekf::predict`] in the lanes `m` (the others unchanged).
+    /// [`Ekf::predict`]'s nominal step in the lanes `m` (the others
+    /// unchanged), the sample added to the sums; the covariance is left to
+    /// [`Ekf::predict_covariance_in`] (the simulation's sensing predicts it
+    /// once a tick, for the lanes [`Ekf::covariance_due`] and those about to
+    /// fuse: one copy of it in the code).
     #[inline(always)]
     pub(crate) fn predict_in(
         &mut self,
@@ -78,7 +83,12 @@ impl<T: Real> Ekf<T> {
         self.velocity_i = select(m, velocity, self.velocity_i);
         self.attitude_ib = select(m, attitude, self.attitude_ib);
         self.rates_b = select(m, w, self.rates_b);
-        self.predict_covariance_in(m & self.pending.ge(self.covariance_every));
+    }
+
+    /// The lanes whose pending samples make a covariance period.
+    #[inline(always)]
+    pub(crate) fn covariance_due(&self) -> T::Mask {
+        self.pending.ge(self.covariance_every)
     }
 
     /// The covariance predicted over the samples pending in the lanes `m`

@@ -24,12 +24,14 @@ impl Ekf {
         estimate_then: &Vector3<f64>,
         std: &Vector3<f64>,
     ) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_position_in(true, z, estimate_then, std)
     }
 
     /// Fuses an altitude `z` (m) measured now, noise `std` (m). Returns the
     /// position correction applied, m.
     pub fn fuse_altitude(&mut self, z: f64, std: f64) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_altitude_in(true, z, std)
     }
 
@@ -40,6 +42,7 @@ impl Ekf {
     /// `∂ψ/∂δθ = (0, R₂₁R̂₁₃ − R₁₁R̂₂₃, R₁₁R̂₂₂ − R₂₁R̂₁₂) / (R₁₁² + R₂₁²)`.
     /// Skipped within 0.5° of pitch ±90°, where the heading is undefined.
     pub fn fuse_heading(&mut self, psi: f64, std: f64) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_heading_in(true, psi, std)
     }
 }
@@ -51,7 +54,9 @@ impl<T: Real> Ekf<T> {
     /// state before any of this batch), variance `r`.
     /// `S = hᵀPh + r`, `K = Ph/S`, `dx += K (y − hᵀ dx)`, `P ← P − K hᵀ P`
     /// (symmetrised); skipped where `S` is not finite and positive. The
-    /// covariance has been predicted up to now (no sample pending).
+    /// covariance has been predicted up to now (no sample pending: the
+    /// public `fuse_*` predict it first, the simulation's sensing once
+    /// before a tick's fusions).
     #[inline(always)]
     fn scalar_update<const K: usize>(
         &mut self,
@@ -94,7 +99,6 @@ impl<T: Real> Ekf<T> {
         estimate_then: &Vector3<T>,
         std: &Vector3<T>,
     ) -> Vector3<T> {
-        self.predict_covariance_in(m);
         let mut dx = [T::splat(0.0); ERROR_STATES];
         for i in 0..3 {
             let y = z[i] - estimate_then[i];
@@ -107,7 +111,6 @@ impl<T: Real> Ekf<T> {
     /// [`Ekf::fuse_altitude`] in the lanes `m`.
     #[inline(always)]
     pub(crate) fn fuse_altitude_in(&mut self, m: T::Mask, z: T, std: T) -> Vector3<T> {
-        self.predict_covariance_in(m);
         let mut dx = [T::splat(0.0); ERROR_STATES];
         let y = z - self.position_i.z;
         self.scalar_update(m, [P + 2], [T::splat(1.0)], y, std * std, &mut dx);
@@ -118,7 +121,6 @@ impl<T: Real> Ekf<T> {
     /// [`Ekf::fuse_heading`] in the lanes `m`.
     #[inline(always)]
     pub(crate) fn fuse_heading_in(&mut self, m: T::Mask, psi: T, std: T) -> Vector3<T> {
-        self.predict_covariance_in(m);
         let r = rotation_matrix(&self.attitude_ib);
         let n = r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)];
         let m = m & !n.lt(T::splat(1e-4));

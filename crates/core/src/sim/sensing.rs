@@ -436,13 +436,22 @@ impl<T: Real> SensingRun<T> {
                 }
             }
         }
-        loop {
-            let arrived = T::Mask::from_fn(|i| {
+        let arrived = |lanes: &[Option<SensorLane>]| {
+            T::Mask::from_fn(|i| {
                 on.lane(i)
-                    && lanes_ref(&*lanes, i)
+                    && lanes_ref(lanes, i)
                         .and_then(|l| l.in_flight.front())
                         .is_some_and(|f| f.due <= ticks[i])
-            });
+            })
+        };
+        let baro = aid_due::<T>(on, lanes, ticks, BAROMETER);
+        let compass = aid_due::<T>(on, lanes, ticks, MAGNETOMETER);
+        // The covariance, where its period is up and before any fusion: once.
+        let fusing = arrived(lanes) | baro | compass;
+        self.ekf
+            .predict_covariance_in(on & (self.ekf.covariance_due() | fusing));
+        loop {
+            let arrived = arrived(lanes);
             if !arrived.any() {
                 break;
             }
@@ -471,7 +480,6 @@ impl<T: Real> SensingRun<T> {
             shift(lanes, arrived, &dp);
         }
         // Barometer and magnetometer, on their ticks.
-        let baro = aid_due::<T>(on, lanes, ticks, BAROMETER);
         if baro.any() {
             let (mut z, mut std) = (T::splat(0.0), T::splat(0.0));
             for (i, lane) in lanes.iter_mut().enumerate() {
@@ -489,7 +497,6 @@ impl<T: Real> SensingRun<T> {
             let dp = self.ekf.fuse_altitude_in(baro, z, std);
             shift(lanes, baro, &dp);
         }
-        let compass = aid_due::<T>(on, lanes, ticks, MAGNETOMETER);
         if compass.any() {
             let (mut psi, mut std) = (T::splat(0.0), T::splat(0.0));
             for (i, lane) in lanes.iter_mut().enumerate() {
