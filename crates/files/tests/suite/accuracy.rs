@@ -25,8 +25,11 @@ const SECONDS: f64 = 30.0;
 /// How much worse a mean may be, as a fraction of it.
 const TOLERANCE: f64 = 0.01;
 
-/// `(scenario, [(figure, mean, std over the runs)])` of quatcopter 0.1.0.
-const BEFORE: [(&str, [(&str, f64, f64); 3]); 2] = [
+/// A figure of the previous filter: `(what, mean, std over the runs)`.
+type Figure = (&'static str, f64, f64);
+
+/// `(scenario, its figures)` of the previous filter.
+const BEFORE: [(&str, [Figure; 3]); 2] = [
     (
         "paper-circle-noisy",
         [
@@ -65,9 +68,14 @@ fn sweep(name: &str) -> [(f64, f64); 3] {
             .summary
             .estimation
             .expect("the noisy built-ins fly on the EKF");
-        figures[0][v] = e.rms_position_estimate_error;
-        figures[1][v] = e.rms_velocity_estimate_error;
-        figures[2][v] = e.rms_attitude_estimate_error;
+        let run = [
+            e.rms_position_estimate_error,
+            e.rms_velocity_estimate_error,
+            e.rms_attitude_estimate_error,
+        ];
+        for (f, x) in figures.iter_mut().zip(run) {
+            f[v] = x;
+        }
     }
     figures.map(|x| {
         let n = x.len() as f64;
