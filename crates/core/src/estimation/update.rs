@@ -24,12 +24,14 @@ impl Ekf {
         estimate_then: &Vector3<f64>,
         std: &Vector3<f64>,
     ) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_position_in(true, z, estimate_then, std)
     }
 
     /// Fuses an altitude `z` (m) measured now, noise `std` (m). Returns the
     /// position correction applied, m.
     pub fn fuse_altitude(&mut self, z: f64, std: f64) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_altitude_in(true, z, std)
     }
 
@@ -40,6 +42,7 @@ impl Ekf {
     /// `∂ψ/∂δθ = (0, R₂₁R̂₁₃ − R₁₁R̂₂₃, R₁₁R̂₂₂ − R₂₁R̂₁₂) / (R₁₁² + R₂₁²)`.
     /// Skipped within 0.5° of pitch ±90°, where the heading is undefined.
     pub fn fuse_heading(&mut self, psi: f64, std: f64) -> Vector3<f64> {
+        self.predict_covariance_in(true);
         self.fuse_heading_in(true, psi, std)
     }
 }
@@ -50,7 +53,10 @@ impl<T: Real> Ekf<T> {
     /// indices `at[k]`, zero elsewhere), innovation `y` (against the nominal
     /// state before any of this batch), variance `r`.
     /// `S = hᵀPh + r`, `K = Ph/S`, `dx += K (y − hᵀ dx)`, `P ← P − K hᵀ P`
-    /// (symmetrised); skipped where `S` is not finite and positive.
+    /// (symmetrised); skipped where `S` is not finite and positive. The
+    /// covariance has been predicted up to now (no sample pending: the
+    /// public `fuse_*` predict it first, the simulation's sensing once
+    /// before a tick's fusions).
     #[inline(always)]
     fn scalar_update<const K: usize>(
         &mut self,
