@@ -5,9 +5,9 @@
 
 use quatcopter_world::{Command, World};
 
-pub const HOVER: &str = include_str!("../../../../scenarios/hover.toml");
-pub const CIRCLE_SCHEME: &str = include_str!("../../../../scenarios/paper-circle-scheme.toml");
-pub const LOOP: &str = include_str!("../../../../scenarios/paper-loop.toml");
+pub const HOVER: &str = include_str!("../../../../../scenarios/hover.toml");
+pub const CIRCLE_SCHEME: &str = include_str!("../../../../../scenarios/paper-circle-scheme.toml");
+pub const LOOP: &str = include_str!("../../../../../scenarios/paper-loop.toml");
 
 pub fn session(text: &str) -> World {
     World::new(

@@ -2,9 +2,7 @@
 //! steps answered with the tick reached, commands behind a step applied
 //! after it, every command answered.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use quatcopter_world::{Command, Engine, Options, Pacing, Reply, World};
 
 #[test]

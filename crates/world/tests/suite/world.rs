@@ -3,11 +3,9 @@
 //! what is wrong (the parameters: `parameters.rs`; the recording and the
 //! engine's thread: `engine.rs`).
 
-mod common;
-
 use core::f64::consts::TAU;
 
-use common::*;
+use crate::common::*;
 use quatcopter_core::sim::Sample;
 use quatcopter_world::{Command, FlightMode, Pacing, Reply, StickFrame};
 

@@ -11,8 +11,8 @@ use quatcopter_world::{
     World,
 };
 
-const HOVER: &str = include_str!("../../../scenarios/hover.toml");
-const NOISY: &str = include_str!("../../../scenarios/paper-circle-noisy.toml");
+const HOVER: &str = include_str!("../../../../scenarios/hover.toml");
+const NOISY: &str = include_str!("../../../../scenarios/paper-circle-noisy.toml");
 
 fn scenario(text: &str) -> quatcopter_scenario::Scenario {
     quatcopter_scenario::parse(text, "test.toml").unwrap()

@@ -1,9 +1,7 @@
 //! The controller's parameters and the autopilot's settings, read and set
 //! while the world flies, and what a gain changes.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use quatcopter_world::{Command, FlightMode, ParamValue, Reply, World};
 
 fn parameter(s: &mut World, name: &str) -> ParamValue {

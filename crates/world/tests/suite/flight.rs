@@ -7,7 +7,7 @@ use quatcopter_world::{
     Command, FlightMode, LandedState, MissionItem, ParamValue, Reply, Setpoint, World,
 };
 
-const GROUND: &str = include_str!("../../../scenarios/takeoff-circle-land.toml");
+const GROUND: &str = include_str!("../../../../scenarios/takeoff-circle-land.toml");
 
 /// Disarmed on the ground at (3, 0, 0), with stiffer position gains
 /// (K_pt = 1, K_vt = 2: critically damped at 1 rad/s) and feedforward.
