@@ -119,8 +119,8 @@ pub enum Command {
     #[cfg(feature = "mavlink")]
     Mavlink(crate::commands::mavlink::Args),
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
-    /// scripts written for PX4 connect to (docs/mavlink.md). Needs a build
-    /// with `--features mavlink`.
+    /// scripts written for PX4 connect to (docs/mavlink.md). Not in this
+    /// build (`--no-default-features`): rebuild with the default features.
     #[cfg(not(feature = "mavlink"))]
     Mavlink {
         /// The command's arguments (docs/mavlink.md).
@@ -134,8 +134,7 @@ pub enum Command {
         print: Option<String>,
     },
     /// Fly a scenario live in the browser: a local web server with the 3-D
-    /// view, charts and controls, and a JSON API (docs/live-api.md). Needs
-    /// a build with `--features serve`.
+    /// view, charts and controls, and a JSON API (docs/live-api.md).
     Serve {
         /// A scenario file or built-in name [default: paper-circle]; a folder
         /// here is one of the SCENARIO_DIRs.
@@ -153,7 +152,7 @@ pub enum Command {
         bind: std::net::IpAddr,
         /// Also a MAVLink vehicle on this endpoint (udpout://, udpin://,
         /// tcpin://; repeatable): ground stations and the page fly the same
-        /// vehicle. Needs a build with `--features serve,mavlink`.
+        /// vehicle.
         #[arg(long, value_name = "ENDPOINT")]
         mavlink: Vec<String>,
     },

@@ -1,19 +1,12 @@
 #!/usr/bin/env bash
 # The MAVLink vehicle against real clients: pymavlink and MAVSDK-Python
 # (4.x: the native binding, libcmavsdk.so in the wheel) in a venv under
-# target/, plus the crate's own tests (it is not a default member, so
-# `cargo test` at the root does not run them) and lints of the CLI with the
-# `mavlink` feature. Runs on a clean clone: Rust, CPython 3.11 + pip.
+# target/ (the crate's own tests run in `cargo test --release`). Runs on a
+# clean clone: Rust, CPython 3.11 + pip.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 
-# The release profile and the CLI in the selection, as in .ci/run's own
-# commands: the same features for every shared crate, so nothing is compiled
-# a second time (a selection without the CLI resolves serde, syn and libc
-# with fewer features and rebuilds the simulator).
-cargo clippy --release -q -p quatcopter --features serve,mavlink --all-targets -- -D warnings
-cargo test --release -q -p quatcopter -p quatcopter-mavlink
-cargo build --release -q -p quatcopter --features serve,mavlink
+cargo build --release -q -p quatcopter
 
 venv=target/mavlink-venv
 if [ ! -x "$venv/bin/python" ]; then

@@ -65,9 +65,9 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         #[cfg(not(feature = "mavlink"))]
         Command::Mavlink { .. } => {
             eprintln!(
-                "error: this quatcopter was built without the `mavlink` feature (the MAVLink vehicle is optional, to keep the default build quick).\n\
-                 Rebuild it with: cargo build --release --features mavlink\n\
-                 or run it with:  cargo run --release --features mavlink -- mavlink [SCENARIO] ENDPOINT..."
+                "error: this quatcopter was built without the `mavlink` feature (--no-default-features), so it has no MAVLink vehicle.\n\
+                 Rebuild it with the default features: cargo build --release\n\
+                 or run it with:  cargo run --release -- mavlink [SCENARIO] ENDPOINT..."
             );
             Ok(ExitCode::from(2))
         }
@@ -94,7 +94,7 @@ pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
             Ok(Box::new(|_: &quatcopter_world::Handle| Ok(None)))
         } else {
             Err(CliError::Mavlink(
-                "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),
+                "--mavlink needs the `mavlink` feature, which this build (--no-default-features) left out: rebuild with the default features, cargo build --release".into(),
             ))
         }
     }

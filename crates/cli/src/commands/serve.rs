@@ -139,9 +139,9 @@ mod tests {
 #[cfg(not(feature = "serve"))]
 pub fn serve(_args: ServeArgs) -> Result<ExitCode, CliError> {
     eprintln!(
-        "error: this quatcopter was built without the `serve` feature (the web server is optional, to keep the default build quick).\n\
-         Rebuild it with: cargo build --release --features serve\n\
-         or run it with:  cargo run --release --features serve -- serve [SCENARIO]"
+        "error: this quatcopter was built without the `serve` feature (--no-default-features), so it has no web server.\n\
+         Rebuild it with the default features: cargo build --release\n\
+         or run it with:  cargo run --release -- serve [SCENARIO]"
     );
     Ok(ExitCode::from(2))
 }

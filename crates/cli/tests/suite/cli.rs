@@ -303,12 +303,12 @@ fn sweep_writes_the_same_table_twice_and_rejects_bad_specs_before_writing() {
 
 #[test]
 #[cfg(not(any(feature = "serve", feature = "mavlink")))]
-fn the_optional_front_ends_say_how_to_build_them() {
+fn the_front_ends_left_out_say_how_to_build_them() {
     for (args, feature) in [
-        (&["serve", "hover"][..], "--features serve"),
+        (&["serve", "hover"][..], "cargo build --release"),
         (
             &["mavlink", "udpout://127.0.0.1:14550", "--speed", "2"][..],
-            "--features mavlink",
+            "cargo build --release",
         ),
     ] {
         let out = quatcopter(args);
