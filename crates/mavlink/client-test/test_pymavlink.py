@@ -180,7 +180,7 @@ def frames(binary):
     q = [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
          cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
     here = os.path.dirname(os.path.abspath(__file__))
-    text = open(os.path.join(here, "..", "vehicle.toml")).read().replace(
+    text = open(os.path.join(here, "..", "..", "world", "vehicle.toml")).read().replace(
         "[initial]\nposition = [0.0, 0.0, 0.0]",
         "[initial]\nposition = [3.0, 4.0, 5.0]\nvelocity = [1.0, -2.0, 0.5]\n"
         "angular_velocity = [0.1, 0.2, 0.3]\nattitude = [%r, %r, %r, %r]" % tuple(q),
