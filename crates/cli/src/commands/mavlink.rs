@@ -32,8 +32,8 @@ vehicle (PX4 SIH's generic quad) waits disarmed on the ground at home.";
 #[derive(Debug, clap::Args)]
 #[command(after_help = AFTER_HELP)]
 pub struct Args {
-    /// [SCENARIO] ENDPOINT...: an optional scenario (a file or a built-in
-    /// name) then one or more MAVLink endpoints.
+    /// An optional scenario (a file or a built-in name), then one or more
+    /// MAVLink endpoints.
     #[arg(required = true, num_args = 1.., value_name = "[SCENARIO] ENDPOINT")]
     args: Vec<String>,
     #[command(flatten)]
