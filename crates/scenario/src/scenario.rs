@@ -10,6 +10,10 @@ use quatcopter_core::sim::{Clock, ControllerChoice, Sensing, Simulation};
 use serde::Serialize;
 use toml::{Table, Value};
 
+use crate::airspace::{
+    Airspace, Contact, Downwash, FleetVehicle, Obstacle, RawAirspace, RawContact, RawDownwash,
+    RawObstacle, RawRanger, Ranger,
+};
 use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
 use crate::error::ScenarioError;
@@ -67,6 +71,18 @@ pub struct RawScenario {
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<RawMission>,
+    /// `[[obstacles]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub obstacles: Option<Vec<RawObstacle>>,
+    /// `[contact]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<RawContact>,
+    /// `[downwash]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub downwash: Option<RawDownwash>,
+    /// `[ranger]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ranger: Option<RawRanger>,
 }
 
 /// A scenario with every default filled in: what `quatcopter check` prints
@@ -107,6 +123,18 @@ pub struct Resolved {
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<Mission>,
+    /// `[[obstacles]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<Obstacle>,
+    /// `[contact]`, when the file gives it or has obstacles.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<Contact>,
+    /// `[downwash]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub downwash: Option<Downwash>,
+    /// `[ranger]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ranger: Option<Ranger>,
 }
 
 /// A validated scenario, ready to run: its raw and resolved forms and the
@@ -123,6 +151,10 @@ pub struct Scenario {
     simulation: Simulation,
     initial: State,
     objects: Vec<SceneObject>,
+    airspace: Airspace,
+    /// `[[vehicles]]`, each read as its own scenario (empty: one vehicle,
+    /// this one).
+    fleet: Vec<FleetVehicle>,
 }
 
 impl Scenario {
@@ -148,6 +180,21 @@ impl Scenario {
     #[must_use]
     pub fn objects(&self) -> &[SceneObject] {
         &self.objects
+    }
+
+    /// What it shares the air with: obstacles, its collision sphere,
+    /// downwash, its range sensors.
+    #[must_use]
+    pub fn airspace(&self) -> &Airspace {
+        &self.airspace
+    }
+
+    /// The vehicles of a `[[vehicles]]` file, in order, each with its own
+    /// scenario (this scenario is the first's); empty for a one-vehicle
+    /// file.
+    #[must_use]
+    pub fn fleet(&self) -> &[FleetVehicle] {
+        &self.fleet
     }
 
     /// The sections as the file gives them.
@@ -198,8 +245,105 @@ impl Scenario {
             overridden,
             schema: schema(),
         };
+        if table.contains_key("vehicles") {
+            return Self::fleet_from_table(table, text.clone(), &cx);
+        }
         let raw = read(table, &cx)?;
         Self::validate(raw, text.clone(), &cx)
+    }
+
+    /// A `[[vehicles]]` file: each entry merged into the defaults and read
+    /// as a one-vehicle file (`airspace/fleet.rs`), then the fleet's own
+    /// checks (unique names, no two starting in touch).
+    fn fleet_from_table(
+        mut table: Table,
+        text: Option<Arc<str>>,
+        cx: &Ctx<'_>,
+    ) -> Result<Self, ScenarioError> {
+        crate::read::check_keys(&table, cx)?;
+        let Some(Value::Array(entries)) = table.remove("vehicles") else {
+            return Err(cx.error(
+                "vehicles",
+                "is a table here, but the fleet is an array of tables: write [[vehicles]] once per vehicle (a vehicle's figures are [vehicle])",
+            ));
+        };
+        if entries.is_empty() {
+            return Err(cx.error("vehicles", "give at least one [[vehicles]] entry"));
+        }
+        let mut fleet: Vec<FleetVehicle> = Vec::with_capacity(entries.len());
+        for (i, entry) in entries.iter().enumerate() {
+            let raw: crate::airspace::RawFleetVehicle =
+                crate::read::value(entry.clone(), &format!("vehicles[{i}]"), None, cx)?;
+            let Value::Table(entry) = entry else {
+                unreachable!("read as a table above")
+            };
+            if raw.name.trim().is_empty() {
+                return Err(cx.error(format!("vehicles[{i}].name"), "must not be empty"));
+            }
+            if let Some(j) = fleet.iter().position(|v| v.name == raw.name) {
+                return Err(cx.error(
+                    format!("vehicles[{i}].name"),
+                    format!(
+                        "`{}` is already the name of vehicles[{j}]: vehicle names are unique",
+                        raw.name
+                    ),
+                ));
+            }
+            let merged = crate::airspace::fleet::merged(&table, entry);
+            let member_cx = Ctx {
+                text: None,
+                file: cx.file,
+                limits: cx.limits,
+                overridden: cx.overridden,
+                schema: cx.schema,
+            };
+            let place = |e| {
+                crate::airspace::fleet::relocate(e, i, &raw.name, entry, cx.text, cx.file)
+            };
+            let member_raw = read(merged, &member_cx).map_err(place)?;
+            let scenario = Self::validate(member_raw, None, &member_cx).map_err(place)?;
+            if let Some(first) = fleet.first() {
+                let dt = scenario.simulation.clock().dt();
+                let theirs = first.scenario.simulation.clock().dt();
+                if dt.to_bits() != theirs.to_bits() {
+                    return Err(place(cx.error(
+                        "sim.dt",
+                        format!("steps at {dt} s, vehicle `{}` at {theirs} s: the vehicles of a world share its step", first.name),
+                    )));
+                }
+            }
+            for (j, other) in fleet.iter().enumerate() {
+                let gap = (scenario.initial.position_i - other.scenario.initial.position_i).norm();
+                let reach =
+                    scenario.airspace.contact.radius + other.scenario.airspace.contact.radius;
+                if gap < reach {
+                    let key = if crate::airspace::fleet::gives_initial_position(entry) {
+                        format!("vehicles[{i}].initial.position")
+                    } else {
+                        format!("vehicles[{i}]")
+                    };
+                    return Err(cx.error(
+                        key,
+                        format!(
+                            "vehicle `{}` starts {gap:.3} m from `{}` (vehicles[{j}]): their spheres (radius {} m and {} m) overlap; start them at least {reach} m apart",
+                            raw.name,
+                            other.name,
+                            scenario.airspace.contact.radius,
+                            other.scenario.airspace.contact.radius
+                        ),
+                    ));
+                }
+            }
+            fleet.push(FleetVehicle {
+                name: raw.name.clone(),
+                pilot: raw.pilot.unwrap_or_default(),
+                scenario,
+            });
+        }
+        let mut head = fleet[0].scenario.clone();
+        head.text = text;
+        head.fleet = fleet;
+        Ok(head)
     }
 
     /// Validates `raw` into a scenario.
@@ -280,6 +424,18 @@ impl Scenario {
             },
             cx,
         )?;
+        let airspace = crate::airspace::resolve(
+            &RawAirspace {
+                obstacles: raw.obstacles.as_deref(),
+                contact: raw.contact.as_ref(),
+                downwash: raw.downwash.as_ref(),
+                ranger: raw.ranger.as_ref(),
+            },
+            (vehicle.arm[0], vehicle.arm[1]),
+            clock.dt(),
+            &state.position_i,
+            cx,
+        )?;
         let (sensors, estimator, sensing) = match &raw.sensors {
             None => {
                 if raw.estimator.is_some() {
@@ -322,6 +478,11 @@ impl Scenario {
             ground,
             disturbance: disturbances,
             mission,
+            obstacles: airspace.obstacles.clone(),
+            contact: (raw.contact.is_some() || !airspace.obstacles.is_empty())
+                .then_some(airspace.contact),
+            downwash: airspace.downwash,
+            ranger: airspace.ranger.clone(),
         };
         Ok(Self {
             file: cx.file.to_owned(),
@@ -332,6 +493,8 @@ impl Scenario {
             simulation,
             initial: state,
             objects: built.objects,
+            airspace,
+            fleet: Vec::new(),
         })
     }
 }
@@ -355,6 +518,10 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         ground: s.ground,
         disturbance: s.disturbance,
         mission: s.mission,
+        obstacles: s.obstacles,
+        contact: s.contact,
+        downwash: s.downwash,
+        ranger: s.ranger,
     })
 }
 

@@ -25,6 +25,7 @@ use std::sync::OnceLock;
 use serde::Deserialize;
 use toml::Table;
 
+use crate::airspace::{RawContact, RawDownwash, RawFleetVehicle, RawObstacle, RawRanger};
 use crate::controller::RawController;
 use crate::estimator::RawEstimator;
 use crate::initial::RawInitial;
@@ -54,6 +55,14 @@ pub(crate) struct Sections {
     pub(crate) ground: Option<RawGround>,
     pub(crate) disturbance: Option<Vec<RawDisturbance>>,
     pub(crate) mission: Option<RawMission>,
+    pub(crate) obstacles: Option<Vec<RawObstacle>>,
+    pub(crate) contact: Option<RawContact>,
+    pub(crate) downwash: Option<RawDownwash>,
+    pub(crate) ranger: Option<RawRanger>,
+    /// Read from the table itself (`Scenario::fleet_from_table`); here for
+    /// the schema.
+    #[allow(dead_code)]
+    pub(crate) vehicles: Option<Vec<RawFleetVehicle>>,
 }
 
 /// The whole format: the top-level tables and everything in them.

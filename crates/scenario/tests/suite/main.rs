@@ -3,6 +3,7 @@
 //! instantiated and optimised, once rather than once per file.
 
 mod common;
+mod airspace;
 mod docs;
 mod errors;
 mod examples;

@@ -59,12 +59,12 @@ fn the_good_scenario_parses() {
 fn a_mistyped_table_is_named_with_the_closest_and_every_top_level_table() {
     // Before: "`vehicle`: missing field `mass`", naming neither the typo
     // nor [trajectory] among the valid tables.
-    let e = bad("[vehicle]\n", "[vehicles]\n");
+    let e = bad("[vehicle]\n", "[vehicel]\n");
     check(
         &e,
-        "vehicles",
+        "vehicel",
         line("[vehicle]"),
-        "unknown table [vehicles]; did you mean [vehicle]?",
+        "unknown table [vehicel]; did you mean [vehicle]?",
     );
     for table in [
         "[sim]",
@@ -78,6 +78,14 @@ fn a_mistyped_table_is_named_with_the_closest_and_every_top_level_table() {
     ] {
         assert!(e.message.contains(table), "{e} lists {table}");
     }
+    // `[vehicles]` is the fleet's name, as an array of tables.
+    let v = bad("[vehicle]\n", "[vehicles]\n");
+    check(
+        &v,
+        "vehicles",
+        line("[vehicle]"),
+        "write [[vehicles]] once per vehicle (a vehicle's figures are [vehicle])",
+    );
     // A key of a table written at the top names its table.
     let e = parse(&format!("mass = 1.0\n{GOOD}"), "bad.toml").unwrap_err();
     check(&e, "mass", 1, "`mass` is a key of [vehicle]");
