@@ -84,6 +84,9 @@ impl SummaryFile {
                     tilt.to_degrees()
                 ),
             }),
+            Status::Collided { time } => Some(format!(
+                "collided at t = {time} s (with whom: the fleet's collisions)"
+            )),
         };
         Self {
             scenario: scenario.to_owned(),

@@ -26,7 +26,8 @@
 //! The files, bottom up (each imports only those above it in this list):
 //! `error.rs` (refusals, range checks, limits), `pacing.rs`, `params.rs`,
 //! `recording.rs`, `command/` (the vocabulary), `autopilot/`, `start.rs`,
-//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `handle.rs`,
+//! `weather.rs`, `craft.rs`, `airspace/` (contact, downwash, rangers
+//! between the vehicles), `snapshot.rs`, `world.rs`, `handle.rs`,
 //! `engine.rs`.
 //!
 //! ```
@@ -63,6 +64,7 @@
 //! assert!((live.latest().time - 0.5).abs() < 1e-12);
 //! ```
 
+pub mod airspace;
 pub mod autopilot;
 pub mod command;
 pub mod craft;

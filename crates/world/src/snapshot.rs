@@ -183,6 +183,7 @@ fn status_view(status: Status) -> StatusView {
                 tilt.to_degrees()
             ),
         }),
+        Status::Collided { time } => Some(format!("collided at t = {time:.3} s")),
     };
     StatusView {
         name: status.name(),

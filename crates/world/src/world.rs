@@ -11,7 +11,9 @@ use std::sync::Arc;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::sim::{Readings, Run};
 use quatcopter_scenario::Scenario;
+use quatcopter_scenario::airspace::PilotName;
 
+use crate::airspace::Airspace;
 use crate::autopilot::FlightMode;
 use crate::command::{Command, Reply, VehicleKey};
 use crate::craft::{Craft, Startup};
@@ -22,11 +24,18 @@ use crate::snapshot::{Snapshot, VehicleEntry, controller_name, pilot_view, recor
 use crate::start::{DEFAULT_VEHICLE_NAME, default_vehicle};
 use crate::weather::Weather;
 
+/// The airspace of `crafts`.
+fn airspace_of(crafts: &[Craft]) -> Airspace {
+    let scenarios: Vec<&Scenario> = crafts.iter().map(|c| &**c.scenario()).collect();
+    Airspace::new(&scenarios)
+}
+
 /// The world.
 #[derive(Debug, Clone)]
 pub struct World {
     crafts: Vec<Craft>,
     weather: Weather,
+    airspace: Airspace,
     tick: u64,
     generation: u64,
 }
@@ -46,13 +55,30 @@ impl World {
         Self::starting(name, scenario, Startup::Armed, capacity)
     }
 
-    /// One vehicle flying `scenario`, started as `start`.
+    /// The vehicles of `scenario` started as `start`: one (named `name`),
+    /// or each of a `[[vehicles]]` file's by its own name, those whose
+    /// `pilot` is `"outside"` flown from outside.
     #[must_use]
     pub fn starting(name: &str, scenario: Scenario, start: Startup, capacity: usize) -> Self {
         let weather = Weather::of(&scenario);
-        let craft = Craft::new(name, name, Arc::new(scenario), start, capacity);
+        let crafts: Vec<Craft> = if scenario.fleet().is_empty() {
+            vec![Craft::new(name, name, Arc::new(scenario), start, capacity)]
+        } else {
+            scenario
+                .fleet()
+                .iter()
+                .map(|v| {
+                    let start = match v.pilot {
+                        PilotName::Outside => Startup::Outside,
+                        PilotName::Autopilot => start,
+                    };
+                    Craft::new(&v.name, name, Arc::new(v.scenario.clone()), start, capacity)
+                })
+                .collect()
+        };
         Self {
-            crafts: vec![craft],
+            airspace: airspace_of(&crafts),
+            crafts,
             weather,
             tick: 0,
             generation: 1,
@@ -137,6 +163,7 @@ impl World {
         let capacity = self.crafts[0].recorder().capacity();
         self.crafts
             .push(Craft::new(name, name, Arc::new(scenario), start, capacity));
+        self.airspace = airspace_of(&self.crafts);
         Ok(self.crafts.len() - 1)
     }
 
@@ -257,14 +284,24 @@ impl World {
     /// Returns whether the world goes on (false once every run has ended:
     /// diverged, crashed, non-finite).
     pub fn tick(&mut self) -> bool {
+        self.airspace.before_step(&mut self.crafts);
         let mut advanced = false;
         for c in &mut self.crafts {
             advanced |= c.tick();
         }
         if advanced {
             self.tick += 1;
+            let t = self.time();
+            self.airspace.after_step(&mut self.crafts, t, self.tick);
         }
         !self.has_ended()
+    }
+
+    /// The shared airspace: obstacles, collisions, the closest approach,
+    /// the rangers' readings.
+    #[must_use]
+    pub fn airspace(&self) -> &Airspace {
+        &self.airspace
     }
 
     /// Sets vehicle `i`'s motor inputs `U1..U4` (normalised voltages, each
@@ -280,6 +317,7 @@ impl World {
     /// recordings cleared).
     pub fn reset(&mut self) {
         self.crafts = self.crafts.iter().map(Craft::restarted).collect();
+        self.airspace = self.airspace.restarted();
         self.weather = Weather::of(self.crafts[0].scenario());
         self.tick = 0;
         self.generation += 1;
@@ -332,6 +370,7 @@ impl World {
                     Startup::Armed,
                     c.recorder().capacity(),
                 );
+                self.airspace = airspace_of(&self.crafts);
                 self.reset();
                 Ok(Reply::Ok)
             }

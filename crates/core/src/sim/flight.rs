@@ -57,6 +57,9 @@ pub(crate) struct Book {
     pub wind: Option<Wind>,
     /// The external disturbances.
     pub disturbances: Vec<Disturbance>,
+    /// A force the world applies over the next step (another vehicle's
+    /// downwash), N, inertial.
+    pub external_i: Option<Vector3<f64>>,
 }
 
 impl Book {
@@ -75,6 +78,7 @@ impl Book {
             control_every,
             wind,
             disturbances,
+            external_i: None,
         }
     }
 }
@@ -229,7 +233,7 @@ impl<T: Real> Flight<T> {
 
         // 1. Wind and loads, held over the step that starts here.
         self.windy = self.lanes(|b| b.wind.is_some());
-        let loaded = self.lanes(|b| !b.disturbances.is_empty());
+        let loaded = self.lanes(|b| !b.disturbances.is_empty() || b.external_i.is_some());
         if self.windy.any() {
             let z = self.state.position_i.z;
             let mut w = Vector3::new(zero, zero, zero);
@@ -245,8 +249,12 @@ impl<T: Real> Flight<T> {
             let mut loads = Loads::<T>::default_lanes();
             if loaded.any() {
                 for (i, b) in self.books.as_ref().iter().enumerate() {
-                    if !b.disturbances.is_empty() {
-                        loads.place(i, &Loads::at(&b.disturbances, t.lane(i), dt));
+                    if !b.disturbances.is_empty() || b.external_i.is_some() {
+                        let mut l = Loads::at(&b.disturbances, t.lane(i), dt);
+                        if let Some(f) = b.external_i {
+                            l.force_i += f;
+                        }
+                        loads.place(i, &l);
                     }
                 }
             }

@@ -46,15 +46,22 @@ pub enum Status {
         /// Tilt at contact, rad.
         tilt: f64,
     },
+    /// The vehicle touched another vehicle or an obstacle at `time` (s)
+    /// and the world stopped it there (who and what: the world's record,
+    /// `crates/world`'s airspace); the run stopped there.
+    Collided {
+        /// s.
+        time: f64,
+    },
 }
 
 impl Status {
     /// The names of the statuses as the files and front ends give them,
     /// indexed by [`Status::code`].
-    pub const NAMES: [&'static str; 4] = ["ok", "nonfinite", "diverged", "crashed"];
+    pub const NAMES: [&'static str; 5] = ["ok", "nonfinite", "diverged", "crashed", "collided"];
 
     /// The status as a small code: its index into [`Status::NAMES`] (0
-    /// completed, 1 non-finite, 2 diverged, 3 crashed).
+    /// completed, 1 non-finite, 2 diverged, 3 crashed, 4 collided).
     #[must_use]
     pub fn code(&self) -> u8 {
         match self {
@@ -62,11 +69,12 @@ impl Status {
             Self::NonFinite { .. } => 1,
             Self::Diverged { .. } => 2,
             Self::Crashed { .. } => 3,
+            Self::Collided { .. } => 4,
         }
     }
 
     /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
-    /// `crashed` ([`Status::NAMES`]).
+    /// `crashed`, `collided` ([`Status::NAMES`]).
     #[must_use]
     pub fn name(&self) -> &'static str {
         Self::NAMES[usize::from(self.code())]

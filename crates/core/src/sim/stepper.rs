@@ -406,6 +406,32 @@ impl Run {
         self.book_mut().disturbances = self.sim.environment.disturbances().to_vec();
     }
 
+    /// An inertial force (N) held over every step from the next on, added
+    /// to the disturbances' (`None`: none): what the world's laws between
+    /// vehicles push with (another vehicle's downwash), set each tick.
+    pub fn set_external_force(&mut self, force_i: Option<Vector3<f64>>) {
+        self.book_mut().external_i = force_i;
+    }
+
+    /// Replaces the state the last step ended in by `state`: a contact of
+    /// the world's (an obstacle's top, another vehicle) projecting it, as
+    /// the ground's contact projects it within the step. The estimator
+    /// and the sensors read it from the next tick on.
+    pub fn project(&mut self, state: State) {
+        self.flight.state = state;
+    }
+
+    /// Ends the run with `status` (a collision or a crash the world found
+    /// after the step): the next tick shows its last sample and the run
+    /// ends, as when the run's own checks stop it. A run already stopped
+    /// keeps its first status.
+    pub fn stop(&mut self, status: Status) {
+        let book = self.book_mut();
+        if book.status.is_ok() && !status.is_ok() {
+            book.status = status;
+        }
+    }
+
     /// Sets the rotors' health (each in `[0, 1]`): a motor failure is a 0.
     ///
     /// # Errors

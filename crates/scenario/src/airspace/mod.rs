@@ -81,11 +81,21 @@ pub(crate) fn resolve(
 }
 
 /// Whether a sphere of `radius` at `p` reaches into obstacle `o` at
-/// `t = 0` (an exact test for each solid, in the obstacle's frame).
+/// `t = 0` (an exact test for each solid, in the obstacle's frame); a
+/// centre on or over a box's or a cylinder's top stands on it.
 fn inside(o: &Obstacle, p: &Vector3<f64>, radius: f64) -> bool {
     let d = p - o.centre(0.0);
     let (s, c) = o.yaw.sin_cos();
     let local = Vector3::new(c * d.x + s * d.y, -s * d.x + c * d.y, d.z);
+    // On or over a flat top is standing on it (as on the ground), not in it.
+    let over = match o.solid {
+        Solid::Box { size } => local.x.abs() <= 0.5 * size[0] && local.y.abs() <= 0.5 * size[1],
+        Solid::Cylinder { radius: r, .. } => local.xy().norm() <= r,
+        Solid::Sphere { .. } => false,
+    };
+    if over && local.z >= o.solid.half_height() {
+        return false;
+    }
     let gap = match o.solid {
         Solid::Sphere { radius: r } => local.norm() - r,
         Solid::Box { size } => {
