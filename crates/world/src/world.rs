@@ -129,8 +129,9 @@ impl World {
     /// at the world's tick; returns its index.
     ///
     /// # Errors
-    /// A name another vehicle has, a scenario of another physics step, or
-    /// a world that has already ticked (vehicles join at the start).
+    /// A name another vehicle has, a scenario of another physics step, a
+    /// start touching another vehicle, or a world that has already ticked
+    /// (vehicles join at the start).
     pub fn add_vehicle(
         &mut self,
         name: &str,
@@ -158,6 +159,23 @@ impl World {
             return Err(CommandError::refused(
                 C,
                 "vehicles join a world at its start (reset it first)",
+            ));
+        }
+        let p = scenario.initial().position_i;
+        let r = scenario.airspace().contact.radius;
+        if let Some(c) = self.crafts.iter().find(|c| {
+            (c.state().position_i - p).norm() < r + c.scenario().airspace().contact.radius
+        }) {
+            return Err(CommandError::new(
+                C,
+                "scenario",
+                format!(
+                    "starts at ({}, {}, {}) m, touching `{}` (the spheres of contact.radius overlap): start it elsewhere",
+                    p.x,
+                    p.y,
+                    p.z,
+                    c.name()
+                ),
             ));
         }
         let capacity = self.crafts[0].recorder().capacity();

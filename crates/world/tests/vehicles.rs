@@ -111,12 +111,21 @@ fn a_front_end_reads_the_sensors_of_the_vehicle_it_flies() {
 #[test]
 fn several_vehicles_fly_in_one_world_each_addressed_by_index_or_name() {
     let mut w = World::new("first", scenario(HOVER));
-    let i = w
+    // Two vehicles may not start touching: the second starts 3 m away.
+    let e = w
         .add_vehicle("second", scenario(HOVER), Startup::Outside)
-        .unwrap();
+        .unwrap_err();
+    assert_eq!(e.field, "scenario", "{e}");
+    let apart = || {
+        scenario(&HOVER.replace(
+            "position = [0.0, 0.0, 2.0]",
+            "position = [0.0, 3.0, 2.0]",
+        ))
+    };
+    let i = w.add_vehicle("second", apart(), Startup::Outside).unwrap();
     assert_eq!(i, 1);
     let e = w
-        .add_vehicle("second", scenario(HOVER), Startup::Armed)
+        .add_vehicle("second", apart(), Startup::Armed)
         .unwrap_err();
     assert_eq!(e.field, "name");
     let other_dt = scenario(&HOVER.replacen("dt = 0.001", "dt = 0.002", 1));
@@ -149,7 +158,7 @@ fn several_vehicles_fly_in_one_world_each_addressed_by_index_or_name() {
     }
     let d = (w.state(0).position_i - Vector3::new(2.0, 0.0, 2.0)).norm();
     assert!(d < 0.05, "{d} m from the go-to's target");
-    assert!((w.state(1).position_i - Vector3::new(0.0, 0.0, 2.0)).norm() < 1e-9);
+    assert!((w.state(1).position_i - Vector3::new(0.0, 3.0, 2.0)).norm() < 1e-9);
     assert_eq!(w.tick_count(), 20_000);
     let s = w.snapshot_of(1, 1, Pacing::Lockstep, false, None);
     assert_eq!(s.vehicles.len(), 2);
