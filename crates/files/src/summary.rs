@@ -9,7 +9,7 @@ use serde::Serialize;
 pub struct SummaryFile {
     /// The scenario's name or file.
     pub scenario: String,
-    /// `"ok"`, `"nonfinite"`, `"diverged"` or `"crashed"`.
+    /// `"ok"`, `"nonfinite"`, `"diverged"`, `"crashed"` or `"collided"` (a world's contact stopped it).
     pub status: &'static str,
     /// Why the run stopped early, in words; absent when it completed.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -11,8 +11,8 @@ use serde::Serialize;
 use toml::{Table, Value};
 
 use crate::airspace::{
-    Airspace, Contact, Downwash, FleetVehicle, Obstacle, RawAirspace, RawContact, RawDownwash,
-    RawObstacle, RawRanger, Ranger,
+    Airspace, Contact, Downwash, FleetVehicle, Obstacle, Ranger, RawAirspace, RawContact,
+    RawDownwash, RawObstacle, RawRanger,
 };
 use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
@@ -297,9 +297,8 @@ impl Scenario {
                 overridden: cx.overridden,
                 schema: cx.schema,
             };
-            let place = |e| {
-                crate::airspace::fleet::relocate(e, i, &raw.name, entry, cx.text, cx.file)
-            };
+            let place =
+                |e| crate::airspace::fleet::relocate(e, i, &raw.name, entry, cx.text, cx.file);
             let member_raw = read(merged, &member_cx).map_err(place)?;
             let scenario = Self::validate(member_raw, None, &member_cx).map_err(place)?;
             if let Some(first) = fleet.first() {

@@ -33,7 +33,8 @@ kind = "hover"
 position = [0.0, 0.0, 2.0]
 {extra}"#
     );
-    let scenario = quatcopter_scenario::parse(&text, "airspace.toml").unwrap_or_else(|e| panic!("{e}"));
+    let scenario =
+        quatcopter_scenario::parse(&text, "airspace.toml").unwrap_or_else(|e| panic!("{e}"));
     World::new("airspace", scenario)
 }
 
@@ -63,11 +64,24 @@ fn a_head_on_pair_collides_at_the_analytic_time_within_one_step() {
     }
     let c = w.airspace().collisions();
     assert_eq!(c.len(), 2, "{c:?}");
-    assert_eq!((c[0].vehicle.as_str(), &c[0].struck), ("a", &Struck::Vehicle("b".into())));
-    assert_eq!((c[1].vehicle.as_str(), &c[1].struck), ("b", &Struck::Vehicle("a".into())));
+    assert_eq!(
+        (c[0].vehicle.as_str(), &c[0].struck),
+        ("a", &Struck::Vehicle("b".into()))
+    );
+    assert_eq!(
+        (c[1].vehicle.as_str(), &c[1].struck),
+        ("b", &Struck::Vehicle("a".into()))
+    );
     let dt = w.dt();
-    println!("collided at {} s, analytic {analytic} s, dt {dt} s", c[0].time);
-    assert!(c[0].time >= analytic && c[0].time - analytic <= dt, "{} vs {analytic}", c[0].time);
+    println!(
+        "collided at {} s, analytic {analytic} s, dt {dt} s",
+        c[0].time
+    );
+    assert!(
+        c[0].time >= analytic && c[0].time - analytic <= dt,
+        "{} vs {analytic}",
+        c[0].time
+    );
     assert!((c[0].speed - 2.0).abs() < 1e-9, "{}", c[0].speed);
     for v in w.vehicles() {
         assert_eq!(v.run().status(), Status::Collided { time: c[0].time });
@@ -98,7 +112,10 @@ fn a_vehicle_dropped_on_a_box_lands_on_it_as_on_the_ground() {
         }
     }
     let a = w.state(0);
-    println!("on the box at z = {} m, v = {:?}; largest difference from the ground's fall {worst:e}", a.position_i.z, a.velocity_i);
+    println!(
+        "on the box at z = {} m, v = {:?}; largest difference from the ground's fall {worst:e}",
+        a.position_i.z, a.velocity_i
+    );
     assert!(worst < 1e-12, "{worst}");
     assert_eq!(a.position_i.z, 1.0);
     assert_eq!(a.velocity_i, Vector3::zeros(), "friction holds it");
@@ -131,8 +148,15 @@ fn the_downwash_on_a_vehicle_under_another_matches_the_formula_at_three_separati
         let beta: f64 = k2 * dz + k3;
         let formula = -k1 * (r / (4.0 * dz)).powi(2) * (-0.5 * (dxy / beta).powi(2)).exp();
         println!("δz {dz} m, δxy {dxy} m: measured {measured:.6} N, formula {formula:.6} N");
-        assert!((measured - formula).abs() < 1e-9 * formula.abs(), "{measured} vs {formula}");
-        let f = downwash::force(&model, &Vector3::new(dxy, 0.0, 5.0 + dz), &Vector3::new(0.0, 0.0, 5.0));
+        assert!(
+            (measured - formula).abs() < 1e-9 * formula.abs(),
+            "{measured} vs {formula}"
+        );
+        let f = downwash::force(
+            &model,
+            &Vector3::new(dxy, 0.0, 5.0 + dz),
+            &Vector3::new(0.0, 0.0, 5.0),
+        );
         assert!((f.z - formula).abs() < 1e-12 * formula.abs());
     }
 }
@@ -166,7 +190,10 @@ fn a_ray_to_an_obstacle_at_a_known_distance_reads_it_to_the_noise() {
     };
     for (name, xs, truth) in [("front", &front, 3.0), ("down", &down, 2.0)] {
         let (mean, sd) = stats(xs);
-        println!("{name}: {} readings, mean {mean:.5} m (true {truth} m), σ {sd:.5} m (set {sigma} m)", xs.len());
+        println!(
+            "{name}: {} readings, mean {mean:.5} m (true {truth} m), σ {sd:.5} m (set {sigma} m)",
+            xs.len()
+        );
         assert_eq!(xs.len(), 100);
         assert!((mean - truth).abs() < 4.0 * sigma / 10.0, "{mean}");
         assert!((sd / sigma - 1.0).abs() < 0.25, "{sd}");
@@ -202,7 +229,10 @@ fn a_range_reading_through_a_moving_vehicle_sees_it() {
             other => panic!("t {t}: {other:?}"),
         }
     }
-    println!("the crosser seen in {seen} readings, at least 3 − r = {:.4} m", 3.0 - r);
+    println!(
+        "the crosser seen in {seen} readings, at least 3 − r = {:.4} m",
+        3.0 - r
+    );
     // 2r / (2 m/s) at 100 Hz: about 36 readings.
     assert!((34..=38).contains(&seen), "{seen}");
 }

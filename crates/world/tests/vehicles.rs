@@ -116,12 +116,8 @@ fn several_vehicles_fly_in_one_world_each_addressed_by_index_or_name() {
         .add_vehicle("second", scenario(HOVER), Startup::Outside)
         .unwrap_err();
     assert_eq!(e.field, "scenario", "{e}");
-    let apart = || {
-        scenario(&HOVER.replace(
-            "position = [0.0, 0.0, 2.0]",
-            "position = [0.0, 3.0, 2.0]",
-        ))
-    };
+    let apart =
+        || scenario(&HOVER.replace("position = [0.0, 0.0, 2.0]", "position = [0.0, 3.0, 2.0]"));
     let i = w.add_vehicle("second", apart(), Startup::Outside).unwrap();
     assert_eq!(i, 1);
     let e = w

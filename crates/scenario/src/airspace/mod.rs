@@ -15,8 +15,8 @@ use serde::Serialize;
 pub use fleet::{FleetVehicle, PilotName, RawFleetVehicle};
 pub use obstacle::{Obstacle, ObstacleShapeName, RawObstacle, Solid};
 pub use rules::{
-    Contact, ContactResponse, Downwash, RawContact, RawDownwash, RawRanger, Ranger,
-    RangerDirection, default_radius,
+    Contact, ContactResponse, Downwash, Ranger, RangerDirection, RawContact, RawDownwash,
+    RawRanger, default_radius,
 };
 
 use crate::context::Ctx;

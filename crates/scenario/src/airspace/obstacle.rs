@@ -146,10 +146,7 @@ pub(crate) fn resolve(raw: &[RawObstacle], cx: &Ctx<'_>) -> Result<Vec<Obstacle>
             let v = v.ok_or_else(|| {
                 cx.error(
                     format!("obstacles[{i}]"),
-                    format!(
-                        "a {} needs `{k}` (m, > 0)",
-                        name_of(o.shape)
-                    ),
+                    format!("a {} needs `{k}` (m, > 0)", name_of(o.shape)),
                 )
             })?;
             cx.positive(&at(k), v)
@@ -217,7 +214,9 @@ pub(crate) fn resolve(raw: &[RawObstacle], cx: &Ctx<'_>) -> Result<Vec<Obstacle>
         if let Some(j) = out.iter().position(|p| p.name == name) {
             return Err(cx.error(
                 at("name"),
-                format!("`{name}` is already the name of obstacles[{j}]: obstacle names are unique"),
+                format!(
+                    "`{name}` is already the name of obstacles[{j}]: obstacle names are unique"
+                ),
             ));
         }
         out.push(Obstacle {

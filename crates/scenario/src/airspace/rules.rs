@@ -115,13 +115,8 @@ impl Downwash {
     pub const MAX_DISTANCE: f64 = 10.0;
 }
 
-pub(crate) fn resolve_downwash(
-    raw: &RawDownwash,
-    cx: &Ctx<'_>,
-) -> Result<Downwash, ScenarioError> {
-    let coefficients = raw
-        .coefficients
-        .unwrap_or(Downwash::CRAZYFLIE_COEFFICIENTS);
+pub(crate) fn resolve_downwash(raw: &RawDownwash, cx: &Ctx<'_>) -> Result<Downwash, ScenarioError> {
+    let coefficients = raw.coefficients.unwrap_or(Downwash::CRAZYFLIE_COEFFICIENTS);
     cx.non_negative("downwash.coefficients[0]", coefficients[0])?;
     cx.finite("downwash.coefficients[1]", coefficients[1])?;
     cx.finite("downwash.coefficients[2]", coefficients[2])?;
@@ -242,7 +237,10 @@ pub(crate) fn resolve_ranger(
         if let Some(j) = directions[..i].iter().position(|e| e == d) {
             return Err(cx.error(
                 format!("ranger.directions[{i}]"),
-                format!("\"{}\" is already directions[{j}]: one ray per direction", d.name()),
+                format!(
+                    "\"{}\" is already directions[{j}]: one ray per direction",
+                    d.name()
+                ),
             ));
         }
     }

@@ -33,8 +33,14 @@ fn a_fleet_file_gives_each_vehicle_its_scenario_merged_into_the_defaults() {
     let s = parse(&pair(), "pair.toml").unwrap();
     let fleet = s.fleet();
     assert_eq!(fleet.len(), 2);
-    assert_eq!((fleet[0].name.as_str(), fleet[0].pilot), ("a", PilotName::Autopilot));
-    assert_eq!((fleet[1].name.as_str(), fleet[1].pilot), ("b", PilotName::Outside));
+    assert_eq!(
+        (fleet[0].name.as_str(), fleet[0].pilot),
+        ("a", PilotName::Autopilot)
+    );
+    assert_eq!(
+        (fleet[1].name.as_str(), fleet[1].pilot),
+        ("b", PilotName::Outside)
+    );
     let (a, b) = (&fleet[0].scenario, &fleet[1].scenario);
     assert_eq!(a.initial().position_i.x, 0.0);
     assert_eq!(b.initial().position_i.x, 2.0);
@@ -46,9 +52,20 @@ fn a_fleet_file_gives_each_vehicle_its_scenario_merged_into_the_defaults() {
     for v in fleet {
         let o = &v.scenario.airspace().obstacles;
         assert_eq!(o.len(), 1);
-        assert_eq!(o[0].solid, Solid::Box { size: [0.5, 0.5, 1.0] });
-        assert_eq!(v.scenario.airspace().contact.response, ContactResponse::Stop);
-        assert_eq!(v.scenario.airspace().contact.radius, default_radius(0.17, 0.17));
+        assert_eq!(
+            o[0].solid,
+            Solid::Box {
+                size: [0.5, 0.5, 1.0]
+            }
+        );
+        assert_eq!(
+            v.scenario.airspace().contact.response,
+            ContactResponse::Stop
+        );
+        assert_eq!(
+            v.scenario.airspace().contact.radius,
+            default_radius(0.17, 0.17)
+        );
     }
 }
 
@@ -69,7 +86,13 @@ fn two_vehicles_with_one_name_are_refused_at_the_second_name() {
     assert_eq!(e.key.as_deref(), Some("vehicles[1].name"), "{e}");
     assert!(e.message.contains("already the name of vehicles[0]"), "{e}");
     let line = text.lines().position(|l| l == "name = \"a\"").unwrap() + 1;
-    let second = text.lines().skip(line).position(|l| l == "name = \"a\"").unwrap() + line + 1;
+    let second = text
+        .lines()
+        .skip(line)
+        .position(|l| l == "name = \"a\"")
+        .unwrap()
+        + line
+        + 1;
     assert_eq!(e.line, Some(second), "{e}");
 }
 
@@ -82,7 +105,11 @@ fn overlapping_start_positions_are_refused_at_the_entry() {
     // Given in the entry's own [initial], the error points there.
     let text = format!("{text}initial = {{ position = [0.2, 0.0, 2.0] }}\n");
     let e = parse(&text, "pair.toml").unwrap_err();
-    assert_eq!(e.key.as_deref(), Some("vehicles[1].initial.position"), "{e}");
+    assert_eq!(
+        e.key.as_deref(),
+        Some("vehicles[1].initial.position"),
+        "{e}"
+    );
     assert_eq!(e.line, Some(text.lines().count()), "{e}");
 }
 
@@ -97,7 +124,8 @@ fn an_obstacle_with_a_non_positive_size_is_refused_at_its_key() {
     let sphere = "[[obstacles]]\nshape = \"sphere\"\nradius = -1.0\nposition = [5.0, 5.0, 5.0]\n";
     let e = parse(&format!("{EXAMPLE}\n{sphere}"), "s.toml").unwrap_err();
     assert_eq!(e.key.as_deref(), Some("obstacles[0].radius"), "{e}");
-    let cylinder = "[[obstacles]]\nshape = \"cylinder\"\nradius = 1.0\nposition = [5.0, 5.0, 5.0]\n";
+    let cylinder =
+        "[[obstacles]]\nshape = \"cylinder\"\nradius = 1.0\nposition = [5.0, 5.0, 5.0]\n";
     let e = parse(&format!("{EXAMPLE}\n{cylinder}"), "c.toml").unwrap_err();
     assert!(e.message.contains("needs `height`"), "{e}");
 }
@@ -108,7 +136,11 @@ fn an_error_in_an_entry_points_at_the_entry_and_names_the_vehicle() {
     let e = parse(&text, "pair.toml").unwrap_err();
     assert_eq!(e.key.as_deref(), Some("vehicles[1].vehicle.mass"), "{e}");
     assert!(e.message.starts_with("vehicle `b`: "), "{e}");
-    let line = text.lines().position(|l| l.starts_with("vehicle = {")).unwrap() + 1;
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("vehicle = {"))
+        .unwrap()
+        + 1;
     assert_eq!(e.line, Some(line), "{e}");
     // A typo in an entry's table is named with the valid keys.
     let text = pair().replace("vehicle = { mass = 0.5 }", "vehicle = { masss = 0.5 }");

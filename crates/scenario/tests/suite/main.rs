@@ -2,8 +2,8 @@
 //! so the crate and its dependencies are linked, and its generic code
 //! instantiated and optimised, once rather than once per file.
 
-mod common;
 mod airspace;
+mod common;
 mod docs;
 mod errors;
 mod examples;

@@ -52,13 +52,13 @@ fn flying(c: &Craft) -> bool {
 
 pub(super) fn resolve(air: &mut Airspace, crafts: &mut [Craft], t: f64) {
     // Vehicles against obstacles.
-    for i in 0..crafts.len() {
-        if !flying(&crafts[i]) {
+    for (i, craft) in crafts.iter_mut().enumerate() {
+        if !flying(craft) {
             continue;
         }
         let r = air.radii[i];
         for b in &air.bodies {
-            let after = *crafts[i].state();
+            let after = *craft.state();
             let p = after.position_i;
             let centre = b.obstacle.centre(t);
             if (p - centre).norm() > b.obstacle.solid.bounding_radius() + r {
@@ -72,7 +72,7 @@ pub(super) fn resolve(air: &mut Airspace, crafts: &mut [Craft], t: f64) {
                 let mut a = lifted(&after, -top);
                 let ground = &air.grounds[i];
                 if let Some(touch) = ground.constrain(&lifted(before, -top), &mut a) {
-                    let run = crafts[i].run_mut();
+                    let run = craft.run_mut();
                     run.project(lifted(&a, top));
                     if ground.crashed(&touch) {
                         run.stop(Status::Crashed {
@@ -91,7 +91,11 @@ pub(super) fn resolve(air: &mut Airspace, crafts: &mut [Craft], t: f64) {
                 continue;
             }
             let n = if gap > 0.0 {
-                if near.inside { -offset / gap } else { offset / gap }
+                if near.inside {
+                    -offset / gap
+                } else {
+                    offset / gap
+                }
             } else {
                 Vector3::z()
             };
@@ -103,10 +107,10 @@ pub(super) fn resolve(air: &mut Airspace, crafts: &mut [Craft], t: f64) {
                 ContactResponse::Inelastic => approach > air.crash_speed,
             };
             if crash {
-                crafts[i].run_mut().stop(Status::Collided { time: t });
+                craft.run_mut().stop(Status::Collided { time: t });
                 air.collisions.push(Collision {
                     time: t,
-                    vehicle: crafts[i].name().to_owned(),
+                    vehicle: craft.name().to_owned(),
                     struck: Struck::Obstacle(b.obstacle.name.clone()),
                     speed: approach.max(0.0),
                 });
@@ -117,7 +121,7 @@ pub(super) fn resolve(air: &mut Airspace, crafts: &mut [Craft], t: f64) {
             if approach > 0.0 {
                 s.velocity_i += approach * n;
             }
-            crafts[i].run_mut().project(s);
+            craft.run_mut().project(s);
         }
     }
     // Vehicles against each other.

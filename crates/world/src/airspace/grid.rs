@@ -84,7 +84,9 @@ mod tests {
             x = (x * 9301.0 + 0.49297).fract();
             x * 20.0 - 10.0
         };
-        let points: Vec<Vector3<f64>> = (0..400).map(|_| Vector3::new(next(), next(), next())).collect();
+        let points: Vec<Vector3<f64>> = (0..400)
+            .map(|_| Vector3::new(next(), next(), next()))
+            .collect();
         for reach in [0.5, 1.3, 4.0] {
             let grid = Grid::new(&points, reach);
             let mut all = Vec::new();

@@ -76,10 +76,19 @@ impl Airspace {
             response: head.contact.response,
             crash_speed: head.contact.crash_speed,
             downwash: head.downwash,
-            radii: scenarios.iter().map(|s| s.airspace().contact.radius).collect(),
+            radii: scenarios
+                .iter()
+                .map(|s| s.airspace().contact.radius)
+                .collect(),
             grounds: scenarios
                 .iter()
-                .map(|s| s.simulation().environment().ground().copied().unwrap_or_default())
+                .map(|s| {
+                    s.simulation()
+                        .environment()
+                        .ground()
+                        .copied()
+                        .unwrap_or_default()
+                })
                 .collect(),
             rangers: Rangers::new(scenarios),
             collisions: Vec::new(),

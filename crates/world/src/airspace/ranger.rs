@@ -117,7 +117,7 @@ impl Rangers {
         let grid = Grid::new(positions, reach);
         for (i, slot) in self.vehicles.iter_mut().enumerate() {
             let Some(r) = slot else { continue };
-            if tick % r.every != 0 {
+            if !tick.is_multiple_of(r.every) {
                 continue;
             }
             let q = &crafts[i].state().attitude_ib;

@@ -107,7 +107,13 @@ impl Body {
     /// The distance along the unit ray from `origin` in `direction` to its
     /// first hit at time `t`, within `max` (m).
     #[must_use]
-    pub fn ray(&self, origin: &Vector3<f64>, direction: &Vector3<f64>, max: f64, t: f64) -> Option<f64> {
+    pub fn ray(
+        &self,
+        origin: &Vector3<f64>,
+        direction: &Vector3<f64>,
+        max: f64,
+        t: f64,
+    ) -> Option<f64> {
         let ray = Ray::new(glam(origin), glam(direction));
         self.shape.cast_ray(&self.pose(t), &ray, max)
     }
