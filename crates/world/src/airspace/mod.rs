@@ -5,9 +5,9 @@
 //! the contact responses, `ranger.rs` the ray-cast sensors. The settings
 //! are the scenario's (`docs/scenario.md`, "The shared airspace").
 //!
-//! Per tick the world calls [`Airspace::before_step`] (each vehicle's
+//! Per tick the world calls `Airspace::before_step` (each vehicle's
 //! downwash from the positions at the step's start, held over the step),
-//! steps every vehicle, then [`Airspace::after_step`] (contacts, then the
+//! steps every vehicle, then `Airspace::after_step` (contacts, then the
 //! rangers on their ticks). Deterministic: vehicles and pairs are taken in
 //! index order.
 
