@@ -20,8 +20,8 @@
 //!   as HIL_RC_INPUTS_RAW, lockstep on the sensor timestamps:
 //!   [`FirmwareClock::Lockstep`].
 //!
-//! The flight loop ([`crate::bridge::Bridge`]) is written against this
-//! trait only.
+//! The bridge ([`crate::bridge::Bridge`], the world's pilot outside) is
+//! written against this trait only.
 
 use std::time::Duration;
 
@@ -84,4 +84,10 @@ pub trait FirmwareAdapter {
     /// # Errors
     /// The adapter's I/O error, or a malformed answer.
     fn actuators(&mut self, wait: Duration) -> Result<Option<Actuators>, AdapterError>;
+
+    /// The firmware's clock minus the simulated time, s, as far as the
+    /// adapter can tell (`None`: it cannot).
+    fn clock_error(&self) -> Option<f64> {
+        None
+    }
 }

@@ -285,6 +285,10 @@ impl FirmwareAdapter for BetaflightSitl {
         Ok(())
     }
 
+    fn clock_error(&self) -> Option<f64> {
+        Some(self.steer.error())
+    }
+
     fn actuators(&mut self, wait: Duration) -> Result<Option<Actuators>, AdapterError> {
         let deadline = Instant::now() + wait;
         let mut resend_at = Instant::now() + RESEND_AFTER;

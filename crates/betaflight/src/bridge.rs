@@ -1,27 +1,25 @@
-//! The flight loop: quatcopter's physics flown by a firmware, one physics
-//! tick at a time.
+//! The bridge: a firmware flying a vehicle of quatcopter's world, as the
+//! world's pilot outside ([`quatcopter_world::OutsidePilot`]). There is no
+//! second clock and no second physics loop: the world ticks, paced by its
+//! own [`Pacer`](quatcopter_world::Pacer) (on the engine's thread, or a
+//! front end's loop through [`quatcopter_world::fly_tick`]), and before
+//! each tick the bridge
 //!
-//! Each [`Bridge::step`]: send the state (timestamped with the bridge's
-//! simulated time, `ticks · dt`) and the RC channels, take the firmware's
-//! latest actuator commands, map them through the ESC model and step the
-//! physics by `dt` with them held. The physics is one call
-//! ([`Physics::step`]), so the world engine's vehicle-from-outside step
-//! replaces [`crate::physics::BatchPhysics`] without touching this loop.
+//! 1. sends the vehicle's state as the firmware senses it (the true state
+//!    and the specific force, [`Sensed`]) and the pilot's RC channels;
+//! 2. takes the firmware's actuator commands: in real time the freshest
+//!    that arrived by the tick's end; as fast as possible and in lockstep,
+//!    the answer to this state (waited for, bounded by
+//!    [`BridgeOptions::answer_timeout`]), so every tick is flown with
+//!    commands computed from the state before it;
+//! 3. maps them through the ESC model to the vehicle's motor inputs
+//!    ([`quatcopter_world::World::set_motor_inputs`]).
 //!
-//! **Pacing.** [`Pace::Scaled`] runs the simulated clock at `speed` × the
-//! wall clock (sleeping to each tick's deadline, taking the freshest
-//! commands that arrived by then); [`Pace::Answered`] runs as fast as the
-//! firmware answers: each tick waits (bounded) for a motor packet sent
-//! after its state, so every physics tick is flown with commands computed
-//! from the state before it, and never sends its state sooner than half
-//! the usual gap after the last one (a late, doubled answer would
-//! otherwise let two states go out back to back). A
-//! [`FirmwareClock::Lockstep`] firmware is always answered.
-//!
-//! A paced loop that falls behind does not send a burst of packets to
-//! catch up (each packet closer than half a period to the last; more than
-//! five periods behind, the lost time is given up): two packets close
-//! together make Betaflight's clock rate spike (below).
+//! It never sends a state sooner than half the usual gap after the last
+//! one: a late, doubled answer, or a world catching up after a stall,
+//! would otherwise send two back to back, and two packets close together
+//! make Betaflight's clock rate spike (below). A
+//! [`FirmwareClock::Lockstep`] firmware is always waited for.
 //!
 //! **How the clocks relate (Betaflight).** Betaflight does not step with
 //! the bridge: its scheduler runs on its own clock, `micros64()`, which
@@ -44,51 +42,39 @@
 
 use std::time::{Duration, Instant};
 
-use nalgebra::Vector4;
+use nalgebra::{Vector3, Vector4};
+use quatcopter_world::{
+    Command, CommandError, OutsidePilot, OutsideView, PilotError, Reply, World,
+};
 use thiserror::Error;
 
 use crate::adapter::{Actuators, AdapterError, FirmwareAdapter, FirmwareClock};
 use crate::esc::Esc;
-use crate::physics::Physics;
 use crate::rc::RcChannels;
+use crate::sensing::Sensed;
+use crate::wire::RC_CHANNELS;
 
-/// Ticks a paced loop may fall behind before it gives up the lost time
-/// (module docs: catching up in a burst would spike the firmware's clock).
-const CATCH_UP_TICKS: u32 = 5;
-
-/// How the loop is paced against the wall clock.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Pace {
-    /// Simulated time runs at `speed` × real time (1: real time).
-    Scaled {
-        /// Simulated seconds per wall second, > 0.
-        speed: f64,
-    },
-    /// Each tick waits for the firmware's answer to its state.
-    Answered,
-}
-
-/// Loop settings.
+/// Bridge settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BridgeOptions {
-    /// Pacing.
-    pub pace: Pace,
+    /// The world's vehicle the firmware flies (0: the first).
+    pub vehicle: usize,
     /// Wall time without any answer after which the firmware is taken as
     /// gone ([`BridgeError::NoAnswer`]).
     pub answer_timeout: Duration,
 }
 
 impl Default for BridgeOptions {
-    /// Real time, 2 s without an answer is an error.
+    /// The first vehicle; 2 s without an answer is an error.
     fn default() -> Self {
         Self {
-            pace: Pace::Scaled { speed: 1.0 },
+            vehicle: 0,
             answer_timeout: Duration::from_secs(2),
         }
     }
 }
 
-/// What can stop the loop.
+/// What can stop the bridge.
 #[derive(Debug, Error)]
 pub enum BridgeError {
     /// The adapter failed.
@@ -111,20 +97,21 @@ pub enum BridgeError {
         /// Simulated time, s.
         time: f64,
     },
-    /// A bad setting.
-    #[error("{what}: {why}")]
-    Options {
-        /// The field.
-        what: &'static str,
-        /// Why.
-        why: String,
+    /// The world refused the motor inputs (the vehicle is not flown from
+    /// outside, or is not there).
+    #[error("the world's vehicle {vehicle}: {source}")]
+    World {
+        /// Its index.
+        vehicle: usize,
+        /// The world's refusal.
+        source: CommandError,
     },
 }
 
 /// How the two clocks kept together, as the bridge saw them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SyncStats {
-    /// Physics ticks flown.
+    /// Ticks flown.
     pub ticks: u64,
     /// Ticks flown with a fresh answer (one sent after the tick's state).
     pub fresh: u64,
@@ -152,72 +139,45 @@ impl SyncStats {
     }
 }
 
-/// A firmware flying a simulated vehicle.
+/// A firmware flying a vehicle of the world (module docs).
 #[derive(Debug)]
-pub struct Bridge<F, P> {
+pub struct Bridge<F> {
     firmware: F,
-    physics: P,
     esc: Esc,
     options: BridgeOptions,
     rc: RcChannels,
     commands: Vector4<f64>,
+    /// The vehicle's velocity at a tick, for the accelerometer.
+    last_velocity: Option<(u64, Vector3<f64>)>,
+    acceleration_i: Vector3<f64>,
     mean_gap: Option<f64>,
     last_answer: Option<Instant>,
     first: Option<Instant>,
-    pace_start: Option<(Instant, u64)>,
     last_send: Option<Instant>,
     answer_sum: f64,
     stats: SyncStats,
 }
 
-impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
-    /// `firmware` flying `physics` through `esc`, RC at rest (sticks
-    /// centred, throttle low, switches off).
-    ///
-    /// # Errors
-    /// [`BridgeError::Options`] for a speed that is not finite and
-    /// positive, or a physics step of 20 ms or more (Betaflight ignores
-    /// such timestamp steps).
-    pub fn new(
-        firmware: F,
-        physics: P,
-        esc: Esc,
-        options: BridgeOptions,
-    ) -> Result<Self, BridgeError> {
-        if let Pace::Scaled { speed } = options.pace
-            && !(speed.is_finite() && speed > 0.0)
-        {
-            return Err(BridgeError::Options {
-                what: "pace.speed",
-                why: format!(
-                    "must be a positive number of simulated seconds per second, got {speed}"
-                ),
-            });
-        }
-        let dt = physics.dt();
-        if !(dt > 0.0 && dt < 0.02) {
-            return Err(BridgeError::Options {
-                what: "physics dt",
-                why: format!(
-                    "must be in (0, 0.02) s: Betaflight's SITL ignores state timestamps 20 ms or more apart; got {dt}"
-                ),
-            });
-        }
-        Ok(Self {
+impl<F: FirmwareAdapter> Bridge<F> {
+    /// `firmware` flying the world's vehicle `options.vehicle` through
+    /// `esc`, RC at rest (sticks centred, throttle low, switches off).
+    #[must_use]
+    pub fn new(firmware: F, esc: Esc, options: BridgeOptions) -> Self {
+        Self {
             firmware,
-            physics,
             esc,
             options,
             rc: RcChannels::default(),
             commands: Vector4::zeros(),
+            last_velocity: None,
+            acceleration_i: Vector3::zeros(),
             mean_gap: None,
             last_answer: None,
             first: None,
-            pace_start: None,
             last_send: None,
             answer_sum: 0.0,
             stats: SyncStats::default(),
-        })
+        }
     }
 
     /// The RC channels sent from the next tick on.
@@ -229,19 +189,6 @@ impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
     #[must_use]
     pub fn rc(&self) -> RcChannels {
         self.rc
-    }
-
-    /// The bridge's simulated time, s (`ticks · dt`, also after a crash
-    /// stops the physics).
-    #[must_use]
-    pub fn time(&self) -> f64 {
-        self.stats.ticks as f64 * self.physics.dt()
-    }
-
-    /// The physics.
-    #[must_use]
-    pub fn physics(&self) -> &P {
-        &self.physics
     }
 
     /// The firmware adapter.
@@ -262,31 +209,58 @@ impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
         self.stats
     }
 
-    /// Forgets the wall-clock pairing: the next tick starts a new paced
-    /// stretch (after the loop was paused on purpose).
-    pub fn repace(&mut self) {
-        self.pace_start = None;
+    /// What the firmware senses of the world's vehicle now: the true state
+    /// and the specific force `f = R(q)ᵀ (a + g e_z)`, with the
+    /// acceleration `a` the change of velocity over the last tick divided
+    /// by `dt` (a backward difference: it lags the true acceleration by
+    /// half a tick); at rest (`a = 0`) before the first tick and after a
+    /// reset.
+    #[must_use]
+    pub fn sensed(&mut self, world: &World) -> Sensed {
+        let i = self.options.vehicle;
+        let s = world.state(i);
+        let tick = world.tick_count();
+        self.acceleration_i = match self.last_velocity {
+            Some((t, v)) if t + 1 == tick => (s.velocity_i - v) / world.dt(),
+            Some((t, _)) if t == tick => self.acceleration_i,
+            _ => Vector3::zeros(),
+        };
+        self.last_velocity = Some((tick, s.velocity_i));
+        let gravity = world
+            .vehicle(i)
+            .scenario()
+            .simulation()
+            .environment()
+            .gravity();
+        let f_i = self.acceleration_i + Vector3::new(0.0, 0.0, gravity);
+        Sensed {
+            position_i: s.position_i,
+            velocity_i: s.velocity_i,
+            attitude_ib: s.attitude_ib,
+            rates_b: s.rates_b,
+            specific_force_b: s.attitude_ib.inverse_transform_vector(&f_i),
+        }
     }
 
-    /// One physics tick (module docs).
+    /// The bridge's turn before a tick of `world` (module docs); `until`:
+    /// the tick's end in real time, `None` to wait for the answer.
     ///
     /// # Errors
     /// [`BridgeError::Adapter`]; [`BridgeError::NoAnswer`] when the
-    /// firmware has not answered for the answer timeout.
-    pub fn step(&mut self) -> Result<(), BridgeError> {
+    /// firmware has not answered for the answer timeout;
+    /// [`BridgeError::World`].
+    pub fn step(&mut self, world: &mut World, until: Option<Instant>) -> Result<(), BridgeError> {
         let name = self.firmware.name();
         let wrap = |source| BridgeError::Adapter {
             firmware: name,
             source,
         };
-        let dt = self.physics.dt();
-        let t = self.time();
+        let t = world.time();
+        let sensed = self.sensed(world);
         let mut now = Instant::now();
-        if matches!(self.options.pace, Pace::Answered)
-            && let (Some(prev), Some(mean)) = (self.last_send, self.mean_gap)
-        {
-            // Never closer than half the usual gap to the last packet: an
-            // early answer would make the firmware's clock rate spike.
+        if let (Some(prev), Some(mean)) = (self.last_send, self.mean_gap) {
+            // Never closer than half the usual gap to the last packet: a
+            // burst would make the firmware's clock rate spike.
             let earliest = prev + Duration::from_secs_f64(0.5 * mean);
             if earliest > now {
                 std::thread::sleep(earliest - now);
@@ -294,7 +268,6 @@ impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
             }
         }
         let first = *self.first.get_or_insert(now);
-        let (pace_wall, pace_tick) = *self.pace_start.get_or_insert((now, self.stats.ticks));
         if let Some(prev) = self.last_send {
             let gap = now.duration_since(prev).as_secs_f64();
             self.stats.max_gap_s = self.stats.max_gap_s.max(gap);
@@ -305,28 +278,10 @@ impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
             }
         }
         self.last_send = Some(now);
-        self.firmware
-            .send_state(t, &self.physics.sensed())
-            .map_err(wrap)?;
+        self.firmware.send_state(t, &sensed).map_err(wrap)?;
         self.firmware.send_rc(t, &self.rc).map_err(wrap)?;
-        let deadline = match self.options.pace {
-            Pace::Scaled { speed } if self.firmware.clock() == FirmwareClock::FollowsTimestamps => {
-                let sim = (self.stats.ticks + 1 - pace_tick) as f64 * dt;
-                let due = pace_wall + Duration::from_secs_f64(sim / speed);
-                let period = Duration::from_secs_f64(dt / speed);
-                if now > due + period * CATCH_UP_TICKS {
-                    // Far behind: start a new paced stretch rather than
-                    // send a burst (bursts spike the firmware's clock).
-                    self.pace_start = Some((now, self.stats.ticks));
-                    Some(now + period)
-                } else {
-                    // Never closer than half a period to the last packet.
-                    Some(due.max(now + period / 2))
-                }
-            }
-            _ => None,
-        };
-        let wait = match deadline {
+        let until = until.filter(|_| self.firmware.clock() == FirmwareClock::FollowsTimestamps);
+        let wait = match until {
             Some(d) => d.saturating_duration_since(now),
             None => self.options.answer_timeout,
         };
@@ -354,16 +309,91 @@ impl<F: FirmwareAdapter, P: Physics> Bridge<F, P> {
                 }
             }
         }
-        if let Some(d) = deadline {
-            let left = d.saturating_duration_since(Instant::now());
-            if !left.is_zero() {
-                std::thread::sleep(left);
-            }
-        }
         let inputs = self.esc.inputs(&self.commands);
-        self.physics.step(&inputs);
+        world
+            .set_motor_inputs(self.options.vehicle, inputs.into())
+            .map_err(|source| BridgeError::World {
+                vehicle: self.options.vehicle,
+                source,
+            })?;
         self.stats.ticks += 1;
         self.stats.wall_s = first.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// RC channels from a front end (the JSON API's `rc_channels`): up to
+    /// 16, each 0 (no pulse) or 800–2200 µs; the rest stay as they were.
+    ///
+    /// # Errors
+    /// Too many channels, or one out of range (`channels[i]`).
+    pub fn set_channels(&mut self, channels: &[u16]) -> Result<(), CommandError> {
+        const C: &str = "rc_channels";
+        if channels.len() > RC_CHANNELS {
+            return Err(CommandError::new(
+                C,
+                "channels",
+                format!("at most {RC_CHANNELS} channels, got {}", channels.len()),
+            ));
+        }
+        if let Some((i, v)) = channels
+            .iter()
+            .enumerate()
+            .find(|(_, v)| **v != 0 && !(800..=2200).contains(*v))
+        {
+            return Err(CommandError::new(
+                C,
+                format!("channels[{i}]"),
+                format!("must be 0 (no pulse) or in [800, 2200] µs, got {v}"),
+            ));
+        }
+        let mut all = self.rc.channels();
+        all[..channels.len()].copy_from_slice(channels);
+        self.rc = RcChannels::from_raw(all);
+        Ok(())
+    }
+
+    /// What watchers see of the firmware without asking it (no MSP): its
+    /// name, the RC sent, the outputs flown, its clock's estimated error.
+    #[must_use]
+    pub fn view(&self) -> OutsideView {
+        OutsideView {
+            pilot: self.firmware.name().to_owned(),
+            outputs: self.commands.into(),
+            rc: self.rc.channels().to_vec(),
+            clock_error: self.firmware.clock_error(),
+            ..OutsideView::default()
+        }
+    }
+}
+
+impl<F: FirmwareAdapter + Send> OutsidePilot for Bridge<F> {
+    fn before_tick(&mut self, world: &mut World, until: Option<Instant>) -> Result<(), PilotError> {
+        Ok(self.step(world, until)?)
+    }
+
+    fn command(
+        &mut self,
+        vehicle: usize,
+        command: &Command,
+    ) -> Option<Result<Reply, CommandError>> {
+        if vehicle != self.options.vehicle {
+            return None;
+        }
+        match command {
+            Command::RcChannels { channels } => {
+                Some(self.set_channels(channels).map(|()| Reply::Ok))
+            }
+            Command::Reset => {
+                // The world starts again at rest: so do the sticks.
+                self.rc = RcChannels::default();
+                self.last_velocity = None;
+                None
+            }
+            _ => None,
+        }
+    }
+
+    fn view(&self) -> Option<OutsideView> {
+        Some(Bridge::view(self))
     }
 }

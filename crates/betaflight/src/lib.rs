@@ -20,12 +20,13 @@
 //!   ([`adapter::FirmwareAdapter`]) and Betaflight's adapter
 //!   ([`betaflight`]), which steers the firmware's clock with the
 //!   timestamps it sends ([`clock`]);
-//! - the flight loop ([`bridge`]) over a small physics interface
-//!   ([`physics`]), flown today on the batch engine.
+//! - the bridge ([`bridge`]): the firmware as the world engine's pilot
+//!   outside (`quatcopter_world::OutsidePilot`): the world's vehicle,
+//!   clock and recording, the firmware's motor commands.
 //!
 //! No printing, no flag parsing: a front end (the CLI, the live page,
 //! Python) drives it. `docs/betaflight.md` is the user's guide; the tests
-//! under `tests/firmware.rs` fly the real firmware (`crates/betaflight/
+//! under `tests/firmware/` fly the real firmware (`crates/betaflight/
 //! firmware-tests.sh`).
 
 pub mod adapter;
@@ -39,7 +40,6 @@ pub mod machine;
 pub mod messages;
 pub mod msp;
 pub mod msp_client;
-pub mod physics;
 pub mod rates;
 pub mod rc;
 pub mod sensing;

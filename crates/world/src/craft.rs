@@ -313,6 +313,10 @@ impl Craft {
                 self.push(kind, frame, value, duration)?;
                 Ok(Reply::Ok)
             }
+            Command::RcChannels { .. } => Err(CommandError::refused(
+                name,
+                "no flight firmware flies this vehicle: RC channels are for a vehicle a firmware in the loop flies (quatcopter betaflight, serve --betaflight)",
+            )),
             Command::RotorHealth { rotor, health } => {
                 if self.run.has_ended() {
                     return Err(CommandError::ended(name));

@@ -25,6 +25,7 @@ use std::time::{Duration, Instant};
 use crate::command::{Command, Reply, VehicleKey};
 use crate::error::{CommandError, MAX_STEP_TICKS};
 use crate::handle::{Answer, Handle, Message, Shared};
+use crate::outside::{OutsidePilot, piloted_tick};
 use crate::pacing::{Pacer, Pacing};
 use crate::world::World;
 
@@ -82,10 +83,37 @@ impl Engine {
     /// `options.pacing` with a speed outside
     /// [`SPEED_RANGE`](crate::pacing::SPEED_RANGE).
     pub fn spawn(world: World, options: Options) -> Result<Self, CommandError> {
+        Self::start(world, options, None)
+    }
+
+    /// Starts `world` on a new thread, `pilot` flying its vehicles flown
+    /// from outside: called before every tick ([`OutsidePilot`]), offered
+    /// every command first, its view in every snapshot. Real time then
+    /// runs tick by tick (each tick at its deadline, not in slices); a
+    /// pilot's failure stops the clock and is shown in the snapshots
+    /// (`outside.error`).
+    ///
+    /// # Errors
+    /// As [`Engine::spawn`].
+    pub fn spawn_piloted(
+        world: World,
+        options: Options,
+        pilot: Box<dyn OutsidePilot>,
+    ) -> Result<Self, CommandError> {
+        Self::start(world, options, Some(pilot))
+    }
+
+    fn start(
+        world: World,
+        options: Options,
+        pilot: Option<Box<dyn OutsidePilot>>,
+    ) -> Result<Self, CommandError> {
         let pacer = Pacer::new(options.pacing)?;
         let (tx, rx) = channel();
         let running = options.running && options.pacing != Pacing::Lockstep;
-        let first = Arc::new(world.snapshot(1, options.pacing, running, None));
+        let mut first = world.snapshot(1, options.pacing, running, None);
+        first.outside = pilot.as_ref().and_then(|p| p.view());
+        let first = Arc::new(first);
         let shared = Arc::new(Shared {
             latest: Mutex::new(first),
             fresh: Condvar::new(),
@@ -103,6 +131,8 @@ impl Engine {
             last_publish: Instant::now(),
             dirty: false,
             answered: Vec::new(),
+            pilot,
+            pilot_error: None,
         };
         let thread = std::thread::Builder::new()
             .name("quatcopter-world".into())
@@ -152,6 +182,10 @@ struct Worker {
     dirty: bool,
     /// Answers to deliver once the snapshot that shows their effect is out.
     answered: Vec<(Answer, Result<Reply, CommandError>)>,
+    /// Who flies the vehicles flown from outside, tick by tick.
+    pilot: Option<Box<dyn OutsidePilot>>,
+    /// Why the pilot stopped, once it has (the clock stands from then on).
+    pilot_error: Option<String>,
 }
 
 impl Worker {
@@ -199,6 +233,13 @@ impl Worker {
         } else if self.clock_running() {
             if self.pacer.pacing() == Pacing::Fastest {
                 Duration::ZERO
+            } else if self.pilot.is_some() {
+                // Tick by tick: a firmware must not get its states in bursts.
+                let now = Instant::now();
+                self.pacer
+                    .clone()
+                    .deadline(now, self.world.tick_count(), self.world.dt())
+                    .map_or(SLICE, |at| at.saturating_duration_since(now).min(SLICE))
             } else {
                 SLICE
             }
@@ -208,25 +249,52 @@ impl Worker {
     }
 
     fn clock_running(&self) -> bool {
-        self.running && self.pacer.pacing() != Pacing::Lockstep && !self.world.has_ended()
+        self.running
+            && self.pacer.pacing() != Pacing::Lockstep
+            && !self.world.has_ended()
+            && self.pilot_error.is_none()
+    }
+
+    /// One tick, the pilot's turn first when there is one; false when the
+    /// world stops (ended, or the pilot failed).
+    fn tick_once(&mut self) -> bool {
+        let Some(pilot) = self.pilot.as_deref_mut() else {
+            return self.world.tick();
+        };
+        if self.pilot_error.is_some() {
+            return false;
+        }
+        match piloted_tick(&mut self.world, pilot, &mut self.pacer) {
+            Ok(going) => going,
+            Err(e) => {
+                self.pilot_error = Some(e.to_string());
+                self.running = false;
+                self.dirty = true;
+                false
+            }
+        }
     }
 
     /// Runs the ticks that are due (or a slice of the queued step, then,
     /// once it is done, the commands that waited behind it).
     fn advance(&mut self) {
         let start = Instant::now();
-        if let Some(Pending::Step(left, _)) = self.pending.front_mut() {
+        if let Some(Pending::Step(left, _)) = self.pending.front() {
+            let mut left = *left;
             let mut going = true;
-            while *left > 0 && going && start.elapsed() < SLICE {
-                for _ in 0..(*left).min(256) {
-                    *left -= 1;
-                    if !self.world.tick() {
+            while left > 0 && going && start.elapsed() < SLICE {
+                for _ in 0..left.min(256) {
+                    left -= 1;
+                    if !self.tick_once() {
                         going = false;
                         break;
                     }
                 }
             }
-            if *left == 0 || !going {
+            if let Some(Pending::Step(l, _)) = self.pending.front_mut() {
+                *l = left;
+            }
+            if left == 0 || !going {
                 let Some(Pending::Step(_, answer)) = self.pending.pop_front() else {
                     unreachable!("a step is at the front")
                 };
@@ -255,7 +323,7 @@ impl Worker {
         // In slices of 256 ticks between looks at the wall clock.
         while t < due && start.elapsed() < SLICE {
             for _ in 0..(due - t).min(256) {
-                if !self.world.tick() {
+                if !self.tick_once() {
                     return;
                 }
                 t += 1;
@@ -269,12 +337,15 @@ impl Worker {
         self.last_publish = Instant::now();
         let pacing = self.pacer.pacing();
         let running = self.running && pacing != Pacing::Lockstep;
-        let snapshot = Arc::new(self.world.snapshot(
-            self.version,
-            pacing,
-            running,
-            self.pacer.real_time_factor(),
-        ));
+        let mut snapshot =
+            self.world
+                .snapshot(self.version, pacing, running, self.pacer.real_time_factor());
+        if let Some(p) = &self.pilot {
+            let mut view = p.view().unwrap_or_default();
+            view.error.clone_from(&self.pilot_error);
+            snapshot.outside = Some(view);
+        }
+        let snapshot = Arc::new(snapshot);
         *self
             .shared
             .latest
@@ -329,6 +400,13 @@ impl Worker {
             e.command = name.to_owned();
             e
         })?;
+        if let Some(reply) = self
+            .pilot
+            .as_deref_mut()
+            .and_then(|p| p.command(i, &command))
+        {
+            return reply;
+        }
         self.world.apply_to(i, command)
     }
 

@@ -26,8 +26,9 @@
 //! The files, bottom up (each imports only those above it in this list):
 //! `error.rs` (refusals, range checks, limits), `pacing.rs`, `params.rs`,
 //! `recording.rs`, `command/` (the vocabulary), `autopilot/`, `start.rs`,
-//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `handle.rs`,
-//! `engine.rs`.
+//! `weather.rs`, `craft.rs`, `snapshot.rs`, `world.rs`, `outside.rs` (a
+//! pilot outside that flies tick by tick: a firmware in the loop),
+//! `handle.rs`, `engine.rs`.
 //!
 //! ```
 //! use quatcopter_world::{Command, Engine, Options, Pacing, Reply, World};
@@ -69,6 +70,7 @@ pub mod craft;
 pub mod engine;
 pub mod error;
 pub mod handle;
+pub mod outside;
 pub mod pacing;
 pub mod params;
 pub mod recording;
@@ -91,8 +93,9 @@ pub use craft::{Craft, FlownBy, PilotKind, Startup};
 pub use engine::{Engine, Options};
 pub use error::CommandError;
 pub use handle::{Answer, Handle, Subscriber};
+pub use outside::{OutsidePilot, PilotError, fly_tick};
 pub use pacing::{Pacer, Pacing, SPEED_RANGE};
 pub use params::{ParamValue, Parameter};
 pub use recording::{RecordedSample, Recording};
-pub use snapshot::{Snapshot, VehicleEntry};
+pub use snapshot::{OutsideView, Snapshot, VehicleEntry};
 pub use world::World;

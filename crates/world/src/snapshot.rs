@@ -108,6 +108,33 @@ pub struct Snapshot {
     /// Every vehicle of the world, in order (the first is the one seen
     /// unless a front end asked for another).
     pub vehicles: Vec<VehicleEntry>,
+    /// What the pilot outside says of itself (a flight firmware in the
+    /// loop: its mode, arming, motor outputs), when one flies the world
+    /// ([`crate::OutsidePilot::view`]); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outside: Option<OutsideView>,
+}
+
+/// A pilot outside the world (a flight firmware in the loop), as watchers
+/// see it: what it is, how it flies, what it outputs.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct OutsideView {
+    /// Who flies (`"Betaflight SITL"`).
+    pub pilot: String,
+    /// Whether it is armed, when known.
+    pub armed: Option<bool>,
+    /// Its active flight modes, in its own names (`ARM`, `ANGLE`, ...).
+    pub modes: Vec<String>,
+    /// Why it refuses to arm, in its own names (empty: it would arm).
+    pub arming_disabled: Vec<String>,
+    /// Its motor outputs, each in [0, 1], in quatcopter's rotor order.
+    pub outputs: [f64; 4],
+    /// The RC channels it is sent, µs, in the receiver's order.
+    pub rc: Vec<u16>,
+    /// Its clock minus the world's, s, as far as the pilot can tell.
+    pub clock_error: Option<f64>,
+    /// Why it stopped flying, once it has (the world's clock then stops).
+    pub error: Option<String>,
 }
 
 /// A vehicle of the world, as the snapshot lists it.

@@ -427,6 +427,7 @@ impl World {
                     pilot: c.pilot(),
                 })
                 .collect(),
+            outside: None,
         }
     }
 }

@@ -134,9 +134,7 @@ fn a_hung_or_exited_firmware_stops_the_bridge_in_bounded_time() {
     unsafe { libc::kill(pid as i32, libc::SIGSTOP) };
     let t = Instant::now();
     let e = loop {
-        let s = rig.state();
-        rig.bridge.set_rc(hands.channels(&s, &rig.setup));
-        if let Err(e) = rig.bridge.step() {
+        if let Err(e) = rig.try_tick(&mut hands) {
             break e;
         }
         assert!(

@@ -8,18 +8,17 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Vector3;
 use quatcopter_betaflight::betaflight::BetaflightSitl;
-use quatcopter_betaflight::bridge::{Bridge, BridgeOptions, Pace};
+use quatcopter_betaflight::bridge::{Bridge, BridgeError, BridgeOptions};
 use quatcopter_betaflight::esc::Esc;
 use quatcopter_betaflight::messages::FcStatus;
 use quatcopter_betaflight::msp_client::MspClient;
-use quatcopter_betaflight::physics::{BatchPhysics, Physics};
 use quatcopter_betaflight::rc::{RcChannels, Sticks};
 use quatcopter_betaflight::setup::{Setup, configure};
 use quatcopter_betaflight::sitl::{Sitl, SitlOptions};
-use quatcopter_core::batch::VehicleSpec;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::geodetic::Origin;
 use quatcopter_core::math::EulerZyx;
+use quatcopter_world::{Pacer, Pacing, World, fly_tick};
 
 /// One firmware at a time: its ports are fixed.
 static ONE: Mutex<()> = Mutex::new(());
@@ -39,13 +38,13 @@ pub fn firmware() -> PathBuf {
     }
 }
 
-/// The pacing the tests fly at: `BETAFLIGHT_PACE` = a speed (`2`: twice
-/// real time) or `answered` (the default: each tick waits for the
-/// firmware's answer).
-pub fn pace() -> Pace {
+/// The world's pacing the tests fly at: `BETAFLIGHT_PACE` = a speed (`2`:
+/// twice real time) or `answered` (the default: as fast as possible, each
+/// tick waiting for the firmware's answer).
+pub fn pace() -> Pacing {
     match std::env::var("BETAFLIGHT_PACE").ok().as_deref() {
-        None | Some("") | Some("answered") => Pace::Answered,
-        Some(s) => Pace::Scaled {
+        None | Some("") | Some("answered") => Pacing::Fastest,
+        Some(s) => Pacing::RealTime {
             speed: s.parse().expect("BETAFLIGHT_PACE: a speed or `answered`"),
         },
     }
@@ -81,7 +80,10 @@ const EPOCH_MS: u64 = 1_767_225_600_000;
 /// A Betaflight SITL configured with `setup`, flying the test vehicle.
 pub struct Rig {
     pub sitl: Sitl,
-    pub bridge: Bridge<BetaflightSitl, BatchPhysics>,
+    pub bridge: Bridge<BetaflightSitl>,
+    /// The world the firmware flies its one vehicle in.
+    pub world: World,
+    pub pacer: Pacer,
     pub msp: MspClient,
     pub setup: Setup,
     /// Wall time when the firmware was started.
@@ -107,31 +109,30 @@ impl Rig {
         // Generous: on a machine loaded by other builds the CLI has been
         // seen to take over 10 s to open after a first boot.
         configure(&mut sitl, &setup, Duration::from_secs(30)).expect("the setup is stored");
-        let scenario =
-            quatcopter_scenario::parse(include_str!("px4-sih-quad.toml"), "px4-sih-quad.toml")
-                .expect("the test vehicle parses");
-        let sim = scenario.simulation();
-        let spec = VehicleSpec::from_simulation(sim, scenario.initial(), scenario.seed())
-            .expect("the batch flies it");
-        let _ = sim.clock().dt();
-        let physics = BatchPhysics::new(1.0 / rate(), spec).expect("one vehicle");
+        // The test vehicle at the rate asked.
+        let text = include_str!("px4-sih-quad.toml")
+            .replace("dt = 0.000125", &format!("dt = {}", 1.0 / rate()));
+        let scenario = quatcopter_scenario::parse(&text, "px4-sih-quad.toml")
+            .expect("the test vehicle parses");
+        let world = World::new("px4-sih-quad", scenario).flown_from_outside();
         let home = Origin::PX4_SITL;
         let origin = Origin::new(home.latitude, home.longitude, home.altitude).unwrap();
         let link = BetaflightSitl::open(origin).expect("UDP 9002 is free");
         let bridge = Bridge::new(
             link,
-            physics,
             Esc::DUTY_CYCLE,
             BridgeOptions {
-                pace: pace(),
                 answer_timeout: Duration::from_secs(10),
+                ..BridgeOptions::default()
             },
-        )
-        .expect("valid options");
+        );
+        let pacer = Pacer::new(pace()).expect("a speed in range");
         let msp = MspClient::connect(sitl.uart1(), Duration::from_secs(5)).expect("MSP connects");
         Rig {
             sitl,
             bridge,
+            world,
+            pacer,
             msp,
             setup,
             wall0,
@@ -140,11 +141,11 @@ impl Rig {
     }
 
     pub fn state(&self) -> State {
-        self.bridge.physics().state()
+        *self.world.state(0)
     }
 
     pub fn time(&self) -> f64 {
-        self.bridge.time()
+        self.world.time()
     }
 
     pub fn status(&mut self) -> FcStatus {
@@ -159,19 +160,37 @@ impl Rig {
         }
     }
 
-    /// Flies `seconds` of simulated time with `hands` on the sticks.
+    /// Flies `seconds` of simulated time with `hands` on the sticks (less
+    /// when the run ends: crashed, the world stands).
     pub fn fly(&mut self, seconds: f64, hands: &mut Hands) {
         let end = self.time() + seconds;
-        while self.time() < end - 1e-9 {
+        while self.time() < end - 1e-9 && !self.world.has_ended() {
             self.tick(hands);
         }
     }
 
     /// One tick with the hands' channels for the current state.
     pub fn tick(&mut self, hands: &mut Hands) {
+        self.try_tick(hands).expect("the bridge steps");
+    }
+
+    /// One tick of the world, the firmware flying (the bridge's error as
+    /// it is).
+    pub fn try_tick(&mut self, hands: &mut Hands) -> Result<(), BridgeError> {
         let s = self.state();
         self.bridge.set_rc(hands.channels(&s, &self.setup));
-        self.bridge.step().expect("the bridge steps");
+        let mut pilot = Pilot(&mut self.bridge, None);
+        let r = fly_tick(&mut self.world, &mut pilot, &mut self.pacer);
+        match (r, pilot.1) {
+            (_, Some(e)) => Err(e),
+            (Ok(_), None) => Ok(()),
+            (Err(e), None) => panic!("not the bridge's error: {e}"),
+        }
+    }
+
+    /// The vehicle's run status.
+    pub fn run_status(&self) -> quatcopter_core::sim::Status {
+        self.world.run().status()
     }
 
     /// Flies until `done` holds (checked every `every` s), at most
@@ -184,7 +203,7 @@ impl Rig {
         mut done: impl FnMut(&mut Rig) -> bool,
     ) -> Option<f64> {
         let end = self.time() + max_s;
-        while self.time() < end {
+        while self.time() < end && !self.world.has_ended() {
             self.fly(every, hands);
             if done(self) {
                 return Some(self.time());
@@ -218,7 +237,7 @@ impl Rig {
     /// Prints the synchronisation figures.
     pub fn report_sync(&mut self, label: &str) {
         let st = self.bridge.stats();
-        let dt = self.bridge.physics().dt();
+        let dt = self.world.dt();
         let (drift, since) = self.clock_drift();
         println!(
             "[{label}] pace {:?}, {:.0} Hz: {} ticks, {:.1} s simulated in {:.1} s wall: real-time factor {:.2}; fresh answers {} ({:.1} %), stale {}; mean answer {:.2} ms; largest gap {:.1} ms; firmware clock minus ours after {:.1} s: {:+.3} s ({:+.2} %), the bridge's estimate {:+.3} s; states sent again {}",
@@ -239,6 +258,23 @@ impl Rig {
             self.bridge.firmware().clock_error(),
             self.bridge.firmware().resent(),
         );
+    }
+}
+
+/// The bridge as the world's pilot, keeping its typed error.
+struct Pilot<'a>(&'a mut Bridge<BetaflightSitl>, Option<BridgeError>);
+
+impl quatcopter_world::OutsidePilot for Pilot<'_> {
+    fn before_tick(
+        &mut self,
+        world: &mut World,
+        until: Option<Instant>,
+    ) -> Result<(), quatcopter_world::PilotError> {
+        self.0.step(world, until).map_err(|e| {
+            let text = e.to_string();
+            self.1 = Some(e);
+            text.into()
+        })
     }
 }
 

@@ -104,7 +104,7 @@ pub struct Loaded {
 /// [`Parameters`](Self::Parameters), [`SetParameter`](Self::SetParameter).
 /// World: [`Wind`](Self::Wind), [`Gust`](Self::Gust), [`Push`](Self::Push),
 /// [`RotorHealth`](Self::RotorHealth). A vehicle flown from outside:
-/// [`MotorInputs`](Self::MotorInputs). Session: [`Load`](Self::Load),
+/// [`MotorInputs`](Self::MotorInputs), [`RcChannels`](Self::RcChannels). Session: [`Load`](Self::Load),
 /// [`Recording`](Self::Recording) (front-end only, not in JSON).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(tag = "command", rename_all = "snake_case", deny_unknown_fields)]
@@ -283,6 +283,15 @@ pub enum Command {
         /// `U1..U4`.
         inputs: [f64; 4],
     },
+    /// A vehicle a flight firmware flies ([`crate::OutsidePilot`]): the
+    /// pilot's RC channels, µs (1000–2000; 0: no pulse), in the receiver's
+    /// order (roll, pitch, throttle, yaw, AUX1, ...), sent to the firmware
+    /// from the next tick on and held until the next. The world alone
+    /// refuses it: the firmware's pilot takes it.
+    RcChannels {
+        /// Up to 16 channels, µs.
+        channels: Vec<u16>,
+    },
 }
 
 impl Command {
@@ -320,6 +329,7 @@ impl Command {
             Self::SetMissionCurrent { .. } => "set_mission_current",
             Self::Setpoint { .. } => "setpoint",
             Self::MotorInputs { .. } => "motor_inputs",
+            Self::RcChannels { .. } => "rc_channels",
         }
     }
 }
