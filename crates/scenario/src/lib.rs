@@ -43,6 +43,7 @@ mod stability;
 mod trace;
 mod values;
 
+pub mod betaflight;
 pub mod controller;
 pub mod estimator;
 pub mod initial;

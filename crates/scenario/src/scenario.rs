@@ -10,6 +10,7 @@ use quatcopter_core::sim::{Clock, ControllerChoice, Sensing, Simulation};
 use serde::Serialize;
 use toml::{Table, Value};
 
+use crate::betaflight::{self, Betaflight, RawBetaflight};
 use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
 use crate::error::ScenarioError;
@@ -67,6 +68,9 @@ pub struct RawScenario {
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<RawMission>,
+    /// `[betaflight]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub betaflight: Option<RawBetaflight>,
 }
 
 /// A scenario with every default filled in: what `quatcopter check` prints
@@ -107,6 +111,9 @@ pub struct Resolved {
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<Mission>,
+    /// `[betaflight]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub betaflight: Option<Betaflight>,
 }
 
 /// A validated scenario, ready to run: its raw and resolved forms and the
@@ -148,6 +155,13 @@ impl Scenario {
     #[must_use]
     pub fn objects(&self) -> &[SceneObject] {
         &self.objects
+    }
+
+    /// `[betaflight]`, when the file has one: how a Betaflight firmware in
+    /// the loop flies the vehicle.
+    #[must_use]
+    pub fn betaflight(&self) -> Option<&Betaflight> {
+        self.resolved.betaflight.as_ref()
     }
 
     /// The sections as the file gives them.
@@ -298,6 +312,11 @@ impl Scenario {
                 (Some(sensors), Some(estimator), Some(sensing))
             }
         };
+        let betaflight = raw
+            .betaflight
+            .as_ref()
+            .map(|b| betaflight::resolve(b, cx))
+            .transpose()?;
         let simulation = simulation(
             core_vehicle,
             core_env,
@@ -322,6 +341,7 @@ impl Scenario {
             ground,
             disturbance: disturbances,
             mission,
+            betaflight,
         };
         Ok(Self {
             file: cx.file.to_owned(),
@@ -355,6 +375,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         ground: s.ground,
         disturbance: s.disturbance,
         mission: s.mission,
+        betaflight: s.betaflight,
     })
 }
 

@@ -25,6 +25,7 @@ use std::sync::OnceLock;
 use serde::Deserialize;
 use toml::Table;
 
+use crate::betaflight::RawBetaflight;
 use crate::controller::RawController;
 use crate::estimator::RawEstimator;
 use crate::initial::RawInitial;
@@ -54,6 +55,7 @@ pub(crate) struct Sections {
     pub(crate) ground: Option<RawGround>,
     pub(crate) disturbance: Option<Vec<RawDisturbance>>,
     pub(crate) mission: Option<RawMission>,
+    pub(crate) betaflight: Option<RawBetaflight>,
 }
 
 /// The whole format: the top-level tables and everything in them.

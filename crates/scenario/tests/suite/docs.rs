@@ -189,7 +189,8 @@ fn with_every_table(kind: Option<&str>) -> quatcopter_scenario::Scenario {
          [wind]\n[wind.dryden]\nwind_speed_6m = 1.0\n\
          [[wind.gust]]\nstart = 0.0\nduration = 1.0\namplitude = [1.0, 0.0, 0.0]\n\
          [aero]\n[ground]\n[controller.limits]\n\
-         [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n",
+         [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n\
+         [betaflight]\n",
     );
     if kind != Some("loop") {
         text.push_str("[mission]\n");
