@@ -18,7 +18,8 @@ use crate::error::FilesError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Contents {
     /// A run's folder (`quatcopter run`): `log.csv`, `log.ulg`, `log.mcap`, `summary.json`,
-    /// `scenario.toml`, `replay.html`, `plots/`, and the `scheme.dot` and
+    /// `scenario.toml`, `replay.html`, `plots/`, `blackbox/` (`quatcopter
+    /// betaflight`: the firmware's own logs), and the `scheme.dot` and
     /// `scheme.md` that `quatcopter scheme` writes into the same default
     /// folder.
     Run,
@@ -35,7 +36,7 @@ impl Contents {
         }
         match self {
             Contents::Run => {
-                (dir && name == "plots")
+                (dir && matches!(name, "plots" | "blackbox"))
                     || (!dir
                         && matches!(
                             name,

@@ -47,11 +47,13 @@ pub mod formats;
 pub mod log;
 pub mod phases;
 pub mod plots;
+mod recorded;
 pub mod replay;
 pub mod source;
 pub mod summary;
 
 pub use crate::error::FilesError;
 pub use crate::fly::{FlyOptions, MemoryFlight, RunFiles, fly, fly_in_memory};
+pub use crate::recorded::{Flown, write_flown};
 pub use crate::source::{Origin, Source, SourceError};
 pub use crate::summary::SummaryFile;

@@ -7,4 +7,5 @@ mod builtins;
 mod golden;
 mod log;
 mod property;
+mod recorded;
 mod replay;
