@@ -22,7 +22,10 @@
 //!   timestamps it sends ([`clock`]);
 //! - the bridge ([`bridge`]): the firmware as the world engine's pilot
 //!   outside (`quatcopter_world::OutsidePilot`): the world's vehicle,
-//!   clock and recording, the firmware's motor commands.
+//!   clock and recording, the firmware's motor commands;
+//! - a session for front ends ([`session`]): the firmware found, started
+//!   and configured from the scenario's `[betaflight]`, its stick script
+//!   flown, its own state read over MSP beside the flight.
 //!
 //! No printing, no flag parsing: a front end (the CLI, the live page,
 //! Python) drives it. `docs/betaflight.md` is the user's guide; the tests
@@ -43,6 +46,7 @@ pub mod msp_client;
 pub mod rates;
 pub mod rc;
 pub mod sensing;
+pub mod session;
 pub mod setup;
 pub mod sitl;
 pub mod sitl_error;

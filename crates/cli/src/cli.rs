@@ -127,6 +127,10 @@ pub enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
         args: Vec<String>,
     },
+    /// Fly the vehicle with the real Betaflight firmware in the loop (its
+    /// SITL build, its stick script from the scenario), and write the run's
+    /// folder (see docs/betaflight.md).
+    Betaflight(crate::commands::betaflight::Args),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.

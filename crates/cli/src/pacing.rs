@@ -1,8 +1,8 @@
 //! The one argument group of every command that flies a live world
-//! (`serve`, `mavlink`): `--speed X | --fastest | --lockstep`, parsed here
+//! (`serve`, `mavlink`, `betaflight`): `--speed X | --fastest | --lockstep`, parsed here
 //! once into the world's `Pacing`.
 
-/// How a live world's clock runs (`serve`, `mavlink`): one argument group,
+/// How a live world's clock runs (`serve`, `mavlink`, `betaflight`): one argument group,
 /// parsed here once for every command that flies live.
 #[derive(Debug, Clone, Copy, clap::Args)]
 #[group(multiple = false)]
@@ -53,7 +53,6 @@ impl PacingArgs {
     /// # Errors
     /// A speed outside the world's range (`quatcopter_world::SPEED_RANGE`),
     /// naming `--speed`.
-    #[cfg(any(feature = "serve", feature = "mavlink"))]
     pub fn pacing(&self) -> Result<quatcopter_world::Pacing, crate::error::CliError> {
         use quatcopter_world::Pacing;
         let pacing = match (self.fastest, self.lockstep, self.speed) {
@@ -103,7 +102,6 @@ mod tests {
         assert!(e.contains("--speed") && e.contains("`fast`"), "{e}");
     }
 
-    #[cfg(any(feature = "serve", feature = "mavlink"))]
     #[test]
     fn the_pacing_is_the_worlds_and_out_of_range_names_the_flag() {
         use quatcopter_world::Pacing;

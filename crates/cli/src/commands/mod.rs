@@ -3,6 +3,7 @@
 mod bench;
 mod bench_batch;
 mod bench_kernel;
+pub mod betaflight;
 mod check;
 mod export;
 #[cfg(feature = "mavlink")]
@@ -38,6 +39,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             &format,
             &limits.into(),
         ),
+        Command::Betaflight(args) => betaflight::betaflight(args),
         Command::Export { run_dir, to } => export::export(&run_dir, &to),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),

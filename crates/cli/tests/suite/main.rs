@@ -2,6 +2,7 @@
 //! so the crate and its dependencies are linked, and its generic code
 //! instantiated and optimised, once rather than once per file.
 
+mod betaflight;
 mod cli;
 mod common;
 mod formats;
