@@ -317,12 +317,15 @@ impl OutsidePilot for Scripted {
         if let Some((st, _)) = self.firmware_status() {
             v.armed = Some(st.armed());
             v.modes = st.active_modes.iter().map(|m| mode_name(*m)).collect();
-            v.arming_disabled = st
-                .arming_disabled
-                .to_string()
-                .split_whitespace()
-                .map(str::to_owned)
-                .collect();
+            v.arming_disabled = if st.arming_disabled.is_empty() {
+                Vec::new()
+            } else {
+                st.arming_disabled
+                    .to_string()
+                    .split_whitespace()
+                    .map(str::to_owned)
+                    .collect()
+            };
         }
         Some(v)
     }

@@ -160,6 +160,17 @@ pub enum Command {
         /// vehicle. Needs a build with `--features serve,mavlink`.
         #[arg(long, value_name = "ENDPOINT")]
         mavlink: Vec<String>,
+        /// Betaflight flies the vehicle: its SITL firmware in the loop, the
+        /// page showing its mode, arming and motor outputs, the page's
+        /// sticks sent to it as RC (docs/betaflight.md) [default scenario:
+        /// quatcopter betaflight's].
+        #[arg(long)]
+        betaflight: bool,
+        /// The Betaflight SITL executable, with --betaflight [default: the
+        /// active Python environment's betaflight package, or
+        /// target/betaflight-venv].
+        #[arg(long, value_name = "PATH", requires = "betaflight")]
+        firmware: Option<PathBuf>,
     },
 }
 

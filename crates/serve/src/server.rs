@@ -8,14 +8,13 @@ use std::sync::{Arc, Mutex, PoisonError};
 use axum::extract::ws::Utf8Bytes;
 use quatcopter_replay::{SceneObject, VehicleGeometry};
 use quatcopter_scenario::Scenario;
-use quatcopter_world::{Engine, Handle, Options, Pacing, World};
+use quatcopter_world::{Engine, Handle, Options, OutsidePilot, Pacing, World};
 use serde::Serialize;
 use tokio::sync::watch;
 
 use crate::catalog::Catalog;
 
 /// How `quatcopter serve` starts.
-#[derive(Debug, Clone)]
 pub struct Config {
     /// The world flown first (its first vehicle's scenario named as the
     /// catalog lists it).
@@ -28,6 +27,23 @@ pub struct Config {
     pub port: u16,
     /// The clock.
     pub pacing: Pacing,
+    /// A pilot outside that flies the world's vehicles flown from outside
+    /// tick by tick (a flight firmware in the loop: `serve --betaflight`),
+    /// on the engine's thread; its view is in every snapshot (`outside`).
+    pub pilot: Option<Box<dyn OutsidePilot>>,
+}
+
+impl std::fmt::Debug for Config {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Config")
+            .field("world", &self.world.name())
+            .field("folders", &self.folders)
+            .field("bind", &self.bind)
+            .field("port", &self.port)
+            .field("pacing", &self.pacing)
+            .field("pilot", &self.pilot.is_some())
+            .finish()
+    }
 }
 
 /// What the page draws besides the flight: sent on connecting and when the
@@ -161,13 +177,14 @@ impl Server {
     pub async fn bind(config: Config) -> Result<Self, ServeError> {
         let catalog = Catalog::new(&config.folders)?;
         let scene = Scene::new(config.world.name(), config.world.scenario());
-        let engine = Engine::spawn(
-            config.world,
-            Options {
-                pacing: config.pacing,
-                ..Options::default()
-            },
-        )
+        let options = Options {
+            pacing: config.pacing,
+            ..Options::default()
+        };
+        let engine = match config.pilot {
+            None => Engine::spawn(config.world, options),
+            Some(p) => Engine::spawn_piloted(config.world, options, p),
+        }
         .map_err(|e| ServeError::World(e.to_string()))?;
         let live = engine.handle();
         let (tx, frames) = watch::channel(frame(&live.latest()));

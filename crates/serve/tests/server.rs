@@ -26,6 +26,7 @@ async fn start(scenario: &str, pacing: Pacing) -> SocketAddr {
         bind: IpAddr::V4(Ipv4Addr::LOCALHOST),
         port: 0,
         pacing,
+        pilot: None,
     })
     .await
     .unwrap();

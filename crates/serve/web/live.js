@@ -350,6 +350,14 @@
     const w = v.rotor_speeds;
     lines.push(`rotors   ${w.map((x) => fmt(x, 0, 5)).join(" ")} rad/s   health ${v.rotor_health.map((x) => fmt(x, 1)).join(" ")}`);
     if (s.wind_i) lines.push(`wind     x ${fmt(s.wind_i[0], 2, 6)}  y ${fmt(s.wind_i[1], 2, 6)}  z ${fmt(s.wind_i[2], 2, 6)} m/s`);
+    const o = s.outside;
+    if (o) {
+      const armed = o.armed === null ? "—" : o.armed ? "ARMED" : "disarmed";
+      lines.push(`firmware ${o.pilot}: ${armed}   modes ${o.modes.join(",") || "none"}`);
+      lines.push(`         arming disabled: ${o.arming_disabled.join(" ") || "none"}`);
+      lines.push(`outputs  ${o.outputs.map((x) => fmt(x, 3)).join(" ")}   rc ${o.rc.slice(0, 6).join(" ")} µs`);
+      if (o.error) lines.push(`stopped  ${o.error}`);
+    }
     return lines.join("\n");
   }
 
@@ -585,9 +593,28 @@
   }
 
   let sticking = false;
+  /** A firmware's transmitter: throttle and the arm switch stay where set. */
+  const tx = { throttle: 0, arm: false, used: false };
+
+  /** Sticks as RC channels for a firmware in the loop (AUX1 arm, AUX2 ANGLE on). */
+  function rcTick(st) {
+    if (st.some((v) => v !== 0) || app.keys.has("r") || app.keys.has("f")) tx.used = true;
+    if (!tx.used) return;
+    tx.throttle = Math.max(0, Math.min(1, tx.throttle + 0.01 * st[2]));
+    const us = (v) => Math.round(1500 + 500 * Math.max(-1, Math.min(1, v)));
+    send({
+      command: "rc_channels",
+      // Roll right, pitch forward (nose down), throttle, yaw right; AUX1 arm, AUX2 ANGLE.
+      channels: [us(-st[1]), us(st[0]), Math.round(1000 + 1000 * tx.throttle), us(-st[3]), tx.arm ? 2000 : 1000, 2000],
+    }).catch(() => {});
+  }
 
   function stickTick() {
     const st = stickNow();
+    if (app.snap && app.snap.outside) {
+      rcTick(st);
+      return;
+    }
     const active = st.some((v) => v !== 0);
     if (active) {
       sticking = true;
@@ -616,6 +643,11 @@
         return;
       }
       const key = e.key.length === 1 ? e.key.toLowerCase() : e.key;
+      if (key === "x" && app.snap && app.snap.outside && !e.repeat) {
+        tx.arm = !tx.arm;
+        tx.used = true;
+        return;
+      }
       if (KEYS[key]) {
         e.preventDefault();
         app.keys.add(key);

@@ -10,6 +10,7 @@
 //!
 //! Each test prints the figures it saw (`[name] …` lines).
 
+mod engine;
 mod flight;
 mod process;
 mod rig;

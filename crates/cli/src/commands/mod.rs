@@ -54,6 +54,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             pacing,
             bind,
             mavlink,
+            betaflight,
+            firmware,
         } => serve::serve(serve::ServeArgs {
             scenario,
             folders,
@@ -61,6 +63,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             pacing,
             bind,
             mavlink,
+            betaflight: betaflight.then_some(firmware),
         }),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),

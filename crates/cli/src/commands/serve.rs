@@ -25,6 +25,8 @@ pub struct ServeArgs {
     pub pacing: PacingArgs,
     pub bind: IpAddr,
     pub mavlink: Vec<String>,
+    /// `--betaflight` (with its `--firmware`, if given).
+    pub betaflight: Option<Option<PathBuf>>,
 }
 
 #[cfg(feature = "serve")]
@@ -36,6 +38,7 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         pacing,
         bind,
         mavlink,
+        betaflight,
     } = args;
     let start = super::mavlink_for_serve(&mavlink)?;
     let pacing = match pacing.pacing() {
@@ -53,13 +56,29 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         }
         other => other,
     };
-    let world = world_for(scenario.as_deref(), !mavlink.is_empty())?;
+    let (world, firmware) = match &betaflight {
+        None => (world_for(scenario.as_deref(), !mavlink.is_empty())?, None),
+        Some(exe) => {
+            let (world, session) = betaflight_world(scenario.as_deref(), exe.as_deref())?;
+            (world, Some(session))
+        }
+    };
+    // The firmware process stays on this thread (the kernel kills it with
+    // the thread that started it); its pilot flies on the engine's.
+    let (sitl, pilot) = match firmware {
+        Some(s) => (
+            Some(s.sitl),
+            Some(Box::new(s.pilot) as Box<dyn quatcopter_world::OutsidePilot>),
+        ),
+        None => (None, None),
+    };
     let config = quatcopter_serve::Config {
         world,
         folders,
         bind,
         port,
         pacing,
+        pilot,
     };
     let served = quatcopter_serve::serve_with(config, |at| {
         println!("quatcopter serve: flying {}; open {}", at.scenario, at.url);
@@ -75,6 +94,11 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
             );
         }
         let vehicle = start(at.live)?;
+        if sitl.is_some() {
+            println!(
+                "  Betaflight flies it: the page shows its mode, arming and motors; its sticks (keys: w/s a/d q/e, r/f throttle, x arm) go to the firmware as RC"
+            );
+        }
         println!("  the JSON API: docs/live-api.md; stop with Ctrl-C");
         Ok(vehicle)
     });
@@ -96,6 +120,48 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
             Ok(ExitCode::from(1))
         }
     }
+}
+
+/// `serve --betaflight`: the scenario (or `quatcopter betaflight`'s
+/// default) flown from outside, and the firmware started and configured
+/// from its `[betaflight]`.
+#[cfg(feature = "serve")]
+fn betaflight_world(
+    scenario: Option<&str>,
+    exe: Option<&std::path::Path>,
+) -> Result<
+    (
+        quatcopter_world::World,
+        quatcopter_betaflight::session::Session,
+    ),
+    CliError,
+> {
+    use quatcopter_betaflight::session;
+    let (name, parsed) = match scenario {
+        Some(s) => {
+            let source = super::load(s)?;
+            let parsed = quatcopter_scenario::parse(&source.text, &source.label)?;
+            (quatcopter_serve::catalog::name_of(&source), parsed)
+        }
+        None => (
+            "betaflight".to_owned(),
+            quatcopter_scenario::parse(session::DEFAULT_SCENARIO, "default-scenario.toml")?,
+        ),
+    };
+    let exe = match exe {
+        Some(p) => p.to_path_buf(),
+        None => session::find_firmware()
+            .map_err(|e| CliError::Usage(format!("{e}; or give it with --firmware PATH")))?,
+    };
+    let g = quatcopter_core::environment::geodetic::Origin::PX4_SITL;
+    let origin =
+        quatcopter_core::environment::geodetic::Origin::new(g.latitude, g.longitude, g.altitude)
+            .map_err(CliError::Usage)?;
+    println!("quatcopter serve: starting Betaflight ({})", exe.display());
+    let s = session::start(&exe, parsed.betaflight(), origin, session::Waits::default())
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let world = quatcopter_world::World::new(&name, parsed).flown_from_outside();
+    Ok((world, s))
 }
 
 /// The world `serve` flies: the named scenario; without one, the world's
