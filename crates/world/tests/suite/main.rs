@@ -5,6 +5,7 @@ mod common;
 mod engine;
 mod flight;
 mod offboard_step;
+mod outside;
 mod parameters;
 mod vehicles;
 mod world;

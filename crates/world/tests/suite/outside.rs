@@ -13,7 +13,7 @@ use quatcopter_world::{
     fly_tick,
 };
 
-const HOVER: &str = include_str!("../../../scenarios/hover.toml");
+const HOVER: &str = include_str!("../../../../scenarios/hover.toml");
 
 fn world() -> World {
     World::new(
