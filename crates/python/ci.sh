@@ -17,6 +17,11 @@ rm -rf "$venv"
 # The CLI the tests compare with (already built by `cargo test --release`).
 cargo build --release --quiet -p quatcopter
 export QUATCOPTER_BIN="$root/target/release/quatcopter"
+# The Betaflight firmware, when installed (.ci/run's firmware stage installs
+# it first): test_betaflight.py flies it, and skips without it.
+if [ -x "$root/target/betaflight-venv/bin/python" ] && exe="$(BETAFLIGHT_VENV="$root/target/betaflight-venv" bash "$root/crates/betaflight/firmware.sh" 2>/dev/null)"; then
+  export BETAFLIGHT_SITL="$exe"
+fi
 
 # Run from outside the source tree so the installed package is the one tested.
 cd target/python-ci

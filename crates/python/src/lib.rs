@@ -16,6 +16,7 @@ use pyo3::types::PyTuple;
 
 mod arrays;
 mod batch;
+mod betaflight;
 mod error;
 mod fleet;
 mod formats;
@@ -37,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(formats::export, m)?)?;
     m.add_class::<batch::PyBatch>()?;
+    m.add_class::<betaflight::PyBetaflight>()?;
     m.add_class::<fleet::PyRunSet>()?;
     m.add_class::<randomize::PyRandomizer>()?;
     m.add_class::<sweep::PySweepPlan>()?;

@@ -18,6 +18,7 @@ See docs/python.md in the repository.
 from ._native import (
     STATE_COLUMNS,
     Batch,
+    Betaflight,
     Randomizer,
     RunResult,
     RunSet,
@@ -35,6 +36,7 @@ from .sweep import SweepTable, sweep
 __all__ = [
     "STATE_COLUMNS",
     "Batch",
+    "Betaflight",
     "Randomizer",
     "RunResult",
     "RunSet",

@@ -9,7 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 __all__ = [
-    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "export", "Batch", "RunSet", "Randomizer", "SweepPlan", "STATE_COLUMNS",
+    "ScenarioError", "Scenario", "load", "parse", "RunResult", "run", "export", "Batch", "Betaflight", "RunSet", "Randomizer", "SweepPlan", "STATE_COLUMNS",
     "observe", "OBS_COLUMNS", "OBS_LOW", "OBS_HIGH", "TERMINATION_REASONS", "__version__",
 ]
 
@@ -221,6 +221,31 @@ class Batch:
         """Each vehicle's status code (STATUS_NAMES): (N,)."""
     def summary(self, i: int) -> Dict[str, Any]:
         """Vehicle ``i``'s run statistics so far."""
+
+@final
+class Betaflight:
+    """The real Betaflight firmware (its SITL build) flying one vehicle,
+    stepped with RC channels; started and configured from the scenario's
+    ``[betaflight]`` when made (default: ``quatcopter betaflight``'s
+    scenario), stopped by ``close()``. Raises FileNotFoundError, with the
+    install command, when no firmware is found."""
+
+    def __new__(
+        cls,
+        scenario: Optional[Scenario] = None,
+        firmware: Optional[_Source] = None,
+        speed: Optional[float] = None,
+    ) -> "Betaflight": ...
+    def step(self, channels: Sequence[int], seconds: float = 0.02) -> Dict[str, Any]:
+        """Sends ``channels`` (µs: roll, pitch, throttle, yaw, AUX1, ...)
+        and flies ``seconds``; returns ``state()``."""
+    def state(self) -> Dict[str, Any]:
+        """time, position_i, velocity_i, attitude_ib, rates_b, status, and
+        the firmware's armed, modes, arming_disabled, outputs, rc."""
+    def close(self) -> None:
+        """Stops the firmware and removes its folder."""
+    def __enter__(self) -> "Betaflight": ...
+    def __exit__(self, *_args: Any) -> None: ...
 
 @final
 class RunSet:
