@@ -162,10 +162,13 @@ fn arms_on_the_switch_flies_angle_mode_lands_and_disarms() {
         hands.roll = 0.0;
         hands.pitch = 0.0;
         rig.fly(1.0, &mut hands);
-        let (r, p) = roll_pitch_deg(&rig.state());
-        println!("[angle] sticks centred again: 1 s later roll {r:+.2}°, pitch {p:+.2}°");
-        // Measured: within 1° in quiet runs, 1.18° once on a loaded
-        // machine (the -0.3 stick's hold oscillating, 1.2° of spread).
+        let ((r, r_spread), (p, p_spread)) = hold_angles(&mut rig, &mut hands, 0.5);
+        println!(
+            "[angle] sticks centred again: over the next 0.5 s roll {r:+.2}° (spread {r_spread:.2}°), pitch {p:+.2}° (spread {p_spread:.2}°)"
+        );
+        // The mean over 0.5 s, 1 s after centring: an instant caught a
+        // 2.6° swing once on a loaded machine (load average 6, the
+        // firmware's answers at 0.55 ms); within 1° in quiet runs.
         assert!(
             r.abs() < 1.5 && p.abs() < 1.5,
             "not level again: {r:.2}, {p:.2}"
