@@ -127,6 +127,10 @@ pub enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
         args: Vec<String>,
     },
+    /// Fly the vehicle with the real Betaflight firmware in the loop (its
+    /// SITL build, its stick script from the scenario), and write the run's
+    /// folder (see docs/betaflight.md).
+    Betaflight(crate::commands::betaflight::Args),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.
@@ -155,6 +159,17 @@ pub enum Command {
         /// vehicle.
         #[arg(long, value_name = "ENDPOINT")]
         mavlink: Vec<String>,
+        /// Betaflight flies the vehicle: its SITL firmware in the loop, the
+        /// page showing its mode, arming and motor outputs, the page's
+        /// sticks sent to it as RC (docs/betaflight.md) [default scenario:
+        /// quatcopter betaflight's].
+        #[arg(long)]
+        betaflight: bool,
+        /// The Betaflight SITL executable, with --betaflight [default: the
+        /// active Python environment's betaflight package, or
+        /// target/betaflight-venv].
+        #[arg(long, value_name = "PATH", requires = "betaflight")]
+        firmware: Option<PathBuf>,
     },
 }
 

@@ -44,6 +44,7 @@ mod trace;
 mod values;
 
 pub mod airspace;
+pub mod betaflight;
 pub mod controller;
 pub mod estimator;
 pub mod initial;

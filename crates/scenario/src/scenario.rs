@@ -14,6 +14,7 @@ use crate::airspace::{
     Airspace, Contact, Downwash, FleetVehicle, Obstacle, Ranger, RawAirspace, RawContact,
     RawDownwash, RawObstacle, RawRanger,
 };
+use crate::betaflight::{self, Betaflight, RawBetaflight};
 use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
 use crate::error::ScenarioError;
@@ -83,6 +84,9 @@ pub struct RawScenario {
     /// `[ranger]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ranger: Option<RawRanger>,
+    /// `[betaflight]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub betaflight: Option<RawBetaflight>,
 }
 
 /// A scenario with every default filled in: what `quatcopter check` prints
@@ -135,6 +139,9 @@ pub struct Resolved {
     /// `[ranger]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ranger: Option<Ranger>,
+    /// `[betaflight]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub betaflight: Option<Betaflight>,
 }
 
 /// A validated scenario, ready to run: its raw and resolved forms and the
@@ -195,6 +202,13 @@ impl Scenario {
     #[must_use]
     pub fn fleet(&self) -> &[FleetVehicle] {
         &self.fleet
+    }
+
+    /// `[betaflight]`, when the file has one: how a Betaflight firmware in
+    /// the loop flies the vehicle.
+    #[must_use]
+    pub fn betaflight(&self) -> Option<&Betaflight> {
+        self.resolved.betaflight.as_ref()
     }
 
     /// The sections as the file gives them.
@@ -453,6 +467,11 @@ impl Scenario {
                 (Some(sensors), Some(estimator), Some(sensing))
             }
         };
+        let betaflight = raw
+            .betaflight
+            .as_ref()
+            .map(|b| betaflight::resolve(b, cx))
+            .transpose()?;
         let simulation = simulation(
             core_vehicle,
             core_env,
@@ -482,6 +501,7 @@ impl Scenario {
                 .then_some(airspace.contact),
             downwash: airspace.downwash,
             ranger: airspace.ranger.clone(),
+            betaflight,
         };
         Ok(Self {
             file: cx.file.to_owned(),
@@ -521,6 +541,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         contact: s.contact,
         downwash: s.downwash,
         ranger: s.ranger,
+        betaflight: s.betaflight,
     })
 }
 

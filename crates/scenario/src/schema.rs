@@ -26,6 +26,7 @@ use serde::Deserialize;
 use toml::Table;
 
 use crate::airspace::{RawContact, RawDownwash, RawFleetVehicle, RawObstacle, RawRanger};
+use crate::betaflight::RawBetaflight;
 use crate::controller::RawController;
 use crate::estimator::RawEstimator;
 use crate::initial::RawInitial;
@@ -63,6 +64,7 @@ pub(crate) struct Sections {
     /// the schema.
     #[allow(dead_code)]
     pub(crate) vehicles: Option<Vec<RawFleetVehicle>>,
+    pub(crate) betaflight: Option<RawBetaflight>,
 }
 
 /// The whole format: the top-level tables and everything in them.

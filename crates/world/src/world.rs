@@ -484,6 +484,7 @@ impl World {
                     pilot: c.pilot(),
                 })
                 .collect(),
+            outside: None,
         }
     }
 }

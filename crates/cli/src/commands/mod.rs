@@ -3,6 +3,7 @@
 mod bench;
 mod bench_batch;
 mod bench_kernel;
+pub mod betaflight;
 mod check;
 mod export;
 #[cfg(feature = "mavlink")]
@@ -38,6 +39,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             &format,
             &limits.into(),
         ),
+        Command::Betaflight(args) => betaflight::betaflight(args),
         Command::Export { run_dir, to } => export::export(&run_dir, &to),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
@@ -52,6 +54,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             pacing,
             bind,
             mavlink,
+            betaflight,
+            firmware,
         } => serve::serve(serve::ServeArgs {
             scenario,
             folders,
@@ -59,6 +63,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             pacing,
             bind,
             mavlink,
+            betaflight: betaflight.then_some(firmware),
         }),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),

@@ -191,7 +191,8 @@ fn with_every_table(kind: Option<&str>) -> quatcopter_scenario::Scenario {
          [aero]\n[ground]\n[controller.limits]\n\
          [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n\
          [contact]\n[downwash]\n[ranger]\n\
-         [[obstacles]]\nshape = \"sphere\"\nradius = 1.0\nposition = [50.0, 50.0, 50.0]\n",
+         [[obstacles]]\nshape = \"sphere\"\nradius = 1.0\nposition = [50.0, 50.0, 50.0]\n\
+         [betaflight]\n",
     );
     if kind != Some("loop") {
         text.push_str("[mission]\n");

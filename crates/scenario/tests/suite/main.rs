@@ -3,6 +3,7 @@
 //! instantiated and optimised, once rather than once per file.
 
 mod airspace;
+mod betaflight;
 mod common;
 mod docs;
 mod errors;
