@@ -2,7 +2,8 @@
 # CI for the Python package: a fresh venv under target/, the package
 # installed by the README's one command (maturin from the package index
 # builds the abi3 wheel into the workspace's target/), its optional extras,
-# pytest; then the one-line smoke test of a fresh install.
+# pytest, and RotorPy (the independent model test_rotorpy.py compares the
+# Crazyflie preset with); then the one-line smoke test of a fresh install.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -11,7 +12,7 @@ python=${PYTHON:-python3}
 venv=target/python-ci/venv
 rm -rf "$venv"
 "$python" -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest mypy
+"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest mypy 'rotorpy==3.0.0'
 
 # The CLI the tests compare with (already built by `cargo test --release`).
 cargo build --release --quiet -p quatcopter

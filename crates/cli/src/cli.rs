@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 const AFTER_HELP: &str = "\
 Getting started:
   quatcopter scenarios                       list the built-in scenarios
+  quatcopter vehicles                        list the preset vehicles ([vehicle] preset = NAME)
   quatcopter run paper-circle                fly the paper's circle (built-in)
   quatcopter run scenarios/paper-loop.toml   fly a scenario file
   quatcopter check my.toml                   validate a file, print every default
@@ -24,8 +25,8 @@ summary.json, scenario.toml and replay.html (and the figures in plots/ with
 always holds one run; a folder holding other files is refused.
 
 Exit codes: 0 ok, 1 bad input or I/O error, 2 usage error,
-3 the run went non-finite or diverged, 4 it crashed on the ground (the output
-is still written in both cases).";
+3 the run went non-finite, diverged or ran its battery empty, 4 it crashed on
+the ground (the output is still written in these cases).";
 
 /// A quadcopter simulator: unit-quaternion attitude, voltage-driven motors,
 /// the feedback-linearization cascade of the paper, flips included.
@@ -109,6 +110,13 @@ pub enum Command {
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.
+        #[arg(long)]
+        print: Option<String>,
+    },
+    /// List the preset vehicles: name, mass, size, thrust-to-weight, hover
+    /// command, source (or print one's [vehicle] tables with --print NAME).
+    Vehicles {
+        /// Print this preset's file (a TOML to paste into a scenario).
         #[arg(long)]
         print: Option<String>,
     },

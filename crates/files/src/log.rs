@@ -8,7 +8,9 @@
 //! omega1_d..omega4_d, saturated`; then, when the scenario has `[wind]`,
 //! `wind_x, wind_y, wind_z` ([`WIND_COLUMNS`]); then, when sensors fly, the
 //! estimated state the controller read: `x_est .. wz_est`
-//! ([`ESTIMATE_COLUMNS`]); then the probes of a scheme (`block.port`, with
+//! ([`ESTIMATE_COLUMNS`]); then, when the vehicle has a battery,
+//! `battery_v, battery_soc, battery_current` ([`BATTERY_COLUMNS`]); then
+//! the probes of a scheme (`block.port`, with
 //! `.x .y .z` / `.1 .. .4` / `.w .x .y .z` per component). [`columns`] lists
 //! them for a simulation. A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
@@ -93,9 +95,15 @@ pub const ESTIMATE_COLUMNS: [&str; 13] = [
     "qz_est", "wx_est", "wy_est", "wz_est",
 ];
 
+/// The battery columns, present when the vehicle has a battery: its
+/// terminal voltage (V), state of charge (0 to 1) and current (A), held
+/// over the step.
+pub const BATTERY_COLUMNS: [&str; 3] = ["battery_v", "battery_soc", "battery_current"];
+
 /// The columns of `simulation`'s log, in order: [`COLUMNS`], the
 /// [`WIND_COLUMNS`] when it has wind, the [`ESTIMATE_COLUMNS`] when it has
-/// sensors, its scheme's probes.
+/// sensors, the [`BATTERY_COLUMNS`] when it has a battery, its scheme's
+/// probes.
 #[must_use]
 pub fn columns(simulation: &Simulation) -> Vec<String> {
     let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
@@ -104,6 +112,9 @@ pub fn columns(simulation: &Simulation) -> Vec<String> {
     }
     if simulation.sensing().is_some() {
         names.extend(ESTIMATE_COLUMNS.iter().map(|c| (*c).to_owned()));
+    }
+    if simulation.vehicle().battery().is_some() {
+        names.extend(BATTERY_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
     names.extend(simulation.controller().probe_names().iter().cloned());
     names
@@ -146,6 +157,9 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
         out.extend(e.velocity_i.iter().map(|v| Some(*v)));
         out.extend([q.w, q.i, q.j, q.k].map(Some));
         out.extend(e.rates_b.iter().map(|v| Some(*v)));
+    }
+    if let Some(b) = &s.battery {
+        out.extend([Some(b.voltage), Some(b.soc), Some(b.current)]);
     }
     out.extend(s.probes.iter().map(|v| Some(*v)));
 }

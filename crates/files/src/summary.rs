@@ -9,7 +9,8 @@ use serde::Serialize;
 pub struct SummaryFile {
     /// The scenario's name or file.
     pub scenario: String,
-    /// `"ok"`, `"nonfinite"`, `"diverged"` or `"crashed"`.
+    /// `"ok"`, `"nonfinite"`, `"diverged"`, `"crashed"` or
+    /// `"battery_empty"`.
     pub status: &'static str,
     /// Why the run stopped early, in words; absent when it completed.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -84,6 +85,10 @@ impl SummaryFile {
                     tilt.to_degrees()
                 ),
             }),
+            Status::BatteryEmpty { time, voltage, soc } => Some(format!(
+                "the battery was empty at t = {time} s: {voltage:.3} V at {:.1} % charge (below vehicle.battery.empty_voltage per cell, out of charge, or unable to deliver the motors' power)",
+                100.0 * soc
+            )),
         };
         Self {
             scenario: scenario.to_owned(),

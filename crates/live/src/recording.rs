@@ -74,6 +74,7 @@ impl RecordedSample {
             control: &self.control,
             probes: &self.probes,
             wind_i,
+            battery: None,
         }
     }
 }

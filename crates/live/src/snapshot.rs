@@ -140,6 +140,9 @@ fn status_view(status: Status) -> StatusView {
                 tilt.to_degrees()
             ),
         }),
+        Status::BatteryEmpty { time, voltage, .. } => Some(format!(
+            "the battery was empty at t = {time:.3} s ({voltage:.2} V)"
+        )),
     };
     StatusView {
         name: status.name(),

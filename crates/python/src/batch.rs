@@ -31,7 +31,7 @@ pub const REFERENCE_COLUMNS: [&str; 10] = [
 pub const STATE_DIM: usize = STATE_COLUMNS.len();
 
 /// The names of the status codes [`PyBatch::statuses`] returns.
-pub const STATUS_NAMES: [&str; 4] = ["ok", "nonfinite", "diverged", "crashed"];
+pub const STATUS_NAMES: [&str; 5] = ["ok", "nonfinite", "diverged", "crashed", "battery_empty"];
 
 /// Writes `s` as a row of [`STATE_COLUMNS`].
 pub fn write_row(s: &State, row: &mut [f64]) {
@@ -111,6 +111,7 @@ fn code(s: VehicleStatus) -> u8 {
         VehicleStatus::NonFinite { .. } => 1,
         VehicleStatus::Diverged { .. } => 2,
         VehicleStatus::Crashed { .. } => 3,
+        VehicleStatus::BatteryEmpty { .. } => 4,
     }
 }
 
@@ -528,7 +529,8 @@ impl PyBatch {
 
     /// Every vehicle's status as a code: a new ``(N,)`` uint8 array,
     /// indices into :attr:`STATUS_NAMES` (0 ``ok``, 1 ``nonfinite``, 2
-    /// ``diverged``, 3 ``crashed``: hit the ground too fast or too tilted).
+    /// ``diverged``, 3 ``crashed``: hit the ground too fast or too tilted,
+    /// 4 ``battery_empty``).
     fn statuses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
         let v: Vec<u8> = (0..self.inner.len())
             .map(|i| code(self.inner.status(i)))

@@ -129,3 +129,50 @@ def test_bad_overrides_raise_as_set_does(overrides, key, match):
     assert (e.value.line, e.value.column) == (f.value.line, f.value.column)
     with pytest.raises(TypeError, match="dotted scenario key"):
         quatcopter.load("hover", overrides={1: 2.0})
+
+
+def test_a_builtin_on_a_preset_vehicle():
+    # `vehicle.preset` replaces the built-in's own vehicle by the preset.
+    cf = quatcopter.load("hover", overrides={"vehicle.preset": "crazyflie-2.1"})
+    assert cf.mass == pytest.approx(0.0306)
+    assert cf.hover_rotor_speed == pytest.approx(1839.31, rel=1e-5)
+    assert 'preset = "crazyflie-2.1"' in cf.to_toml()
+    # ... with a figure of it changed, and flown.
+    heavy = quatcopter.load(
+        "hover", overrides={"vehicle.preset": "crazyflie-2.1", "vehicle.mass": 0.034}
+    )
+    assert heavy.mass == 0.034
+    heavy.set("sim.duration", 2.0)
+    r = quatcopter.run(heavy)
+    assert r.status == "ok"
+    # A bad name lists the presets.
+    with pytest.raises(quatcopter.ScenarioError) as info:
+        quatcopter.load("hover", overrides={"vehicle.preset": "crazyflie"})
+    assert info.value.key == "vehicle.preset"
+    assert '"x500"' in str(info.value)
+
+
+def test_a_battery_in_the_log_and_the_summary():
+    s = quatcopter.parse(
+        """
+[sim]
+dt = 0.001
+duration = 5.0
+
+[vehicle]
+preset = "crazyflie-2.1"
+
+[vehicle.battery]
+
+[trajectory]
+kind = "hover"
+position = [0.0, 0.0, 1.0]
+""",
+        "cf.toml",
+    )
+    r = quatcopter.run(s)
+    for column in ("battery_v", "battery_soc", "battery_current"):
+        assert column in r.log
+    assert r.log["battery_soc"][-1] < r.log["battery_soc"][0]
+    assert r.summary["battery_energy_used_wh"] > 0.0
+    assert r.summary["battery_flight_time_left"] > 300.0

@@ -43,6 +43,7 @@ mod values;
 
 pub mod controller;
 pub mod estimator;
+pub mod fault;
 pub mod initial;
 pub mod sensors;
 pub mod sim;

@@ -20,7 +20,8 @@ use crate::limits::Limits;
 use crate::sensors::{self, RawSensors, Sensors};
 use crate::sim::{self, RawSim, Sim};
 use crate::trajectory::{self, RawTrajectory, Trajectory};
-use crate::vehicle::{self, MotorForm, RawVehicle, Vehicle};
+use crate::fault::{self, Fault, RawFault};
+use crate::vehicle::{self, RawVehicle, Vehicle};
 use crate::world::{
     Aero, Disturbance, Environment, Ground, Mission, RawAero, RawDisturbance, RawEnvironment,
     RawGround, RawMission, RawWind, Wind, aero, disturbance, environment, ground, mission, wind,
@@ -51,7 +52,7 @@ pub enum SceneObject {
 pub(crate) struct Sections {
     sim: RawSim,
     environment: Option<RawEnvironment>,
-    vehicle: RawVehicle,
+    vehicle: Option<RawVehicle>,
     controller: Option<RawController>,
     trajectory: Table,
     initial: Option<RawInitial>,
@@ -61,6 +62,7 @@ pub(crate) struct Sections {
     aero: Option<RawAero>,
     ground: Option<RawGround>,
     disturbance: Option<Vec<RawDisturbance>>,
+    fault: Option<Vec<RawFault>>,
     mission: Option<RawMission>,
 }
 
@@ -73,7 +75,7 @@ pub struct RawScenario {
     /// `[environment]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub environment: Option<RawEnvironment>,
-    /// `[vehicle]`.
+    /// `[vehicle]` (empty when the file has none: the default preset).
     pub vehicle: RawVehicle,
     /// `[controller]`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -101,6 +103,9 @@ pub struct RawScenario {
     /// `[[disturbance]]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub disturbance: Option<Vec<RawDisturbance>>,
+    /// `[[fault]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault: Option<Vec<RawFault>>,
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<RawMission>,
@@ -141,6 +146,9 @@ pub struct Resolved {
     /// `[[disturbance]]`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub disturbance: Vec<Disturbance>,
+    /// `[[fault]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub fault: Vec<Fault>,
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<Mission>,
@@ -252,10 +260,7 @@ impl Scenario {
         let aero = match &raw.aero {
             None => None,
             Some(a) => {
-                let passport = match vehicle.motor.form {
-                    MotorForm::Passport { inertia, .. } => Some(inertia),
-                    MotorForm::TimeConstant(_) => None,
-                };
+                let passport = vehicle.motor.passport_inertia();
                 let (aero, core) = aero::resolve(a, passport, cx)?;
                 core_vehicle = core_vehicle.with_aero(core);
                 Some(aero)
@@ -293,7 +298,7 @@ impl Scenario {
         let core_controller = controller::build(&controller, &core_vehicle, &core_env, &clock, cx)?;
         let preset_motor_gain = controller.scheme.is_none().then_some(controller.motor_gain);
         crate::stability::check(&clock, &core_vehicle, preset_motor_gain, cx)?;
-        let thrust_to_weight = (core_vehicle.motor().max_speed() / hover_speed).powi(2);
+        let thrust_to_weight = core_vehicle.thrust_to_weight(env.gravity);
         let (trajectory, built) = trajectory::resolve(&raw.trajectory, thrust_to_weight, cx)?;
         let (mission, core_trajectory) = match &raw.mission {
             None => (None, built.trajectory),
@@ -344,6 +349,18 @@ impl Scenario {
             sensing,
             cx,
         )?;
+        let mut faults = Vec::new();
+        let mut core_faults = Vec::new();
+        for (i, f) in raw.fault.iter().flatten().enumerate() {
+            let (f, core) = fault::resolve(f, i, cx)?;
+            faults.push(f);
+            core_faults.push(core);
+        }
+        let simulation = if core_faults.is_empty() {
+            simulation
+        } else {
+            fault::attach(simulation, core_faults, &faults, cx)?
+        };
         let resolved = Resolved {
             sim,
             environment: env,
@@ -357,6 +374,7 @@ impl Scenario {
             aero,
             ground,
             disturbance: disturbances,
+            fault: faults,
             mission,
         };
         Ok(Self {
@@ -381,7 +399,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         trajectory: trajectory::read(s.trajectory, cx)?,
         sim: s.sim,
         environment: s.environment,
-        vehicle: s.vehicle,
+        vehicle: s.vehicle.unwrap_or_default(),
         controller: s.controller,
         initial: s.initial,
         sensors: s.sensors,
@@ -390,6 +408,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         aero: s.aero,
         ground: s.ground,
         disturbance: s.disturbance,
+        fault: s.fault,
         mission: s.mission,
     })
 }

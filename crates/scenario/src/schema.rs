@@ -12,7 +12,8 @@
 //! ```
 //! use quatcopter_scenario::schema::{Shape, schema};
 //! let mass = schema().find("vehicle.mass", None).unwrap();
-//! assert!(mass.required && matches!(mass.shape, Shape::Number));
+//! assert!(matches!(mass.shape, Shape::Number));
+//! assert!(!mass.required, "a preset may give it");
 //! assert_eq!(mass.shape.describe(), "a number");
 //! let radius = schema().find("trajectory.radius", Some("circle")).unwrap();
 //! assert!(radius.required);

@@ -6,7 +6,9 @@
 //! resolved defaults), which are then validated again through the same
 //! reading and checks as a file: defaults that derive from the changed key
 //! follow it (a heavier vehicle starts at its own hover speed), and an
-//! error names the key and what would be valid.
+//! error names the key and what would be valid. Setting `vehicle.preset`
+//! replaces the vehicle by that preset (the file's other `[vehicle]` keys
+//! are dropped; keys set with it override the preset's figures).
 //!
 //! ```
 //! use quatcopter_scenario::{EXAMPLE, parse};
@@ -26,6 +28,11 @@
 //! let e = s.set("vehicle.inertia", 2.0).unwrap_err();
 //! assert!(e.message.contains("an array of 3 numbers"), "{e}");
 //! assert_eq!(s.simulation().vehicle().mass(), 1.2, "a refused change changes nothing");
+//!
+//! // A preset vehicle, one of its figures changed with it.
+//! let cf = s.with(&[("vehicle.preset", "crazyflie-2.1".into()), ("vehicle.mass", 0.032.into())]).unwrap();
+//! assert_eq!(cf.simulation().vehicle().mass(), 0.032);
+//! assert_eq!(cf.get("vehicle.arm").unwrap(), toml::Value::try_from([0.028, 0.028]).unwrap());
 //! ```
 
 use toml::{Table, Value};
@@ -164,6 +171,11 @@ impl Scenario {
         let kept = raw.sim.seed.take();
         let mut table = Table::try_from(&raw)
             .map_err(|e| cx.error("", format!("cannot change the scenario: {e}")))?;
+        // Naming a preset starts the vehicle from it: the file's own
+        // [vehicle] keys would otherwise still override every figure.
+        if settings.iter().any(|(k, _)| *k == "vehicle.preset") {
+            table.insert("vehicle".to_owned(), Value::Table(Table::new()));
+        }
         for (key, Setting(value)) in settings {
             let kind = kind_after(&table, settings);
             self.check_key_for(key, kind.as_deref(), &cx)?;

@@ -31,20 +31,29 @@ pub(crate) fn check(
     cx: &Ctx<'_>,
 ) -> Result<(), ScenarioError> {
     let dt = clock.dt();
-    let tc = vehicle.motor().time_constant();
+    let motor = vehicle.motor();
+    let tc = motor.time_constant();
+    let curve = motor.thrust_curve().is_some();
     if dt >= RK4_EDGE * tc {
         return Err(cx.error(
             "sim.dt",
             format!(
-                "{} s is too long a step for the motor lag of eq. (6) with t_c = {} s: RK4 is unstable beyond dt = 2.785 t_c = {} s; lower sim.dt or raise vehicle.motor.time_constant",
+                "{} s is too long a step for the motor lag of eq. (6) with t_c = {} s: RK4 is unstable beyond dt = 2.785 t_c = {} s; lower sim.dt or raise {}",
                 short(dt),
                 short(tc),
-                short(RK4_EDGE * tc)
+                short(RK4_EDGE * tc),
+                if curve {
+                    "vehicle.motor.rise_time_constant and fall_time_constant"
+                } else {
+                    "vehicle.motor.time_constant"
+                }
             ),
         ));
     }
     if let Some(km) = motor_gain {
         let period = clock.control_every() as f64 * dt;
+        // (1 − e^(−T/τ)) τ grows with τ: the slower direction decides.
+        let tc = motor.rise_time_constant().max(motor.fall_time_constant());
         let loop_gain = -(-period / tc).exp_m1() * tc * km;
         if loop_gain >= 2.0 {
             return Err(cx.error(

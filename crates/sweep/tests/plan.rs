@@ -191,3 +191,34 @@ fn the_engine_is_the_batch_where_every_run_can_fly_in_it() {
         "{e}"
     );
 }
+
+#[test]
+fn a_sweep_varies_the_figures_of_a_preset_vehicle() {
+    // The file names a preset and gives none of its figures: --vary sets and
+    // scales them as it would a vehicle of its own (the plan reads the
+    // resolved scenario).
+    let text = EXAMPLE.replace(
+        "[vehicle]\nmass = 1.0\ninertia = [0.025, 0.025, 0.030]\narm = [0.17, 0.17]\nthrust_coefficient = 5.0e-6\ndrag_coefficient = 1.0e-7\n\n[vehicle.motor]\nidle_speed = 1000.0\ntime_constant = 0.05\n",
+        "[vehicle]\npreset = \"crazyflie-2.1\"\n",
+    );
+    let base = parse(&text.replace("duration = 1.0", "duration = 0.01"), "cf.toml").unwrap();
+    let vary = specs(&[
+        "vehicle.mass=0.028..0.034",
+        "vehicle.inertia*=0.9..1.1",
+        "vehicle.motor.fall_time_constant*=0.5..2",
+    ]);
+    let plan = Plan::new(base.clone(), vary, 20, MAX_RUNS).unwrap();
+    let cf = base.simulation().vehicle().clone();
+    for d in plan.draws(0..20) {
+        let s = plan.scenario(&d).unwrap();
+        let v = s.simulation().vehicle();
+        assert_eq!(v.mass(), d.values[0]);
+        assert!((v.inertia().x - cf.inertia().x * d.values[1]).abs() < 1e-18);
+        let fall = cf.motor().fall_time_constant() * d.values[2];
+        assert!((v.motor().fall_time_constant() - fall).abs() < 1e-15);
+        // The rest is the preset's.
+        assert_eq!(v.rotors(), cf.rotors());
+        assert_eq!(v.motor().rise_time_constant(), cf.motor().rise_time_constant());
+        assert_eq!(s.resolved().vehicle.preset.as_deref(), Some("crazyflie-2.1"));
+    }
+}

@@ -18,9 +18,19 @@ pub fn check(scenario: &str, limits: &quatcopter_scenario::Limits) -> Result<Exi
     );
     print!("{}", s.to_toml());
     println!("\n# Derived:");
+    let motor = v.motor();
+    if motor.thrust_curve().is_some() {
+        println!(
+            "#   motor time constants: rise {} s, fall {} s",
+            motor.rise_time_constant(),
+            motor.fall_time_constant()
+        );
+    } else {
+        println!("#   motor time constant t_c = {} s", motor.time_constant());
+    }
     println!(
-        "#   motor time constant t_c = {} s",
-        v.motor().time_constant()
+        "#   hover command (steady, at the reference voltage) = {:.4}",
+        v.hover_command(g)
     );
     println!(
         "#   hover rotor speed sqrt(m g / 4k) = {hover:.3} rad/s ({:.1}% of max {max} rad/s)",

@@ -11,6 +11,7 @@ mod scenarios;
 mod scheme;
 mod serve;
 mod sweep;
+mod vehicles;
 
 pub use sweep::SweepArgs;
 
@@ -34,6 +35,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Bench { json } => bench::bench(json),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        Command::Vehicles { print } => vehicles::vehicles(print.as_deref()),
         Command::Serve {
             scenario,
             folders,

@@ -169,6 +169,39 @@ fn builtin_scenarios_run_by_name_and_unknown_names_fail_clearly() {
 }
 
 #[test]
+fn vehicles_lists_the_presets_and_prints_one_to_paste() {
+    let out = quatcopter(&["vehicles"]);
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    for p in quatcopter_scenario::vehicle::PRESETS {
+        let line = s
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{} ", p.name)))
+            .unwrap_or_else(|| panic!("{} missing in\n{s}", p.name));
+        assert!(line.contains(p.source()), "{line}");
+    }
+    // The Crazyflie: 30.6 g, 79 mm across, T/W 1.47, hover at u = 0.806.
+    let cf = s.lines().find(|l| l.contains("crazyflie-2.1")).unwrap();
+    for figure in ["30.6 g", "79 mm", "1.47", "0.806"] {
+        assert!(cf.contains(figure), "{figure} missing in {cf}");
+    }
+    // --print gives the file: pasted into a scenario, it flies.
+    let out = quatcopter(&["vehicles", "--print", "crazyflie-2.1"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let scenario = format!(
+        "[sim]\ndt = 0.001\nduration = 0.5\n\n{text}\n[trajectory]\nkind = \"hover\"\nposition = [0.0, 0.0, 1.0]\n"
+    );
+    let s = quatcopter_scenario::parse(&scenario, "pasted.toml").unwrap();
+    assert_eq!(s.simulation().vehicle().mass(), 0.0306);
+    // A bad name lists the presets, with a non-zero exit.
+    let out = quatcopter(&["vehicles", "--print", "crazyflie"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("\"crazyflie-2.1\"") && err.contains("\"fpv-5in\""), "{err}");
+}
+
+#[test]
 fn no_arguments_prints_help() {
     let out = quatcopter(&[]);
     assert_eq!(out.status.code(), Some(2));

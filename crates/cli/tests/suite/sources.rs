@@ -156,6 +156,8 @@ fn a_closed_pipe_ends_the_output_quietly() {
         vec!["check", "paper-circle"],
         vec!["scenarios"],
         vec!["scenarios", "--print", "hover"],
+        vec!["vehicles"],
+        vec!["vehicles", "--print", "x500"],
     ] {
         let (reader, writer) = std::io::pipe().unwrap();
         drop(reader);

@@ -75,6 +75,15 @@ pub enum VehicleStatus {
         /// Tilt at contact, rad.
         tilt: f64,
     },
+    /// Its battery was empty at `time` (s).
+    BatteryEmpty {
+        /// s.
+        time: f64,
+        /// The pack's voltage then, V.
+        voltage: f64,
+        /// Its state of charge then.
+        soc: f64,
+    },
 }
 
 impl VehicleStatus {
@@ -85,7 +94,7 @@ impl VehicleStatus {
     }
 
     /// The status as the files name it, as [`Status::name`]: `ok` (flying),
-    /// `nonfinite`, `diverged`, `crashed`.
+    /// `nonfinite`, `diverged`, `crashed`, `battery_empty`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         Status::from(*self).name()
@@ -107,6 +116,9 @@ impl From<VehicleStatus> for Status {
                 position_error,
             },
             VehicleStatus::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
+            VehicleStatus::BatteryEmpty { time, voltage, soc } => {
+                Self::BatteryEmpty { time, voltage, soc }
+            }
         }
     }
 }
@@ -124,6 +136,9 @@ impl From<Status> for VehicleStatus {
                 position_error,
             },
             Status::Crashed { time, speed, tilt } => Self::Crashed { time, speed, tilt },
+            Status::BatteryEmpty { time, voltage, soc } => {
+                Self::BatteryEmpty { time, voltage, soc }
+            }
         }
     }
 }
@@ -196,7 +211,7 @@ impl Batch {
             check_spec(vehicle, s, dt)?;
         }
         Ok(Self {
-            blocks: specs.chunks(LANES).map(Block::new).collect(),
+            blocks: specs.chunks(LANES).map(|c| Block::new(c, dt)).collect(),
             len: specs.len(),
             dt,
         })
@@ -419,6 +434,7 @@ impl Batch {
     /// When the index is out of range.
     pub fn reset_with(&mut self, vehicle: usize, spec: VehicleSpec) -> Result<(), BatchError> {
         check_spec(vehicle, &spec, self.dt)?;
+        let dt = self.dt;
         let (b, i) = self.lane_mut(vehicle);
         if b.specs[i].sensing.is_some() != spec.sensing.is_some() {
             return Err(BatchError::Unsupported {
@@ -430,7 +446,7 @@ impl Batch {
         specs[i] = spec;
         // Every lane's parameters derived again (the others' to the same
         // bits), the flights kept; then lane `i` started afresh.
-        let fresh = Block::new(&specs);
+        let fresh = Block::new(&specs, dt);
         b.setup = fresh.setup;
         b.law = fresh.law;
         b.circle = fresh.circle;

@@ -19,7 +19,9 @@ use crate::environment::wind::Wind;
 use crate::math::lanes::{LANES, Lanes, M, V};
 use crate::math::real::{Mask, PerLane, Real};
 use crate::math::vector::{norm, up_component};
-use crate::sim::flight::{Book, Flight, Pilot, Setup, Steering, outputs_finite, seconds};
+use crate::sim::flight::{
+    Book, Everything, Flight, Pilot, Setup, Steering, outputs_finite, seconds,
+};
 use crate::sim::{Outcome, SensingRun, Status};
 use crate::trajectory::{Circle, Reference, Target, Trajectory, Yaw};
 
@@ -35,11 +37,13 @@ pub(crate) struct Block {
     pub circling: M,
     /// Each lane's own.
     pub specs: [VehicleSpec; LANES],
+    /// The step, s (the failures are scheduled in its ticks).
+    pub dt: f64,
 }
 
 impl Block {
-    /// A block of `specs` (1 to [`LANES`] of them).
-    pub(crate) fn new(specs: &[VehicleSpec]) -> Self {
+    /// A block of `specs` (1 to [`LANES`] of them), stepped at `dt` (s).
+    pub(crate) fn new(specs: &[VehicleSpec], dt: f64) -> Self {
         debug_assert!(!specs.is_empty() && specs.len() <= LANES);
         let specs: [VehicleSpec; LANES] =
             core::array::from_fn(|i| specs[i.min(specs.len() - 1)].clone());
@@ -67,9 +71,9 @@ impl Block {
             matches!(specs[i].trajectory, Trajectory::Circle(_))
         }));
         let initial: [State; LANES] = core::array::from_fn(|i| specs[i].initial);
-        let books = core::array::from_fn(|i| book(&specs[i], &environments[i], 0));
+        let books = core::array::from_fn(|i| book(&specs[i], &environments[i], 0, dt));
         let sensing = specs.iter().any(|s| s.sensing.is_some()).then(|| {
-            let lanes = core::array::from_fn(|i| sensing_lane(&specs[i], &initial[i]));
+            let lanes = core::array::from_fn(|i| sensing_lane(&specs[i], &initial[i], dt));
             let filler = lanes
                 .iter()
                 .flatten()
@@ -78,13 +82,17 @@ impl Block {
                 .expect("some lane senses");
             SensingRun::pack(lanes, &filler)
         });
+        let setup: Setup<V> = Lanes::pack(setups.each_ref());
+        let mut flight = Flight::new(Lanes::pack(initial.each_ref()), books, sensing);
+        flight.refresh();
         Self {
-            flight: Flight::new(Lanes::pack(initial.each_ref()), books, sensing),
-            setup: Lanes::pack(setups.each_ref()),
+            flight,
+            setup,
             law: Lanes::pack(laws.each_ref()),
             circle: Lanes::pack(circles.each_ref()),
             circling,
             specs,
+            dt,
         }
     }
 
@@ -95,11 +103,14 @@ impl Block {
         let f = &mut self.flight;
         f.state.place(i, state);
         f.voltages.place(i, &Vector4::zeros());
+        f.running.place(i, &Vector4::repeat(1.0));
+        f.effectiveness.place(i, &Vector4::repeat(1.0));
         f.wind_i.place(i, &Vector3::zeros());
         Lanes::repack(&mut f.acc, i, &crate::sim::Accumulator::new());
-        f.books[i] = book(spec, &spec.seeded_environment(), tick);
+        f.books[i] = book(spec, &spec.seeded_environment(), tick, self.dt);
+        f.refresh();
         if let Some(s) = &mut f.sensing {
-            s.reset_lane(i, sensing_lane(spec, state));
+            s.reset_lane(i, sensing_lane(spec, state, self.dt));
         }
     }
 
@@ -121,17 +132,21 @@ impl Block {
         let f = &self.flight;
         let mut book = f.books[i].clone();
         book.end = Some(book.tick);
+        let setup: Setup<f64> = Lanes::unpack(&self.setup, i);
         let mut one = Flight::<f64>::new(f.state.pick(i), [book], None);
         one.voltages = f.voltages.pick(i);
         one.health = f.health.pick(i);
+        one.running = f.running.pick(i);
+        one.effectiveness = f.effectiveness.pick(i);
+        one.refresh();
+        one.supply = f.supply.map(|s| s.pick(i));
         one.acc = Lanes::unpack(&f.acc, i);
         one.sensing = f.sensing.as_ref().and_then(|s| s.unpack(i));
-        let setup: Setup<f64> = Lanes::unpack(&self.setup, i);
         let mut pilot = Along {
             law: &Lanes::unpack(&self.law, i),
             trajectory: &self.specs[i].trajectory,
         };
-        one.tick(&setup, dt, &mut pilot);
+        one.tick::<Everything>(&setup, dt, &mut pilot);
         let state = one.state;
         let tick = one.books[0].tick;
         let mut summary = one.acc.finish(
@@ -141,6 +156,10 @@ impl Block {
             norm(&state.velocity_i),
         );
         summary.estimation = one.sensing.as_ref().map(SensingRun::summary);
+        summary.battery = one.books[0]
+            .battery
+            .as_ref()
+            .map(|(b, s)| crate::sim::BatterySummary::new(b, s, seconds(tick, dt)));
         Outcome {
             status: one.books[0].status,
             summary,
@@ -150,7 +169,12 @@ impl Block {
 }
 
 /// Lane bookkeeping of `spec` at tick `tick`.
-fn book(spec: &VehicleSpec, environment: &crate::environment::Environment, tick: u64) -> Book {
+fn book(
+    spec: &VehicleSpec,
+    environment: &crate::environment::Environment,
+    tick: u64,
+    dt: f64,
+) -> Book {
     let mut b = Book::new(
         None,
         spec.control_every,
@@ -158,13 +182,20 @@ fn book(spec: &VehicleSpec, environment: &crate::environment::Environment, tick:
         environment.disturbances().to_vec(),
     );
     b.tick = tick;
+    b.faults = crate::sim::faults::FaultSchedule::new(&spec.faults, dt);
+    b.battery = spec
+        .vehicle
+        .battery()
+        .map(|p| (*p, crate::vehicle::BatteryState::new(p)));
     b
 }
 
-/// Lane sensing of `spec` from `state`, when it has sensors.
+/// Lane sensing of `spec` from `state`, when it has sensors (its sensor
+/// failures scheduled in ticks of `dt`).
 fn sensing_lane(
     spec: &VehicleSpec,
     state: &State,
+    dt: f64,
 ) -> Option<(
     crate::sim::sensing::SensorLane,
     crate::estimation::Ekf,
@@ -172,6 +203,7 @@ fn sensing_lane(
 )> {
     let gravity = spec.environment.gravity();
     spec.seeded_sensing().map(|s| {
+        let s = s.with_outages(crate::sim::faults::Outage::of(&spec.faults, dt));
         let (lane, ekf) = s.lane(state, gravity);
         (lane, ekf, *state)
     })
@@ -185,9 +217,9 @@ struct Along<'a> {
 }
 
 impl Pilot<f64> for Along<'_> {
-    fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
+    fn steer(&mut self, _: bool, t: f64, sensed: &State, flight: &Flight<f64>) -> Steering<f64> {
         let target = Target::from(&self.trajectory.reference(t));
-        steer_cascade(self.law, &target, sensed)
+        steer_cascade(self.law, &target, sensed, flight.supply)
     }
 }
 
@@ -197,8 +229,9 @@ fn steer_cascade<T: Real>(
     law: &CascadeLaw<T>,
     target: &Target<T>,
     sensed: &State<T>,
+    supply: Option<T>,
 ) -> Steering<T> {
-    let o = law.compute(target, sensed);
+    let o = law.compute(target, sensed, supply);
     Steering {
         voltages: o.voltages,
         saturated: o.saturated,
@@ -249,7 +282,7 @@ pub(crate) trait Build {
         lanes: M,
         ticks: &[u64],
         state: &State<V>,
-        voltages: &Vector4<V>,
+        effectiveness: Option<&Vector4<V>>,
         plant: &Plant<V>,
         exogenous: Option<(&Exogenous<V>, M)>,
     );
@@ -276,11 +309,11 @@ impl<B: Build> Pilot<V> for Commanded<'_, B> {
         lanes: M,
         ticks: &[u64],
         state: &State<V>,
-        voltages: &Vector4<V>,
+        effectiveness: Option<&Vector4<V>>,
         plant: &Plant<V>,
         exogenous: Option<(&Exogenous<V>, M)>,
     ) {
-        B::sense(sensing, lanes, ticks, state, voltages, plant, exogenous);
+        B::sense(sensing, lanes, ticks, state, effectiveness, plant, exogenous);
     }
 
     #[inline(always)]
@@ -289,7 +322,7 @@ impl<B: Build> Pilot<V> for Commanded<'_, B> {
     }
 
     #[inline(always)]
-    fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, _: &Flight<V>) -> Steering<V> {
+    fn steer(&mut self, lanes: M, t: V, sensed: &State<V>, flight: &Flight<V>) -> Steering<V> {
         let target = match self.command {
             Command::Trajectories => {
                 let mut target = circle_target(Some((self.circle, self.circling)), t);
@@ -313,7 +346,7 @@ impl<B: Build> Pilot<V> for Commanded<'_, B> {
             }
             Command::Voltages(given) => return voltage_steering(Command::lanes(given, self.k)),
         };
-        steer_cascade(self.law, &target, sensed)
+        steer_cascade(self.law, &target, sensed, flight.supply)
     }
 }
 
@@ -383,6 +416,7 @@ pub(crate) fn step<B: Build>(block: &mut Block, k: usize, dt: f64, command: Comm
         circle,
         circling,
         specs,
+        ..
     } = block;
     let mut pilot = Commanded {
         law,
@@ -393,5 +427,6 @@ pub(crate) fn step<B: Build>(block: &mut Block, k: usize, dt: f64, command: Comm
         k,
         build: PhantomData::<B>,
     };
-    flight.tick(setup, dt, &mut pilot);
+    // Every extra in every block: one copy of the flight per build.
+    flight.tick::<Everything>(setup, dt, &mut pilot);
 }

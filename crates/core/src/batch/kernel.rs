@@ -120,11 +120,11 @@ macro_rules! build {
                 lanes: M,
                 ticks: &[u64],
                 state: &State<V>,
-                voltages: &Vector4<V>,
+                effectiveness: Option<&Vector4<V>>,
                 plant: &Plant<V>,
                 exogenous: Option<(&Exogenous<V>, M)>,
             ) {
-                sensing.update_in(lanes, ticks, state, voltages, plant, exogenous);
+                sensing.update_in(lanes, ticks, state, effectiveness, plant, exogenous);
             }
 
             /// This build, for [`Steps::work`].
@@ -137,7 +137,7 @@ macro_rules! build {
                     lanes: M,
                     ticks: &[u64],
                     state: &State<V>,
-                    voltages: &Vector4<V>,
+                    effectiveness: Option<&Vector4<V>>,
                     plant: &Plant<V>,
                     exogenous: Option<(&Exogenous<V>, M)>,
                 ) {
@@ -145,7 +145,7 @@ macro_rules! build {
                     // SAFETY: `This` is used only by `steps`, which runs
                     // only where the CPU has the build's features.
                     unsafe {
-                        sense(sensing, lanes, ticks, state, voltages, plant, exogenous)
+                        sense(sensing, lanes, ticks, state, effectiveness, plant, exogenous)
                     }
                 }
             }

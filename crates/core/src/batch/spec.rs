@@ -5,7 +5,7 @@ use crate::control::{Cascade, CascadeConfig};
 use crate::dynamics::State;
 use crate::environment::Environment;
 use crate::params::ParamError;
-use crate::sim::{Controller, Sensing, Simulation};
+use crate::sim::{Controller, Fault, Sensing, Simulation};
 use crate::time::Clock;
 use crate::trajectory::Trajectory;
 use crate::vehicle::Vehicle;
@@ -59,6 +59,9 @@ pub struct VehicleSpec {
     /// Sensors and estimator (scheduled in steps of the batch's `dt`);
     /// `None`: the controller reads the true state.
     pub sensing: Option<Sensing>,
+    /// The failures scheduled (`sim/faults.rs`; the sensors' are in
+    /// `sensing` too, in its ticks).
+    pub faults: Vec<Fault>,
 }
 
 impl VehicleSpec {
@@ -85,6 +88,7 @@ impl VehicleSpec {
             divergence_distance: simulation.divergence_distance(),
             control_every: simulation.clock().control_every(),
             sensing: simulation.sensing().map(|s| s.with_seed(seed)),
+            faults: simulation.faults().to_vec(),
         })
     }
 
@@ -120,6 +124,7 @@ impl VehicleSpec {
             clock,
             self.divergence_distance,
             self.seeded_sensing(),
-        )
+        )?
+        .with_faults(self.faults.clone())
     }
 }

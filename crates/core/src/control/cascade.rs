@@ -2,7 +2,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 
-use super::actuator::motor_voltages;
+use super::actuator::Actuator;
 use super::attitude::error_of;
 use super::{
     Allocation, AttitudeError, Gains, Mixer, Tilt, acceleration_command, attitude_torque,
@@ -97,8 +97,7 @@ impl Cascade {
             law: CascadeLaw {
                 position_gains: config.position_gains,
                 attitude_gains: config.attitude_gains,
-                tk: motor.time_constant() * config.motor_gain,
-                inverse_idle: 1.0 / motor.idle_speed(),
+                actuator: Actuator::new(motor, config.motor_gain),
                 mass: vehicle.mass(),
                 gravity: environment.gravity(),
                 inertia: *vehicle.inertia(),
@@ -126,7 +125,23 @@ impl Cascade {
     #[inline]
     pub fn compute(&self, reference: &Reference, state: &State) -> ControlOutput {
         self.law
-            .compute(&Target::from(reference), state)
+            .compute(&Target::from(reference), state, None)
+            .output(reference)
+    }
+
+    /// [`Cascade::compute`] with the motors seeing `supply = V/V_ref` of
+    /// their reference voltage (a battery's measured voltage over the one
+    /// the motor's figures hold at): eq. (13) divides it out.
+    #[must_use]
+    #[inline]
+    pub fn compute_supplied(
+        &self,
+        reference: &Reference,
+        state: &State,
+        supply: f64,
+    ) -> ControlOutput {
+        self.law
+            .compute(&Target::from(reference), state, Some(supply))
             .output(reference)
     }
 }
@@ -172,10 +187,8 @@ impl CascadeOutput<f64> {
 pub(crate) struct CascadeLaw<T: Real> {
     position_gains: Gains<T>,
     attitude_gains: Gains<T>,
-    /// `t_c k_m` of eq. (13).
-    tk: T,
-    /// `1/Ω_idle`.
-    inverse_idle: T,
+    /// Eq. (13) for the vehicle's motor.
+    actuator: Actuator<T>,
     mass: T,
     gravity: T,
     inertia: Vector3<T>,
@@ -187,8 +200,7 @@ pub(crate) struct CascadeLaw<T: Real> {
 lanes_fields!(CascadeLaw {
     position_gains,
     attitude_gains,
-    tk,
-    inverse_idle,
+    actuator,
     mass,
     gravity,
     inertia,
@@ -229,10 +241,16 @@ pub(crate) struct CascadeOutput<T: Real> {
 }
 
 impl<T: Real> CascadeLaw<T> {
-    /// The cascade for each lane's `target` from its sensed `state`.
+    /// The cascade for each lane's `target` from its sensed `state`, the
+    /// motors seeing `supply` of their reference voltage (`None`: all).
     #[must_use]
     #[inline(always)]
-    pub(crate) fn compute(&self, target: &Target<T>, state: &State<T>) -> CascadeOutput<T> {
+    pub(crate) fn compute(
+        &self,
+        target: &Target<T>,
+        state: &State<T>,
+        supply: Option<T>,
+    ) -> CascadeOutput<T> {
         let zero = T::splat(0.0);
         let zero3 = Vector3::new(zero, zero, zero);
         let tracks = target.path | target.velocity_only;
@@ -271,12 +289,9 @@ impl<T: Real> CascadeLaw<T> {
             thrust: thrust_d,
             torque_b: torque_d,
         });
-        let voltages = motor_voltages(
-            self.tk,
-            self.inverse_idle,
-            &state.rotor_speeds,
-            &mixed.rotor_speeds_d,
-        );
+        let voltages =
+            self.actuator
+                .commands(&state.rotor_speeds, &mixed.rotor_speeds_d, supply);
         CascadeOutput {
             acceleration_d,
             tilt,

@@ -4,6 +4,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use super::drive::Drive;
 use super::integrator::VectorField;
 use super::plant::Plant;
 use super::state::{State, StateDot};
@@ -40,7 +41,8 @@ impl<T: Real> Plant<T> {
     /// - eq. (5): `I ω̇ = −ω × Iω + τ` (the paper prints `α̈` for `ω̇`);
     /// - kinematics `q̇ = ½ q ⊗ (0, ω)` (the paper's `ȧ = ω` holds only about
     ///   a fixed axis);
-    /// - eq. (6): `t_c Ω̇ = Ω_idle U − Ω`;
+    /// - eq. (6): `t_c Ω̇ = Ω_idle U − Ω` (or the vehicle's thrust curve:
+    ///   [`Plant::drive`]);
     ///
     /// (divisions by `m` and `t_c` as products with the reciprocals the
     /// [`Plant`] holds);
@@ -58,30 +60,47 @@ impl<T: Real> Plant<T> {
         voltages: &Vector4<T>,
         exogenous: Option<(&Exogenous<T>, T::Mask)>,
     ) -> StateDot<T> {
-        self.derivative_loaded(state, voltages, exogenous, true)
+        let drive = self.drive(voltages, &state.rotor_speeds, None);
+        self.derivative_loaded(state, &drive, None, exogenous, true)
     }
 
-    /// [`Plant::derivative`], told whether any lane's `exogenous.loads` may
-    /// be non-zero: where none is (`loaded` false, e.g. wind and drag
-    /// without disturbances), resolving them (two rotations per RK4 stage)
-    /// is skipped. The same bits either way: zero loads resolve to `+0`.
+    /// [`Plant::derivative`] with the motors driven by `drive`, each
+    /// rotor's thrust and drag torque weighed by its share `effectiveness`
+    /// when given (a damaged rotor, `sim/faults.rs`).
+    #[must_use]
+    #[inline(always)]
+    pub fn derivative_driven(
+        &self,
+        state: &State<T>,
+        drive: &Drive<T>,
+        effectiveness: Option<&Vector4<T>>,
+        exogenous: Option<(&Exogenous<T>, T::Mask)>,
+    ) -> StateDot<T> {
+        self.derivative_loaded(state, drive, effectiveness, exogenous, true)
+    }
+
+    /// [`Plant::derivative_driven`], told whether any lane's
+    /// `exogenous.loads` may be non-zero: where none is (`loaded` false,
+    /// e.g. wind and drag without disturbances), resolving them (two
+    /// rotations per RK4 stage) is skipped. The same bits either way: zero
+    /// loads resolve to `+0`. Eq. (3) weighs the rotors by `effectiveness`
+    /// when given (a share of 1 weighs exactly: `x · 1 = x`).
     #[must_use]
     #[inline(always)]
     pub(crate) fn derivative_loaded(
         &self,
         state: &State<T>,
-        voltages: &Vector4<T>,
+        drive: &Drive<T>,
+        effectiveness: Option<&Vector4<T>>,
         exogenous: Option<(&Exogenous<T>, T::Mask)>,
         loaded: bool,
     ) -> StateDot<T> {
         let speeds = &state.rotor_speeds;
-        let wrench = rotor_wrench(
-            self.k,
-            self.k_ly,
-            self.k_lx,
-            self.b,
-            &speeds.component_mul(speeds),
-        );
+        let mut squares = speeds.component_mul(speeds);
+        if let Some(e) = effectiveness {
+            squares = squares.component_mul(e);
+        }
+        let wrench = rotor_wrench(self.k, self.k_ly, self.k_lx, self.b, &squares);
         let q = &state.attitude_ib;
         // R(q) (0, 0, F): F times the body z axis, the third column of R(q).
         let (qw, qx, qy, qz) = crate::math::vector::parts(q.as_ref());
@@ -109,9 +128,8 @@ impl<T: Real> Plant<T> {
             qd.coords.z * half,
         );
 
-        let rotor_accelerations = crate::math::real::matrix(|i, _| {
-            (self.idle * voltages[i] - speeds[i]) * self.inverse_time_constant
-        });
+        let rotor_accelerations =
+            crate::math::real::matrix(|i, _| (drive.target[i] - speeds[i]) * drive.rate[i]);
 
         if let Some((x, on)) = exogenous
             && crate::math::Mask::any(on)
@@ -151,10 +169,13 @@ impl<T: Real> Plant<T> {
 }
 
 /// The plant with its inputs held over a step, as the integrator reads it
-/// ([`Plant::derivative`], inlined into each RK4 stage).
+/// ([`Plant::derivative_loaded`], inlined into each RK4 stage).
 pub(crate) struct Held<'a, T: Real> {
     pub plant: &'a Plant<T>,
-    pub voltages: &'a Vector4<T>,
+    pub drive: &'a Drive<T>,
+    /// Each rotor's share of thrust (1: intact; weighing by it is exact),
+    /// or `None`: eq. (3) as printed (the paper's tick).
+    pub effectiveness: Option<&'a Vector4<T>>,
     pub exogenous: Option<(&'a Exogenous<T>, T::Mask)>,
     /// Whether any lane has loads ([`Plant::derivative_loaded`]).
     pub loaded: bool,
@@ -163,8 +184,13 @@ pub(crate) struct Held<'a, T: Real> {
 impl<T: Real> VectorField<State<T>> for Held<'_, T> {
     #[inline(always)]
     fn at(&mut self, x: &State<T>) -> StateDot<T> {
-        self.plant
-            .derivative_loaded(x, self.voltages, self.exogenous, self.loaded)
+        self.plant.derivative_loaded(
+            x,
+            self.drive,
+            self.effectiveness,
+            self.exogenous,
+            self.loaded,
+        )
     }
 }
 

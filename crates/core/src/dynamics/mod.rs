@@ -5,6 +5,7 @@
 mod aero;
 mod contact;
 mod derivative;
+mod drive;
 mod integrator;
 mod plant;
 mod state;
@@ -16,6 +17,7 @@ pub use crate::vehicle::Aero;
 pub use contact::Contact;
 pub(crate) use derivative::Held;
 pub use derivative::{Exogenous, Input, derivative, derivative_with};
+pub use drive::Drive;
 pub use integrator::{OdeState, VectorField, rk4, rk4_step};
 pub use plant::Plant;
 pub use state::{State, StateDot};

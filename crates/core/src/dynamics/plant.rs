@@ -49,9 +49,15 @@ pub struct Plant<T: Real = f64> {
     /// `lx`, `ly`, m (the rotor hubs, for the rotor drag).
     pub(crate) lx: T,
     pub(crate) ly: T,
-    /// `Ω_idle`, rad/s, and `1/t_c`, 1/s (eq. 6).
+    /// The motors ([`crate::vehicle::MotorLaw`]): `Ω_idle`, rad/s, of eq.
+    /// (6); the lanes whose motor is a thrust curve instead, and its
+    /// `s = a/k`, (rad/s)²; `1/τ` rising and falling, 1/s (`1/t_c` both for
+    /// eq. 6).
     pub(crate) idle: T,
-    pub(crate) inverse_time_constant: T,
+    pub(crate) curve: T::Mask,
+    pub(crate) squares: Vector3<T>,
+    pub(crate) inverse_rise: T,
+    pub(crate) inverse_fall: T,
     /// Whether the vehicle has aerodynamic loads, and their coefficients
     /// ([`crate::vehicle::Aero`]); each optional term with its own mask.
     pub(crate) aero: T::Mask,
@@ -79,7 +85,10 @@ lanes_fields!(Plant {
     lx,
     ly,
     idle,
-    inverse_time_constant,
+    curve,
+    squares,
+    inverse_rise,
+    inverse_fall,
     aero,
     body_drag_linear,
     body_drag_quadratic,
@@ -121,7 +130,12 @@ impl Plant {
             lx: r.lx(),
             ly: r.ly(),
             idle: motor.idle_speed(),
-            inverse_time_constant: 1.0 / motor.time_constant(),
+            curve: motor.thrust_curve().is_some(),
+            squares: motor
+                .thrust_curve()
+                .map_or_else(Vector3::zeros, |c| Vector3::from(c.squares())),
+            inverse_rise: 1.0 / motor.rise_time_constant(),
+            inverse_fall: 1.0 / motor.fall_time_constant(),
             aero: aero.is_some(),
             body_drag_linear: a.body_drag_linear,
             body_drag_quadratic: a.body_drag_quadratic,
@@ -147,6 +161,12 @@ impl<T: Real> Plant<T> {
     #[must_use]
     pub fn gravity(&self) -> T {
         self.gravity
+    }
+
+    /// `b`, N·m/(rad/s)².
+    #[must_use]
+    pub(crate) fn drag_coefficient(&self) -> T {
+        self.b
     }
 
     /// Whether some lane has aerodynamic loads.

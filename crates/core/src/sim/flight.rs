@@ -3,8 +3,12 @@
 //!
 //! Per tick, in each lane that has not ended:
 //!
+//! 0. the failures due at this tick (`faults.rs`: a motor stopped or
+//!    damaged, a battery cell failed);
 //! 1. the wind at the tick's start and the loads over the step (held over
-//!    it, as the voltages are);
+//!    it, as the voltages are); the battery loaded by the motors' power
+//!    (`vehicle/battery.rs`): its voltage, held over the step, and the stop
+//!    check of an empty battery;
 //! 2. the sensors and the estimator (`sensing.rs`);
 //! 3. on control ticks: the controller ([`Pilot::steer`]) on the estimate
 //!    (or the true state), its voltages clamped to `[0, 1]` (a voltage the
@@ -15,10 +19,11 @@
 //! 4. the state's envelope into the statistics;
 //! 5. the sample ([`Pilot::show`]) on log ticks and at the lane's last tick
 //!    (its end tick, or the tick a stop check failed);
-//! 6. RK4 of the plant with the voltages and the world's loads held, the
-//!    turbulence advanced, the ground contact (touchdowns, crashes), and the
-//!    finiteness check: a lane whose step goes non-finite ends at its last
-//!    finite state.
+//! 6. the motors' drive from the commands and the supply
+//!    ([`Plant::drive`]), RK4 of the plant with it and the world's loads
+//!    held, the battery discharged over the step, the turbulence advanced,
+//!    the ground contact (touchdowns, crashes), and the finiteness check: a
+//!    lane whose step goes non-finite ends at its last finite state.
 //!
 //! Branches are masks: a lane takes its own path, and the `f64` flight
 //! skips what its vehicle does not have. The per-vehicle work that does not
@@ -29,14 +34,40 @@
 use nalgebra::{Vector3, Vector4};
 
 use super::Status;
+use super::faults::FaultSchedule;
 use super::sensing::SensingRun;
 use super::summary::Accumulator;
 use crate::dynamics::{Exogenous, Held, Plant, State, rk4};
+use crate::vehicle::{Battery, BatteryState};
 use crate::environment::wind::Wind;
 use crate::environment::{Disturbance, Ground, Loads};
 use crate::math::lanes::lanes_fields;
 use crate::math::real::{Mask, PerLane, Real, choose, select};
 use crate::math::vector::{max_component, norm, norm_squared, up_component};
+
+/// What a flight's tick computes beyond the paper's plant and cascade:
+/// [`Paper`] nothing (the paper's DC motors at their reference voltage, no
+/// failures), [`Everything`] the thrust curves, batteries and failures.
+/// The tick is compiled once for each, so the paper's step pays nothing for
+/// what it does not have ([`Flight::plain`] picks).
+pub(crate) trait Extras {
+    /// Whether the tick computes them.
+    const ON: bool;
+}
+
+/// The paper's vehicle alone.
+pub(crate) struct Paper;
+
+impl Extras for Paper {
+    const ON: bool = false;
+}
+
+/// Thrust curves, batteries and failures.
+pub(crate) struct Everything;
+
+impl Extras for Everything {
+    const ON: bool = true;
+}
 
 /// What one vehicle of a flight keeps that is not a number of the lanes:
 /// its clock, its status, its wind (with the turbulence's random stream)
@@ -57,10 +88,14 @@ pub(crate) struct Book {
     pub wind: Option<Wind>,
     /// The external disturbances.
     pub disturbances: Vec<Disturbance>,
+    /// The motors' and the battery's failures, to come and done.
+    pub faults: FaultSchedule,
+    /// The battery and its state, when the vehicle has one.
+    pub battery: Option<(Battery, BatteryState)>,
 }
 
 impl Book {
-    /// At tick 0, flying, ending at `end`.
+    /// At tick 0, flying, ending at `end`, with no failures and no battery.
     pub(crate) fn new(
         end: Option<u64>,
         control_every: u64,
@@ -75,6 +110,8 @@ impl Book {
             control_every,
             wind,
             disturbances,
+            faults: FaultSchedule::new(&[], 1.0),
+            battery: None,
         }
     }
 }
@@ -145,11 +182,11 @@ pub(crate) trait Pilot<T: Real> {
         lanes: T::Mask,
         ticks: &[u64],
         state: &State<T>,
-        voltages: &Vector4<T>,
+        effectiveness: Option<&Vector4<T>>,
         plant: &Plant<T>,
         exogenous: Option<(&Exogenous<T>, T::Mask)>,
     ) {
-        sensing.update_in(lanes, ticks, state, voltages, plant, exogenous);
+        sensing.update_in(lanes, ticks, state, effectiveness, plant, exogenous);
     }
 }
 
@@ -163,6 +200,20 @@ pub(crate) struct Flight<T: Real> {
     pub voltages: Vector4<T>,
     /// Each rotor's health (1: healthy, 0: cut).
     pub health: Vector4<T>,
+    /// Each motor's power after the failures (1 running, 0 stopped), each
+    /// rotor's share of its thrust; whether some lane has a motor stopped,
+    /// a rotor damaged.
+    pub running: Vector4<T>,
+    pub effectiveness: Vector4<T>,
+    pub stopped: bool,
+    pub damaged: bool,
+    /// Whether some lane has failures scheduled, a battery (none: the tick
+    /// skips them).
+    pub faulty: bool,
+    pub powered: bool,
+    /// `V/V_ref` of the battery over this tick's step, where some lane has
+    /// a battery (1 in the lanes without).
+    pub supply: Option<T>,
     /// The wind at the vehicle at the tick's start, m/s, inertial (zero
     /// where not `windy`).
     pub wind_i: Vector3<T>,
@@ -182,16 +233,36 @@ impl<T: Real> Flight<T> {
         books: T::Each<Book>,
         sensing: Option<SensingRun<T>>,
     ) -> Self {
-        let zero = T::splat(0.0);
+        let (zero, one) = (T::splat(0.0), T::splat(1.0));
         Self {
             state,
             voltages: Vector4::new(zero, zero, zero, zero),
-            health: Vector4::new(T::splat(1.0), T::splat(1.0), T::splat(1.0), T::splat(1.0)),
+            health: Vector4::new(one, one, one, one),
+            running: Vector4::new(one, one, one, one),
+            effectiveness: Vector4::new(one, one, one, one),
+            stopped: false,
+            damaged: false,
+            faulty: false,
+            powered: false,
+            supply: None,
             wind_i: Vector3::new(zero, zero, zero),
             windy: T::Mask::splat(false),
             acc: Accumulator::new(),
             sensing,
             books,
+        }
+    }
+
+    /// The flags of what the lanes' books hold: failures, batteries, and
+    /// the motors they have stopped or damaged (after a lane is reset).
+    pub(crate) fn refresh(&mut self) {
+        let books = self.books.as_ref();
+        self.faulty = books.iter().any(|b| !b.faults.is_empty());
+        self.powered = books.iter().any(|b| b.battery.is_some());
+        self.stopped = books.iter().any(|b| b.faults.stopped());
+        self.damaged = books.iter().any(|b| b.faults.damaged());
+        if !self.powered {
+            self.supply = None;
         }
     }
 
@@ -212,10 +283,22 @@ impl<T: Real> Flight<T> {
             .map(|s| select(s.on(), *s.estimates(), self.state))
     }
 
+    /// Whether the paper's tick flies every lane: DC motors (no thrust
+    /// curve), no battery, no failures scheduled.
+    pub(crate) fn plain(&self, setup: &Setup<T>) -> bool {
+        !(self.faulty || self.powered || self.stopped || self.damaged || setup.plant.curve.any())
+    }
+
     /// One tick of every lane that has not ended (see the module docs);
-    /// the lanes that ended at it.
+    /// the lanes that ended at it. `E`: what it computes beyond the paper
+    /// ([`Paper`] only where [`Flight::plain`]).
     #[inline(always)]
-    pub(crate) fn tick(&mut self, setup: &Setup<T>, dt: f64, pilot: &mut impl Pilot<T>) -> T::Mask {
+    pub(crate) fn tick<E: Extras>(
+        &mut self,
+        setup: &Setup<T>,
+        dt: f64,
+        pilot: &mut impl Pilot<T>,
+    ) -> T::Mask {
         let active = self.lanes(|b| !b.ended);
         if !active.any() {
             return active;
@@ -227,7 +310,12 @@ impl<T: Real> Flight<T> {
         };
         let t = T::from_fn(|i| seconds(ticks.as_ref()[i], dt));
 
-        // 1. Wind and loads, held over the step that starts here.
+        // 0. The failures due now.
+        if E::ON && self.faulty {
+            self.fail(active);
+        }
+
+        // 1. Wind and loads, held over the step that starts here; the battery.
         self.windy = self.lanes(|b| b.wind.is_some());
         let loaded = self.lanes(|b| !b.disturbances.is_empty());
         if self.windy.any() {
@@ -256,15 +344,20 @@ impl<T: Real> Flight<T> {
             }
         });
         let world = exogenous.as_ref().map(|x| (x, outside));
+        if E::ON && self.powered {
+            self.load_battery(setup, active, t);
+        }
 
         // 2. Sensors and estimator.
         if let Some(s) = &mut self.sensing {
+            // The accelerometer reads eq. (4), which the rotors' speeds and
+            // their shares of thrust give (not their commands).
             pilot.sense(
                 s,
                 active,
                 ticks.as_ref(),
                 &self.state,
-                &self.voltages,
+                (E::ON && self.damaged).then_some(&self.effectiveness),
                 &setup.plant,
                 world,
             );
@@ -338,10 +431,21 @@ impl<T: Real> Flight<T> {
         }
 
         // 6. The step.
-        let voltages = self.voltages;
+        let drive = if E::ON {
+            let mut drive = setup
+                .plant
+                .drive(&self.voltages, &self.state.rotor_speeds, self.supply);
+            if self.stopped {
+                drive.target = drive.target.component_mul(&self.running);
+            }
+            drive
+        } else {
+            setup.plant.drive_dc(&self.voltages)
+        };
         let held = Held {
             plant: &setup.plant,
-            voltages: &voltages,
+            drive: &drive,
+            effectiveness: E::ON.then_some(&self.effectiveness),
             exogenous: world,
             loaded: loaded.any(),
         };
@@ -384,6 +488,7 @@ impl<T: Real> Flight<T> {
         self.acc
             .rotate(commit, &self.state.rates_b, &next.rates_b, dt);
         self.state = choose(commit, next, self.state);
+        let powered = E::ON && self.powered;
         for (i, b) in self.books.as_mut().iter_mut().enumerate() {
             if bad.lane(i) {
                 b.status = Status::NonFinite {
@@ -392,9 +497,63 @@ impl<T: Real> Flight<T> {
                 b.ended = true;
             } else if commit.lane(i) {
                 b.tick += 1;
+                if powered && let Some((battery, state)) = &mut b.battery {
+                    state.advance(battery, dt);
+                }
             }
         }
         last | bad
+    }
+
+    /// Step 0: the motor and battery failures due at the tick of each lane
+    /// of `active` applied to its motors and its pack.
+    fn fail(&mut self, active: T::Mask) {
+        let mut changed = false;
+        for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+            if active.lane(i) && b.faults.apply(b.tick) {
+                changed = true;
+                self.running
+                    .place(i, &Vector4::from(b.faults.running));
+                self.effectiveness
+                    .place(i, &Vector4::from(b.faults.effectiveness));
+                if let Some((battery, state)) = &mut b.battery {
+                    state.cells = battery.cells().saturating_sub(b.faults.failed_cells);
+                }
+            }
+        }
+        if changed {
+            self.refresh();
+        }
+    }
+
+    /// Step 1's battery: each pack of `active` loaded by its motors' power
+    /// at the tick's start, `Σ eᵢ b Ωᵢ³ / η + P_av` (eq. 3's drag torque
+    /// times the speed), its `V/V_ref` held over the step; an empty pack
+    /// ends its lane (`Status::BatteryEmpty`).
+    fn load_battery(&mut self, setup: &Setup<T>, active: T::Mask, t: T) {
+        let mut supply = T::splat(1.0);
+        let speeds = &self.state.rotor_speeds;
+        for (i, b) in self.books.as_mut().iter_mut().enumerate() {
+            let Some((battery, state)) = &mut b.battery else {
+                continue;
+            };
+            if active.lane(i) {
+                let w: Vector4<f64> = speeds.pick(i);
+                let e: Vector4<f64> = self.effectiveness.pick(i);
+                let drag = setup.plant.drag_coefficient().lane(i);
+                let shaft: f64 = (0..4).map(|r| e[r] * drag * w[r] * w[r] * w[r]).sum();
+                state.load(battery, battery.electrical_power(shaft));
+                if state.empty && b.status.is_ok() {
+                    b.status = Status::BatteryEmpty {
+                        time: t.lane(i),
+                        voltage: state.voltage,
+                        soc: state.soc,
+                    };
+                }
+            }
+            supply.set_lane(i, state.ratio(battery));
+        }
+        self.supply = Some(supply);
     }
 }
 

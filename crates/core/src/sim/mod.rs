@@ -8,6 +8,7 @@
 //! there is one, projects the result.
 
 mod controller;
+pub(crate) mod faults;
 pub(crate) mod flight;
 mod run;
 pub(crate) mod sensing;
@@ -17,8 +18,10 @@ mod summary;
 /// Also reachable here: the clock lives in [`crate::time`], the bottom layer.
 pub use crate::time::Clock;
 pub use controller::{Controller, ControllerChoice};
+pub use faults::{FailingSensor, Fault, FaultKind, SensorFailure};
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Readings, Sensing, SensingRun};
 pub use stepper::Run;
 pub(crate) use summary::Accumulator;
+pub use summary::BatterySummary;
 pub use summary::Summary;

@@ -11,7 +11,9 @@ use crate::environment::Environment;
 use crate::params::{ParamError, positive};
 use crate::time::Clock;
 use crate::trajectory::{Reference, Trajectory};
-use crate::vehicle::Vehicle;
+use crate::vehicle::{BatteryState, Vehicle};
+
+use super::faults::{Fault, FaultKind};
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,11 +46,23 @@ pub enum Status {
         /// Tilt at contact, rad.
         tilt: f64,
     },
+    /// The battery was empty at the step starting at `time` (s): its
+    /// charge gone, its loaded voltage below `battery.empty_voltage` per
+    /// cell, or unable to deliver the motors' power at all; the run stopped
+    /// there ([`Battery`](crate::vehicle::Battery)).
+    BatteryEmpty {
+        /// s.
+        time: f64,
+        /// The pack's terminal voltage then, V.
+        voltage: f64,
+        /// Its state of charge then.
+        soc: f64,
+    },
 }
 
 impl Status {
     /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
-    /// `crashed`.
+    /// `crashed`, `battery_empty`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         match self {
@@ -56,6 +70,7 @@ impl Status {
             Self::NonFinite { .. } => "nonfinite",
             Self::Diverged { .. } => "diverged",
             Self::Crashed { .. } => "crashed",
+            Self::BatteryEmpty { .. } => "battery_empty",
         }
     }
 
@@ -88,6 +103,9 @@ pub struct Sample<'a> {
     /// The wind at the vehicle, held over this step, m/s, inertial; `None`
     /// when the run has no wind.
     pub wind_i: Option<Vector3<f64>>,
+    /// The battery over this step (its voltage, current, state of charge),
+    /// when the vehicle has one.
+    pub battery: Option<BatteryState>,
 }
 
 /// Sees every logged sample of a run (the log writer, a test, a plot).
@@ -144,6 +162,8 @@ pub struct Simulation {
     pub(super) clock: Clock,
     pub(super) divergence_distance: f64,
     pub(super) sensing: Option<Sensing>,
+    /// The failures scheduled.
+    pub(super) faults: Vec<Fault>,
     /// The plant of `vehicle` in `environment`, derived.
     pub(super) plant: Plant,
 }
@@ -183,7 +203,65 @@ impl Simulation {
             clock,
             divergence_distance,
             sensing,
+            faults: Vec::new(),
         })
+    }
+
+    /// With `faults` scheduled (`faults.rs`).
+    ///
+    /// # Errors
+    /// `fault` for a battery cell failure on a vehicle without a battery,
+    /// or a sensor failure of a sensor the simulation does not fly (every
+    /// sensor failure needs `sensing`; the position, barometer and
+    /// magnetometer failures, that sensor).
+    pub fn with_faults(mut self, faults: Vec<Fault>) -> Result<Self, ParamError> {
+        for f in &faults {
+            match f.kind() {
+                FaultKind::BatteryCell if self.vehicle.battery().is_none() => {
+                    return Err(ParamError::new(
+                        "fault",
+                        "a battery cell cannot fail: the vehicle has no battery ([vehicle.battery])",
+                    ));
+                }
+                FaultKind::Sensor { sensor, .. } => {
+                    let flies = self.sensing.as_ref().is_some_and(|s| {
+                        let c = s.sensors();
+                        match sensor {
+                            super::FailingSensor::Gyro | super::FailingSensor::Accelerometer => {
+                                true
+                            }
+                            super::FailingSensor::Position => c.position.is_some(),
+                            super::FailingSensor::Barometer => c.barometer.is_some(),
+                            super::FailingSensor::Magnetometer => c.magnetometer.is_some(),
+                        }
+                    });
+                    if !flies {
+                        return Err(ParamError::new(
+                            "fault",
+                            format!(
+                                "the {} cannot fail: the run does not fly it ([sensors]{})",
+                                sensor.name(),
+                                match sensor {
+                                    super::FailingSensor::Gyro
+                                    | super::FailingSensor::Accelerometer => String::new(),
+                                    s => format!(" with [sensors.{}]", s.name()),
+                                }
+                            ),
+                        ));
+                    }
+                }
+                _ => {}
+            }
+        }
+        self.faults = faults;
+        self.sensing = self.sensing.take().map(|s| self.with_outages(s));
+        Ok(self)
+    }
+
+    /// The failures scheduled.
+    #[must_use]
+    pub fn faults(&self) -> &[Fault] {
+        &self.faults
     }
 
     /// The plant's parameters.
@@ -275,8 +353,13 @@ impl Simulation {
             .map(|s| s.for_clock(&clock))
             .transpose()?;
         self.clock = clock;
-        self.sensing = sensing;
+        self.sensing = sensing.map(|s| self.with_outages(s));
         Ok(())
+    }
+
+    /// `sensing` with the sensor failures scheduled, on this clock.
+    fn with_outages(&self, sensing: Sensing) -> Sensing {
+        sensing.with_outages(super::faults::Outage::of(&self.faults, self.clock.dt()))
     }
 
     /// Replaces the divergence distance, m.
@@ -293,7 +376,8 @@ impl Simulation {
     /// # Errors
     /// As [`Simulation::new`]; the simulation is unchanged then.
     pub fn set_sensing(&mut self, sensing: Option<Sensing>) -> Result<(), ParamError> {
-        self.sensing = sensing.map(|s| s.for_clock(&self.clock)).transpose()?;
+        let sensing = sensing.map(|s| s.for_clock(&self.clock)).transpose()?;
+        self.sensing = sensing.map(|s| self.with_outages(s));
         Ok(())
     }
 

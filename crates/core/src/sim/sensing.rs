@@ -12,8 +12,9 @@ use std::collections::VecDeque;
 
 use nalgebra::{Vector3, Vector4};
 
+use super::faults::{FailingSensor, Outage, SensorFailure};
 use super::flight::every;
-use crate::dynamics::{Exogenous, Input, Plant, State};
+use crate::dynamics::{Drive, Exogenous, Input, Plant, State};
 use crate::environment::Environment;
 use crate::estimation::{Ekf, EstimatorConfig, ImuNoiseModel};
 use crate::math::lanes::{LANES, Lanes, V, lanes_fields};
@@ -35,6 +36,8 @@ pub struct Sensing {
     seed: u64,
     ticks: SensorTicks,
     dt: f64,
+    /// Scheduled sensor failures, in ticks (`faults.rs`).
+    outages: Vec<Outage>,
 }
 
 impl Sensing {
@@ -57,7 +60,15 @@ impl Sensing {
             seed,
             ticks,
             dt: clock.dt(),
+            outages: Vec::new(),
         })
+    }
+
+    /// The same sensing with these sensor failures (in ticks of its clock).
+    #[must_use]
+    pub(crate) fn with_outages(mut self, outages: Vec<Outage>) -> Self {
+        self.outages = outages;
+        self
     }
 
     /// The same sensing on the ticks of `clock`.
@@ -146,6 +157,7 @@ impl Sensing {
             config: self.clone(),
             gravity,
             readings: Readings::default(),
+            last_fix: None,
         };
         (lane, Ekf::new(initial, &self.estimator, noise, gravity))
     }
@@ -175,6 +187,8 @@ pub(crate) struct SensorLane {
     /// capacity).
     room: usize,
     readings: Readings,
+    /// The last position fix measured (what a frozen sensor repeats).
+    last_fix: Option<Vector3<f64>>,
 }
 
 /// The sensors' latest readings (for front ends that show them: MAVLink's
@@ -201,6 +215,17 @@ impl SensorLane {
             f.estimate_then += dp;
         }
     }
+
+    /// How `sensor` has failed at `tick`, if it has.
+    #[inline(always)]
+    fn failed(&self, sensor: FailingSensor, tick: u64) -> Option<SensorFailure> {
+        let o = &self.config.outages;
+        if o.is_empty() {
+            None
+        } else {
+            Outage::at(o, sensor, tick)
+        }
+    }
 }
 
 /// The sensors and the filter while a run flies: one vehicle (`f64`), or
@@ -218,14 +243,15 @@ pub struct SensingRun<T: Real = f64> {
 
 impl SensingRun {
     /// Senses the true `state` at `tick` and updates the estimate. `input`
-    /// is the input last applied (the plant derivative's acceleration is
-    /// taken at `state` with it, and with the wind and loads `exogenous`
-    /// when the run has them, so the accelerometer feels drag and pushes).
+    /// is the input last applied; the accelerometer reads the plant
+    /// derivative's acceleration at `state` (eq. 4 takes the thrust from the
+    /// rotor speeds, so the input does not change it), with the wind and
+    /// loads `exogenous` when the run has them, so it feels drag and pushes.
     pub fn update(
         &mut self,
         tick: u64,
         state: &State,
-        input: &Input,
+        _input: &Input,
         vehicle: &Vehicle,
         environment: &Environment,
         exogenous: Option<&Exogenous>,
@@ -235,7 +261,7 @@ impl SensingRun {
             true,
             &[tick],
             state,
-            &input.voltages,
+            None,
             &plant,
             exogenous.map(|x| (x, true)),
         );
@@ -354,15 +380,17 @@ impl<T: Real> SensingRun<T> {
     }
 
     /// [`SensingRun::update`] in the lanes `m`, lane `i` at tick `ticks[i]`,
-    /// `voltages` the input last applied, the plant and the world's loads as
-    /// the step's.
+    /// each rotor's share of thrust `effectiveness` (when a fault damaged
+    /// one), the plant and the world's loads as the step's. A failed sensor (`faults.rs`) reports its last reading when
+    /// frozen and nothing when it dropped out (the IMU then gives the
+    /// filter no prediction).
     #[inline(always)]
     pub(crate) fn update_in(
         &mut self,
         m: T::Mask,
         ticks: &[u64],
         state: &State<T>,
-        voltages: &Vector4<T>,
+        effectiveness: Option<&Vector4<T>>,
         plant: &Plant<T>,
         exogenous: Option<(&Exogenous<T>, T::Mask)>,
     ) {
@@ -372,31 +400,51 @@ impl<T: Real> SensingRun<T> {
         }
         let lanes = self.lanes.as_mut();
         // The IMU, and the prediction.
-        let imu = due::<T>(on, lanes, ticks, |t| t.imu_every) & T::Mask::from_fn(|i| ticks[i] > 0);
+        let mut imu =
+            due::<T>(on, lanes, ticks, |t| t.imu_every) & T::Mask::from_fn(|i| ticks[i] > 0);
         if imu.any() {
-            let a_i = plant.derivative(state, voltages, exogenous).acceleration_i;
+            // Eq. (4) reads the rotors' speeds, not their commands.
+            let idle = Drive::idle(plant);
+            let a_i = plant
+                .derivative_driven(state, &idle, effectiveness, exogenous)
+                .acceleration_i;
             let zero = T::splat(0.0);
             let mut gyro = Vector3::new(zero, zero, zero);
             let mut accelerometer = gyro;
             let mut dt = zero;
+            let mut dropped = 0_u64;
             for (i, lane) in lanes.iter_mut().enumerate() {
                 if let Some(l) = lane
                     && imu.lane(i)
                 {
                     let truth: State = state.pick(i);
-                    let w = l.gyro.measure(&truth.rates_b);
+                    let tick = ticks[i];
+                    let failed = l.failed(FailingSensor::Gyro, tick);
+                    let w = reading(failed, l.readings.gyro_b, || {
+                        l.gyro.measure(&truth.rates_b)
+                    });
+                    let failed = l.failed(FailingSensor::Accelerometer, tick);
+                    let gravity = l.gravity;
+                    let f = reading(failed, l.readings.specific_force_b, || {
+                        l.accelerometer
+                            .measure(&truth.attitude_ib, &a_i.pick(i), gravity)
+                    });
+                    let (Some(w), Some(f)) = (w, f) else {
+                        dropped |= 1 << i;
+                        continue;
+                    };
                     gyro.place(i, &w);
-                    let f = l
-                        .accelerometer
-                        .measure(&truth.attitude_ib, &a_i.pick(i), l.gravity);
                     accelerometer.place(i, &f);
                     l.readings.gyro_b = Some(w);
                     l.readings.specific_force_b = Some(f);
-                    l.readings.imu_tick = ticks[i];
+                    l.readings.imu_tick = tick;
                     dt.place(i, &(l.config.ticks.imu_every as f64 * l.config.dt));
                 }
             }
-            self.ekf.predict_in(imu, &gyro, &accelerometer, dt);
+            imu = imu & T::Mask::from_fn(|i| dropped & (1 << i) == 0);
+            if imu.any() {
+                self.ekf.predict_in(imu, &gyro, &accelerometer, dt);
+            }
         }
         // Position fixes: measured on their ticks, fused `latency` later.
         let fixes = due::<T>(on, lanes, ticks, |t| t.position_every);
@@ -404,13 +452,23 @@ impl<T: Real> SensingRun<T> {
             for (i, lane) in lanes.iter_mut().enumerate() {
                 if let Some(l) = lane
                     && fixes.lane(i)
-                    && let Some(sensor) = l.position.as_mut()
+                    && l.position.is_some()
                     && l.in_flight.len() < l.room
                 {
                     let truth: State = state.pick(i);
+                    let failed = l.failed(FailingSensor::Position, ticks[i]);
+                    let last = l.last_fix;
+                    let Some(sensor) = l.position.as_mut() else {
+                        continue;
+                    };
+                    let Some(measured) = reading(failed, last, || sensor.measure(&truth.position_i))
+                    else {
+                        continue;
+                    };
+                    l.last_fix = Some(measured);
                     l.in_flight.push_back(Fix {
                         due: ticks[i] + l.config.ticks.position_latency,
-                        measured: sensor.measure(&truth.position_i),
+                        measured,
                         estimate_then: self.ekf.position_i.pick(i),
                     });
                 }
@@ -451,44 +509,86 @@ impl<T: Real> SensingRun<T> {
             shift(lanes, arrived, &dp);
         }
         // Barometer and magnetometer, on their ticks.
-        let baro = due::<T>(on, lanes, ticks, |t| t.barometer_every);
+        let mut baro = due::<T>(on, lanes, ticks, |t| t.barometer_every);
         if baro.any() {
             let (mut z, mut std) = (T::splat(0.0), T::splat(0.0));
+            let mut dropped = 0_u64;
             for (i, lane) in lanes.iter_mut().enumerate() {
                 if let Some(l) = lane
                     && baro.lane(i)
-                    && let (Some(sensor), Some(b)) =
-                        (l.barometer.as_mut(), l.config.sensors.barometer)
+                    && let Some(b) = l.config.sensors.barometer
                 {
-                    let zi = sensor.measure(state.position_i.z.pick(i));
+                    let failed = l.failed(FailingSensor::Barometer, ticks[i]);
+                    let last = l.readings.barometer_z;
+                    let Some(sensor) = l.barometer.as_mut() else {
+                        continue;
+                    };
+                    let Some(zi) = reading(failed, last, || {
+                        sensor.measure(state.position_i.z.pick(i))
+                    }) else {
+                        dropped |= 1 << i;
+                        continue;
+                    };
                     l.readings.barometer_z = Some(zi);
                     z.place(i, &zi);
                     std.place(i, &b.noise_std);
                 }
             }
-            let dp = self.ekf.fuse_altitude_in(baro, z, std);
-            shift(lanes, baro, &dp);
+            baro = baro & T::Mask::from_fn(|i| dropped & (1 << i) == 0);
+            if baro.any() {
+                let dp = self.ekf.fuse_altitude_in(baro, z, std);
+                shift(lanes, baro, &dp);
+            }
         }
-        let compass = due::<T>(on, lanes, ticks, |t| t.magnetometer_every);
+        let mut compass = due::<T>(on, lanes, ticks, |t| t.magnetometer_every);
         if compass.any() {
             let (mut psi, mut std) = (T::splat(0.0), T::splat(0.0));
+            let mut dropped = 0_u64;
             for (i, lane) in lanes.iter_mut().enumerate() {
                 if let Some(l) = lane
                     && compass.lane(i)
-                    && let (Some(sensor), Some(mag)) =
-                        (l.magnetometer.as_mut(), l.config.sensors.magnetometer)
+                    && let Some(mag) = l.config.sensors.magnetometer
                 {
-                    let heading = sensor.measure(&state.attitude_ib.pick(i));
+                    let failed = l.failed(FailingSensor::Magnetometer, ticks[i]);
+                    let last = l.readings.heading;
+                    let Some(sensor) = l.magnetometer.as_mut() else {
+                        continue;
+                    };
+                    let Some(heading) = reading(failed, last, || {
+                        sensor.measure(&state.attitude_ib.pick(i))
+                    }) else {
+                        dropped |= 1 << i;
+                        continue;
+                    };
                     l.readings.heading = Some(heading);
                     psi.place(i, &heading);
                     std.place(i, &mag.heading_std);
                 }
             }
-            let dp = self.ekf.fuse_heading_in(compass, psi, std);
-            shift(lanes, compass, &dp);
+            compass = compass & T::Mask::from_fn(|i| dropped & (1 << i) == 0);
+            if compass.any() {
+                let dp = self.ekf.fuse_heading_in(compass, psi, std);
+                shift(lanes, compass, &dp);
+            }
         }
         self.estimate = select(on, self.ekf.state(state.rotor_speeds), self.estimate);
         self.stats.add(on, state, &self.estimate);
+    }
+}
+
+/// A reading `measure()` gives, or what a sensor that has `failed`
+/// reports instead: its `last` reading when frozen (a fresh one until it
+/// has one), nothing when it dropped out.
+#[inline(always)]
+fn reading<X: Copy>(
+    failed: Option<SensorFailure>,
+    last: Option<X>,
+    measure: impl FnOnce() -> X,
+) -> Option<X> {
+    match failed {
+        None => Some(measure()),
+        Some(SensorFailure::Dropout) => None,
+        Some(SensorFailure::Freeze) => last.or_else(|| Some(measure())),
     }
 }
 

@@ -7,9 +7,14 @@ use std::sync::OnceLock;
 use nalgebra::{Vector3, Vector4};
 
 use super::Controller;
-use super::flight::{Book, Flight, Pilot, Setup, Steering, every, outputs_finite};
+use super::faults::FaultSchedule;
+use super::flight::{
+    Book, Everything, Flight, Paper, Pilot, Setup, Steering, every, outputs_finite,
+};
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::sensing::SensingRun;
+use super::summary::BatterySummary;
+use crate::vehicle::BatteryState;
 use crate::control::{CascadeConfig, CascadeOutput, ControlOutput};
 use crate::dynamics::State;
 use crate::environment::wind::{Wind, WindConfig};
@@ -24,8 +29,8 @@ use crate::trajectory::{Reference, Target, Trajectory};
 /// tick on. Stepping it to its end gives exactly [`Simulation::run`]'s
 /// samples and outcome, bit for bit (that function is this loop).
 ///
-/// Per tick, as [`Simulation::run`] documents: the wind and loads at the
-/// tick's start; the sensors and estimator; on control ticks the reference,
+/// Per tick, as [`Simulation::run`] documents: the failures due; the wind
+/// and loads at the tick's start; the battery; the sensors and estimator; on control ticks the reference,
 /// the controller (its voltages clamped to `[0, 1]` and scaled by the
 /// rotors' health, [`Run::set_rotor_health`]) and the stop checks (a
 /// non-finite controller output, the divergence); the sample to the
@@ -40,6 +45,8 @@ pub struct Run {
     reference: Reference,
     signals: Signals,
     control: OnceLock<ControlOutput>,
+    /// Whether the paper's tick flies it ([`Flight::plain`]).
+    plain: bool,
 }
 
 /// The controller's signals of the last control step, as it gave them.
@@ -74,13 +81,15 @@ struct Flyer<'a, O: Observer> {
 
 impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     #[inline(always)]
-    fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
+    fn steer(&mut self, _: bool, t: f64, sensed: &State, flight: &Flight<f64>) -> Steering<f64> {
         *self.reference = self.sim.trajectory.reference(t);
         *self.control = OnceLock::new();
         let bounded = matches!(self.sim.controller, Controller::Preset(_));
         let (voltages, saturated, finite) = match &mut self.sim.controller {
             Controller::Preset(c) => {
-                let o = c.law().compute(&Target::from(&*self.reference), sensed);
+                let o = c
+                    .law()
+                    .compute(&Target::from(&*self.reference), sensed, flight.supply);
                 let finite =
                     outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages);
                 // A non-finite output ends the run unapplied: the last
@@ -131,6 +140,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
             control,
             probes: self.sim.controller.probe_values(),
             wind_i: flight.windy.then_some(flight.wind_i),
+            battery: book.battery.as_ref().map(|(_, s)| *s),
         });
     }
 }
@@ -146,15 +156,20 @@ impl Run {
             .sensing
             .as_ref()
             .map(|s| s.start(&initial, environment.gravity()));
-        let book = Book::new(
+        let mut book = Book::new(
             Some(sim.clock.steps()),
             sim.clock.control_every(),
             environment.wind().map(Wind::new),
             environment.disturbances().to_vec(),
         );
-        let flight = Flight::new(initial, [book], sensing);
+        book.faults = FaultSchedule::new(&sim.faults, sim.clock.dt());
+        book.battery = sim.vehicle.battery().map(|b| (*b, BatteryState::new(b)));
+        let setup = setup_of(&sim);
+        let mut flight = Flight::new(initial, [book], sensing);
+        flight.refresh();
         Self {
-            setup: setup_of(&sim),
+            plain: flight.plain(&setup),
+            setup,
             sim,
             flight,
             reference,
@@ -175,7 +190,7 @@ impl Run {
     /// the last, then advances the state by one step. Returns `None` while
     /// the run goes on, and its [`Status`] once it has ended (from then on
     /// `step` does nothing).
-    #[inline]
+    #[inline(always)]
     pub fn step(&mut self, observer: &mut impl Observer) -> Option<Status> {
         if self.book().ended {
             return Some(self.book().status);
@@ -188,7 +203,11 @@ impl Run {
             observer,
         };
         let dt = flyer.sim.clock.dt();
-        let ended = self.flight.tick(&self.setup, dt, &mut flyer);
+        let ended = if self.plain {
+            self.flight.tick::<Paper>(&self.setup, dt, &mut flyer)
+        } else {
+            self.flight.tick::<Everything>(&self.setup, dt, &mut flyer)
+        };
         ended.any().then(|| self.book().status)
     }
 
@@ -204,6 +223,11 @@ impl Run {
             crate::math::vector::norm(&state.velocity_i),
         );
         summary.estimation = self.flight.sensing.as_ref().map(SensingRun::summary);
+        summary.battery = self
+            .book()
+            .battery
+            .as_ref()
+            .map(|(b, s)| BatterySummary::new(b, s, self.time()));
         Outcome {
             status: self.status(),
             summary,
@@ -253,6 +277,13 @@ impl Run {
     pub fn control(&self) -> &ControlOutput {
         self.control
             .get_or_init(|| self.signals.output(&self.reference, &self.flight.voltages))
+    }
+
+    /// The battery at the last tick (its voltage and current over the
+    /// step, its state of charge), when the vehicle has one.
+    #[must_use]
+    pub fn battery(&self) -> Option<&BatteryState> {
+        self.book().battery.as_ref().map(|(_, s)| s)
     }
 
     /// The wind at the vehicle at the last tick, m/s, inertial; `None`

@@ -48,6 +48,55 @@ pub struct Summary {
         serde(flatten, skip_serializing_if = "Option::is_none")
     )]
     pub estimation: Option<super::EstimationSummary>,
+    /// What the battery gave, when the vehicle has one.
+    #[cfg_attr(
+        feature = "serde",
+        serde(flatten, skip_serializing_if = "Option::is_none")
+    )]
+    pub battery: Option<BatterySummary>,
+}
+
+/// What a run took from its battery. With the `serde` feature, these are
+/// keys of `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct BatterySummary {
+    /// `∫ V I dt`, Wh.
+    pub battery_energy_used_wh: f64,
+    /// `∫ I dt`, mAh.
+    pub battery_charge_used_mah: f64,
+    /// State of charge at the end.
+    pub battery_final_soc: f64,
+    /// Terminal voltage over the last step, V.
+    pub battery_final_voltage: f64,
+    /// How long the pack would last from the end at the run's mean current
+    /// `Ī = ∫ I dt / t`: `(s_end − s_empty) Q / Ī`, `s_empty` the state of
+    /// charge at which the loaded pack reaches its empty voltage at `Ī`, s;
+    /// `null` when nothing was drawn.
+    pub battery_flight_time_left: Option<f64>,
+}
+
+impl BatterySummary {
+    /// The totals of `state`, a pack `battery` that flew `time` seconds.
+    #[must_use]
+    pub(crate) fn new(
+        battery: &crate::vehicle::Battery,
+        state: &crate::vehicle::BatteryState,
+        time: f64,
+    ) -> Self {
+        let left = (state.charge > 0.0 && time > 0.0).then(|| {
+            let mean = state.charge / time;
+            let empty = battery.empty_soc(mean, state.cells);
+            ((state.soc - empty) * battery.capacity() / mean).max(0.0)
+        });
+        Self {
+            battery_energy_used_wh: state.energy / 3600.0,
+            battery_charge_used_mah: state.charge / 3.6,
+            battery_final_soc: state.soc,
+            battery_final_voltage: state.voltage,
+            battery_flight_time_left: left,
+        }
+    }
 }
 
 /// Running sums behind [`Summary`], over any scalar (one vehicle, or the
@@ -184,6 +233,7 @@ impl Accumulator<f64> {
             steps,
             simulated_time,
             estimation: None,
+            battery: None,
         }
     }
 }

@@ -1,15 +1,21 @@
-//! Vehicle parameters: rigid body, rotors and motors, validated once.
+//! Vehicle parameters: rigid body, rotors, motors and battery, validated once.
 //!
 //! Values are checked when built ([`Vehicle::new`], [`Motor::from_time_constant`],
-//! [`Motor::from_passport`]); a [`ParamError`] names the offending field.
-//! Derived quantities (inverse inertia, hover speed) are computed here, once.
+//! [`Motor::from_passport`], [`Motor::from_thrust_curve`], [`Battery::new`]);
+//! a [`ParamError`] names the offending field. Derived quantities (inverse
+//! inertia, hover speed) are computed here, once.
 
 mod aero;
+mod battery;
 mod motor;
 mod rotors;
 
 pub use aero::Aero;
-pub use motor::Motor;
+pub use battery::{
+    Battery, BatterySpec, BatteryState, LIPO_CELL_CURVE, LIPO_NOMINAL_VOLTAGE,
+};
+pub(crate) use motor::{curve_command, curve_speed};
+pub use motor::{Motor, MotorLaw, ThrustCurve};
 pub use rotors::{RotorGeometry, Wrench, rotor_squares, rotor_wrench};
 
 /// Also reachable here, where it was first defined: see [`crate::params`].
@@ -18,7 +24,8 @@ use crate::params::positive;
 
 use nalgebra::Vector3;
 
-/// A quad-X vehicle: rigid body, four rotors, four identical DC motors.
+/// A quad-X vehicle: rigid body, four rotors, four identical motors, and a
+/// battery when it has one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     mass: f64,
@@ -27,6 +34,7 @@ pub struct Vehicle {
     rotors: RotorGeometry,
     motor: Motor,
     aero: Option<Aero>,
+    battery: Option<Battery>,
 }
 
 impl Vehicle {
@@ -58,6 +66,18 @@ impl Vehicle {
                 ),
             ));
         }
+        if let Some(c) = motor.thrust_curve()
+            && c.thrust_coefficient().to_bits() != rotors.thrust_coefficient().to_bits()
+        {
+            return Err(ParamError::new(
+                "motor.thrust_curve",
+                format!(
+                    "was made for a rotor of k = {} N/(rad/s)², these rotors have k = {}",
+                    c.thrust_coefficient(),
+                    rotors.thrust_coefficient()
+                ),
+            ));
+        }
         Ok(Self {
             mass,
             inertia,
@@ -65,7 +85,22 @@ impl Vehicle {
             rotors,
             motor,
             aero: None,
+            battery: None,
         })
+    }
+
+    /// Fed by `battery` (its voltage sags under load and its motors see it);
+    /// without one the motors get their reference voltage throughout.
+    #[must_use]
+    pub fn with_battery(mut self, battery: Battery) -> Self {
+        self.battery = Some(battery);
+        self
+    }
+
+    /// The battery, when the vehicle has one.
+    #[must_use]
+    pub fn battery(&self) -> Option<&Battery> {
+        self.battery.as_ref()
     }
 
     /// With aerodynamic loads beyond eq. (3) (body and rotor drag, rotor
@@ -106,7 +141,7 @@ impl Vehicle {
         &self.rotors
     }
 
-    /// The motor model shared by the four rotors (eq. 6).
+    /// The motor shared by the four rotors (eq. 6, or a thrust curve).
     #[must_use]
     pub fn motor(&self) -> &Motor {
         &self.motor
@@ -117,5 +152,19 @@ impl Vehicle {
     #[must_use]
     pub fn hover_speed(&self, gravity: f64) -> f64 {
         (self.mass * gravity / (4.0 * self.rotors.thrust_coefficient())).sqrt()
+    }
+
+    /// The command that holds the hover speed in steady state (at the
+    /// motor's reference voltage): `Ω_hover / Ω_idle` for eq. (6), the
+    /// curve's inverse otherwise.
+    #[must_use]
+    pub fn hover_command(&self, gravity: f64) -> f64 {
+        self.motor.command_for(self.hover_speed(gravity))
+    }
+
+    /// The thrust-to-weight ratio `(Ω_max / Ω_hover)²`.
+    #[must_use]
+    pub fn thrust_to_weight(&self, gravity: f64) -> f64 {
+        (self.motor.max_speed() / self.hover_speed(gravity)).powi(2)
     }
 }

@@ -98,6 +98,7 @@ fn spec(i: usize, variant: bool) -> VehicleSpec {
         divergence_distance: 50.0,
         control_every: 1,
         sensing: (i % 3 == 1).then(sensing),
+        faults: Vec::new(),
     }
 }
 

@@ -378,6 +378,7 @@ fn fleet(world: World) -> Vec<VehicleSpec> {
                 divergence_distance: 50.0,
                 control_every: if i == 3 { 2 } else { 1 },
                 sensing: world.sensors.then(|| sensing(i)),
+                faults: Vec::new(),
             }
         })
         .collect()

@@ -6,6 +6,7 @@
 mod aero;
 mod batch;
 mod batch_reset_with;
+mod batch_vehicles;
 mod batch_world;
 mod common;
 mod control;

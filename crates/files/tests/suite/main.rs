@@ -2,8 +2,11 @@
 //! so the crate and its dependencies are linked, and its generic code
 //! instantiated and optimised, once rather than once per file.
 
+mod battery;
 mod builtins;
+mod faults;
 mod golden;
 mod log;
 mod property;
 mod replay;
+mod vehicles;

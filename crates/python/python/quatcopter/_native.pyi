@@ -113,7 +113,7 @@ class RunResult:
         """summary.json's keys and values."""
     @property
     def status(self) -> str:
-        """``ok``, ``nonfinite``, ``diverged`` or ``crashed``."""
+        """``ok``, ``nonfinite``, ``diverged``, ``crashed`` or ``battery_empty``."""
     @property
     def stop_reason(self) -> Optional[str]:
         """Why the run stopped early, or None."""
@@ -140,7 +140,7 @@ class Batch:
     #: (m/s), ax_d, ay_d, az_d (m/s²), yaw_d (rad).
     REFERENCE_COLUMNS: ClassVar[List[str]]
     #: Names of the status codes: ``ok``, ``nonfinite``, ``diverged``,
-    #: ``crashed``.
+    #: ``crashed``, ``battery_empty``.
     STATUS_NAMES: ClassVar[List[str]]
 
     def __new__(

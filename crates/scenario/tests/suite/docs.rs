@@ -189,7 +189,9 @@ fn with_every_table(kind: Option<&str>) -> quatcopter_scenario::Scenario {
          [wind]\n[wind.dryden]\nwind_speed_6m = 1.0\n\
          [[wind.gust]]\nstart = 0.0\nduration = 1.0\namplitude = [1.0, 0.0, 0.0]\n\
          [aero]\n[ground]\n\
-         [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n",
+         [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n\
+         [vehicle.battery]\ncells = 1\ncapacity_mah = 250.0\ncell_resistance = 0.1\nmotor_efficiency = 0.5\n\
+         [[fault]]\nkind = \"motor_stop\"\nmotor = 1\nat = 0.5\n",
     );
     if kind != Some("loop") {
         text.push_str("[mission]\n");

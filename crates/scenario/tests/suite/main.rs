@@ -11,4 +11,5 @@ mod newcomer;
 mod scheme;
 mod sensing;
 mod set;
+mod vehicles;
 mod world;
