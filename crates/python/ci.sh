@@ -12,7 +12,9 @@ python=${PYTHON:-python3}
 venv=target/python-ci/venv
 rm -rf "$venv"
 "$python" -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest mypy 'rotorpy==3.0.0'
+"$venv/bin/python" -m pip install --quiet './crates/python[gym,pandas,ray]' pytest mypy \
+  pyulog mcap jsonschema foxglove-schemas-protobuf \
+  'rotorpy==3.0.0'  # the readers the log.ulg / log.mcap tests use; the independent model the crazyflie-2.1 preset is checked against
 
 # The CLI the tests compare with (already built by `cargo test --release`).
 cargo build --release --quiet -p quatcopter

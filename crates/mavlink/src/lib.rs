@@ -6,19 +6,31 @@
 //! QGroundControl, MAVSDK apps and pymavlink scripts written for PX4 fly it
 //! unchanged — faster than real time if asked, with nothing else installed.
 //!
-//! It is a protocol layer over the live session engine
-//! ([`quatcopter_live`]): what each mode flies is the live autopilot's; here
-//! are the transports ([`link`]), telemetry ([`telemetry`]), commands and modes
-//! ([`commands`], [`px4`]), the mission ([`mission`], [`mission_service`])
-//! and parameter ([`params`], [`param_service`]) protocols, offboard
-//! setpoints ([`offboard`]). `docs/mavlink.md` is the user's guide.
+//! It is an adapter over the world engine ([`quatcopter_world`]): what
+//! each mode flies is the world's autopilot's; here MAVLink is
+//! translated, in three layers that point one way:
+//!
+//! - the **link layer** (`link`): endpoints ([`Endpoint`]), UDP sockets
+//!   and TCP connections, the inbox, the open links and their peers — it
+//!   moves frames and knows nothing of what a message means;
+//! - the **router** (`router`): one thread that takes each frame (after
+//!   the target check) to the service that owns it, and each answer of
+//!   the world back to the service that asked;
+//! - the **services** (`services`), one per protocol as MAVSDK's server
+//!   plugins and PX4's mavlink streams are: telemetry, command, mission,
+//!   param, offboard, time, data link — each owns its messages and what it
+//!   waits for from the world.
+//!
+//! Beside them, the pure conversions they share: the snapshot in NED /
+//! FRD (`ned`, over core's frames), where the world is on Earth (`site`,
+//! over core's geodetic projection), STATUSTEXT chunks (`statustext`) and
+//! PX4's modes ([`px4`]). `docs/mavlink.md` is the user's guide.
 //!
 //! ```no_run
-//! use quatcopter_live::{Engine, Options, Session};
+//! use quatcopter_world::{Engine, Options, World};
 //! use quatcopter_core::environment::geodetic::Origin;
-//! use quatcopter_mavlink::{Config, Endpoint, Vehicle, default_scenario};
-//! let session = Session::new("vehicle", default_scenario()).disarmed();
-//! let engine = Engine::spawn(session, Options::default()).unwrap();
+//! use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+//! let engine = Engine::spawn(World::default_vehicle(), Options::default()).unwrap();
 //! let home = Origin::PX4_SITL;
 //! let vehicle = Vehicle::start(
 //!     engine.handle(),
@@ -38,34 +50,15 @@
 // them is part of the job.
 #![allow(deprecated)]
 
-pub mod commands;
-pub mod endpoint;
-pub mod link;
-pub mod mission;
-pub mod mission_service;
-pub mod offboard;
-pub mod param_service;
-pub mod params;
-pub mod protocol;
+mod link;
+mod ned;
 pub mod px4;
-pub mod telemetry;
-pub mod vehicle;
+mod router;
+mod services;
+mod site;
+mod statustext;
+mod vehicle;
+mod world;
 
-pub use endpoint::Endpoint;
-pub use protocol::Config;
-pub use vehicle::Vehicle;
-
-/// The vehicle flown when no scenario is given (`vehicle.toml`): PX4 SIH's
-/// generic 1 kg quad-X at rest on the ground at the origin, ground contact
-/// on, position gains critically damped at 1 rad/s.
-pub const DEFAULT_SCENARIO: &str = include_str!("../vehicle.toml");
-
-/// [`DEFAULT_SCENARIO`], parsed.
-///
-/// # Panics
-/// Never: a test parses it.
-#[must_use]
-pub fn default_scenario() -> quatcopter_scenario::Scenario {
-    quatcopter_scenario::parse(DEFAULT_SCENARIO, "vehicle.toml")
-        .expect("the default vehicle parses")
-}
+pub use link::Endpoint;
+pub use vehicle::{Config, Vehicle};

@@ -2,7 +2,9 @@
 
 mod bench;
 mod bench_batch;
+mod bench_kernel;
 mod check;
+mod export;
 #[cfg(feature = "mavlink")]
 pub mod mavlink;
 mod plot;
@@ -27,12 +29,21 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             out,
             quiet,
             plots,
+            format,
             limits,
-        } => run::run(&scenario, out.as_deref(), quiet, plots, &limits.into()),
+        } => run::run(
+            &scenario,
+            out.as_deref(),
+            quiet,
+            plots,
+            &format,
+            &limits.into(),
+        ),
+        Command::Export { run_dir, to } => export::export(&run_dir, &to),
         Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
         Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
         Command::Sweep(args) => sweep::sweep(&args),
-        Command::Bench { json } => bench::bench(json),
+        Command::Bench { json, plain_kernel } => bench::bench(json, plain_kernel.as_deref()),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
         Command::Vehicles { print } => vehicles::vehicles(print.as_deref()),
@@ -40,10 +51,17 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             scenario,
             folders,
             port,
-            speed,
+            pacing,
             bind,
             mavlink,
-        } => serve::serve(scenario.as_deref(), folders, port, &speed, bind, &mavlink),
+        } => serve::serve(serve::ServeArgs {
+            scenario,
+            folders,
+            port,
+            pacing,
+            bind,
+            mavlink,
+        }),
         #[cfg(feature = "mavlink")]
         Command::Mavlink(args) => mavlink::mavlink(args),
         #[cfg(not(feature = "mavlink"))]
@@ -58,14 +76,14 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
     }
 }
 
-/// What `serve --mavlink` starts on the served session once it runs: the
+/// What `serve --mavlink` starts on the served world once it runs: the
 /// MAVLink vehicle, kept alive while the server serves (`None`: none asked).
 #[cfg(feature = "serve")]
 pub type Start =
-    Box<dyn FnOnce(&quatcopter_live::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
+    Box<dyn FnOnce(&quatcopter_world::Handle) -> Result<Option<Box<dyn std::any::Any>>, String>>;
 
 /// `serve --mavlink ENDPOINT…`: the endpoints checked now, and what starts
-/// the vehicle on the served session.
+/// the vehicle on the served world.
 #[cfg(feature = "serve")]
 pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
     #[cfg(feature = "mavlink")]
@@ -75,7 +93,7 @@ pub fn mavlink_for_serve(endpoints: &[String]) -> Result<Start, CliError> {
     #[cfg(not(feature = "mavlink"))]
     {
         if endpoints.is_empty() {
-            Ok(Box::new(|_: &quatcopter_live::Handle| Ok(None)))
+            Ok(Box::new(|_: &quatcopter_world::Handle| Ok(None)))
         } else {
             Err(CliError::Mavlink(
                 "--mavlink needs a build with the `mavlink` feature: cargo build --release --features serve,mavlink".into(),
@@ -94,8 +112,7 @@ pub fn load_with(
     scenario: &str,
     limits: &quatcopter_scenario::Limits,
 ) -> Result<quatcopter_files::Source, CliError> {
-    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes)
-        .map_err(|e| CliError::Files(e.into()))
+    quatcopter_files::source::load_with_limit(scenario, limits.text_bytes).map_err(CliError::from)
 }
 
 /// The scenario `scenario` names, read and validated within `limits`.

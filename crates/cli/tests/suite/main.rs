@@ -4,6 +4,8 @@
 
 mod cli;
 mod common;
+mod formats;
+mod links;
 mod outputs;
 mod readme;
 mod scheme;

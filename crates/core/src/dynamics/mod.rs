@@ -8,6 +8,7 @@ mod derivative;
 mod drive;
 mod integrator;
 mod plant;
+mod row;
 mod state;
 
 /// Also reachable here: the plane is world data ([`crate::environment::Ground`]).
@@ -20,4 +21,5 @@ pub use derivative::{Exogenous, Input, derivative, derivative_with};
 pub use drive::Drive;
 pub use integrator::{OdeState, VectorField, rk4, rk4_step};
 pub use plant::Plant;
+pub use row::{RowError, STATE_ROW, join_columns};
 pub use state::{State, StateDot};

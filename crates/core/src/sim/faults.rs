@@ -162,6 +162,66 @@ impl Fault {
     pub(crate) fn tick(&self, dt: f64) -> u64 {
         first_tick_at(self.at, dt)
     }
+
+    /// Whether it is in effect at `tick` (of steps `dt`): from its first
+    /// tick on, a sensor's for its duration.
+    ///
+    /// ```
+    /// use quatcopter_core::sim::{FailingSensor, Fault, FaultKind, SensorFailure};
+    /// let stop = Fault::new(FaultKind::MotorStop { motor: 0 }, 0.5).unwrap();
+    /// assert!(!stop.active_at(499, 0.001) && stop.active_at(500, 0.001));
+    /// let frozen = FaultKind::Sensor {
+    ///     sensor: FailingSensor::Gyro,
+    ///     failure: SensorFailure::Freeze,
+    ///     duration: Some(0.1),
+    /// };
+    /// let f = Fault::new(frozen, 0.5).unwrap();
+    /// assert!(f.active_at(599, 0.001) && !f.active_at(600, 0.001));
+    /// assert_eq!(f.to_string(), "the gyro frozen at t = 0.5 s for 0.1 s");
+    /// ```
+    #[must_use]
+    pub fn active_at(&self, tick: u64, dt: f64) -> bool {
+        let ended = match self.kind {
+            FaultKind::Sensor {
+                duration: Some(d), ..
+            } => tick >= first_tick_at(self.at + d, dt),
+            _ => false,
+        };
+        tick >= self.tick(dt) && !ended
+    }
+}
+
+/// What failed and when, in words (motors numbered 1 to 4, as the scenario
+/// numbers them): for front ends that report failures.
+impl core::fmt::Display for Fault {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let at = self.at;
+        match self.kind {
+            FaultKind::MotorStop { motor } => write!(f, "motor {} stopped at t = {at} s", motor + 1),
+            FaultKind::ThrustLoss { motor, fraction } => write!(
+                f,
+                "rotor {} lost {}% of its thrust at t = {at} s",
+                motor + 1,
+                fraction * 100.0
+            ),
+            FaultKind::BatteryCell => write!(f, "a battery cell failed at t = {at} s"),
+            FaultKind::Sensor {
+                sensor,
+                failure,
+                duration,
+            } => {
+                let how = match failure {
+                    SensorFailure::Freeze => "frozen",
+                    SensorFailure::Dropout => "dropped out",
+                };
+                write!(f, "the {} {how} at t = {at} s", sensor.name())?;
+                match duration {
+                    Some(d) => write!(f, " for {d} s"),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
 }
 
 /// The first tick `k` with `k dt ≥ t` (a time on a tick, to rounding, is

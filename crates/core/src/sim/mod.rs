@@ -10,6 +10,7 @@
 mod controller;
 pub(crate) mod faults;
 pub(crate) mod flight;
+mod halving;
 mod run;
 pub(crate) mod sensing;
 mod stepper;
@@ -19,6 +20,7 @@ mod summary;
 pub use crate::time::Clock;
 pub use controller::{Controller, ControllerChoice};
 pub use faults::{FailingSensor, Fault, FaultKind, SensorFailure};
+pub use halving::Halving;
 pub use run::{Observer, Outcome, Sample, Simulation, Status};
 pub use sensing::{EstimationSummary, Readings, Sensing, SensingRun};
 pub use stepper::Run;

@@ -15,10 +15,12 @@ use crate::vehicle::{BatteryState, Vehicle};
 
 use super::faults::{Fault, FaultKind};
 
-/// How a run ended.
+/// How a run ended, or, for a run still flying (a vehicle of a
+/// [`Batch`](crate::batch::Batch), a stepped run), how it stands.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Status {
-    /// It reached the end of its duration.
+    /// It reached the end of its duration (still flying: no problem so
+    /// far).
     Completed,
     /// The state went non-finite in the step ending at `time` (s), or the
     /// controller's output at the control step at `time` (never applied);
@@ -61,17 +63,29 @@ pub enum Status {
 }
 
 impl Status {
+    /// The names of the statuses as the files and front ends give them,
+    /// indexed by [`Status::code`].
+    pub const NAMES: [&'static str; 5] =
+        ["ok", "nonfinite", "diverged", "crashed", "battery_empty"];
+
+    /// The status as a small code: its index into [`Status::NAMES`] (0
+    /// completed, 1 non-finite, 2 diverged, 3 crashed, 4 battery empty).
+    #[must_use]
+    pub fn code(&self) -> u8 {
+        match self {
+            Self::Completed => 0,
+            Self::NonFinite { .. } => 1,
+            Self::Diverged { .. } => 2,
+            Self::Crashed { .. } => 3,
+            Self::BatteryEmpty { .. } => 4,
+        }
+    }
+
     /// The status as the files name it: `ok`, `nonfinite`, `diverged`,
-    /// `crashed`, `battery_empty`.
+    /// `crashed`, `battery_empty` ([`Status::NAMES`]).
     #[must_use]
     pub fn name(&self) -> &'static str {
-        match self {
-            Self::Completed => "ok",
-            Self::NonFinite { .. } => "nonfinite",
-            Self::Diverged { .. } => "diverged",
-            Self::Crashed { .. } => "crashed",
-            Self::BatteryEmpty { .. } => "battery_empty",
-        }
+        Self::NAMES[usize::from(self.code())]
     }
 
     /// Whether the run completed.

@@ -6,7 +6,7 @@
 //! command settles at `Ω_idle U · V/V_ref`.
 
 use nalgebra::{Vector2, Vector3, Vector4};
-use quatcopter_core::batch::{Batch, VehicleSpec, VehicleStatus};
+use quatcopter_core::batch::{Batch, VehicleSpec};
 use quatcopter_core::control::CascadeConfig;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::environment::Environment;
@@ -200,7 +200,7 @@ fn curves_batteries_and_failures_fly_in_the_batch_as_alone() {
     );
     assert!(matches!(
         batch.status(5),
-        VehicleStatus::BatteryEmpty { .. }
+        Status::BatteryEmpty { .. }
     ));
     assert!(!status(4).is_ok(), "a stopped motor: {:?}", status(4));
     for v in [0, 1, 2, 3, 6, 7, 8, 9] {

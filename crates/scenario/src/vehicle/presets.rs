@@ -58,7 +58,7 @@ pub fn preset(name: &str) -> Option<&'static Preset> {
 /// The presets' names, quoted and joined, for messages.
 #[must_use]
 pub fn names() -> String {
-    crate::schema::quoted(&PRESETS.iter().map(|p| p.name).collect::<Vec<_>>())
+    crate::trace::quoted(&PRESETS.iter().map(|p| p.name).collect::<Vec<_>>())
 }
 
 impl Preset {
@@ -119,6 +119,7 @@ impl Preset {
             file: self.name,
             limits: &limits,
             overridden: &[],
+            schema: crate::schema::schema(),
         };
         let (_, core) = super::build(&raw, true, gravity, &cx)?;
         Ok(core)
