@@ -4,7 +4,9 @@
 //! does not add its own, and when the engine is renamed or reshaped this
 //! is the file the MAVLink side follows it in.
 
+pub(crate) use quatcopter_core::sim::FailingSensor;
 pub(crate) use quatcopter_world::mission::MAX_ITEMS as MAX_MISSION_ITEMS;
+pub(crate) use quatcopter_world::snapshot::{BatteryView, FailureView};
 pub(crate) use quatcopter_world::{
     Command, CommandError, FlightMode as Mode, Handle, LandedState, MissionItem, ParamValue,
     Parameter, Reply, Setpoint, Snapshot,

@@ -15,8 +15,8 @@ use mavlink::dialects::common::{
     MavParamType, MavResult, MavState, PARAM_SET_DATA, PositionTargetTypemask,
     SET_ATTITUDE_TARGET_DATA, SET_POSITION_TARGET_LOCAL_NED_DATA,
 };
-use quatcopter_world::Pacing;
 use quatcopter_mavlink::px4::Px4Mode;
+use quatcopter_world::Pacing;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -686,7 +686,7 @@ fn setting_the_current_item_says_mission_current_once() {
 }
 
 #[test]
-fn the_battery_is_a_full_4s_pack_in_both_messages() {
+fn without_a_battery_model_the_battery_is_a_full_4s_pack_in_both_messages() {
     let r = rig(ground_session(), Pacing::Lockstep);
     let mut c = Client::new(r.addr);
     let MavMessage::SYS_STATUS(s) = c.request(mavlink::dialects::common::SYS_STATUS_DATA::ID)
@@ -704,4 +704,85 @@ fn the_battery_is_a_full_4s_pack_in_both_messages() {
     };
     assert_eq!(b.voltages[..5], [4200, 4200, 4200, 4200, u16::MAX]);
     assert_eq!((b.battery_remaining, b.current_battery), (100, -1));
+    assert_eq!((b.current_consumed, b.energy_consumed), (-1, -1));
+}
+
+/// The Crazyflie hovering on its 1-cell pack, rotor 2 losing 10 % of its
+/// thrust at 0.5 s.
+const CRAZYFLIE_ON_ITS_BATTERY: &str = r#"
+[sim]
+dt = 0.001
+duration = 60.0
+
+[vehicle]
+preset = "crazyflie-2.1"
+
+[vehicle.battery]
+
+[trajectory]
+kind = "hover"
+position = [0.0, 0.0, 1.0]
+
+[initial]
+position = [0.0, 0.0, 1.0]
+
+[[fault]]
+kind = "thrust_loss"
+motor = 2
+fraction = 0.1
+at = 0.5
+"#;
+
+#[test]
+fn a_modelled_battery_and_a_failure_are_the_worlds_in_sys_status_and_battery_status() {
+    use mavlink::dialects::common::{
+        BATTERY_STATUS_DATA, MavBatteryChargeState, MavSysStatusSensor, SYS_STATUS_DATA,
+    };
+    let scenario = quatcopter_scenario::parse(CRAZYFLIE_ON_ITS_BATTERY, "cf.toml").unwrap();
+    let r = rig(Session::new("cf", scenario), Pacing::Lockstep);
+    let mut c = Client::new(r.addr);
+    let told = c.step(1.0);
+    // The failure is said once, as it happens.
+    let mut said = texts(&told);
+    if !said.contains("Failure") {
+        said += &c
+            .wait(S, |m| {
+                let t = texts(std::slice::from_ref(m));
+                t.contains("Failure").then_some(t)
+            })
+            .unwrap_or_default();
+    }
+    assert!(
+        said.contains("Failure: rotor 2 lost 10% of its thrust at t = 0.5 s"),
+        "{said}"
+    );
+    let MavMessage::SYS_STATUS(s) = c.request(SYS_STATUS_DATA::ID) else {
+        unreachable!()
+    };
+    // docs/vehicles.md's hover by hand: 2.13 A at 3.852 V from a full cell.
+    assert!((3_830..=3_870).contains(&s.voltage_battery), "{s:?}");
+    assert!((200..=225).contains(&s.current_battery), "{s:?}");
+    assert_eq!(s.battery_remaining, 100, "{s:?}");
+    let motors = MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS;
+    assert!(s.onboard_control_sensors_present.contains(motors));
+    assert!(!s.onboard_control_sensors_health.contains(motors), "{s:?}");
+    assert!(
+        s.onboard_control_sensors_health
+            .contains(MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_BATTERY)
+    );
+    // Ten seconds on: the charge and energy drawn, I t and V I t.
+    c.step(10.0);
+    let MavMessage::BATTERY_STATUS(b) = c.request(BATTERY_STATUS_DATA::ID) else {
+        unreachable!()
+    };
+    assert_eq!(b.voltages[1], u16::MAX, "one cell: {b:?}");
+    assert!((3_780..=3_860).contains(&b.voltages[0]), "{b:?}");
+    // 2.13 A × 11 s = 6.5 mAh; × 3.85 V = 90 J.
+    assert!((6..=7).contains(&b.current_consumed), "{b:?}");
+    assert_eq!(b.energy_consumed, 1, "hJ: {b:?}");
+    assert_eq!(b.battery_remaining, 97, "{b:?}");
+    assert_eq!(
+        b.charge_state,
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_OK
+    );
 }

@@ -142,7 +142,7 @@ pub fn run(
                     "run() takes a quatcopter.Scenario, or a path or built-in name to load",
                 )
             })?;
-            Bound::new(py, crate::scenario::load(py, path, None)?)?
+            Bound::new(py, crate::scenario::load(py, path, None, None)?)?
         }
     };
     let guard = scenario.borrow();

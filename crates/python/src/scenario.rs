@@ -151,19 +151,33 @@ impl PyScenario {
     fn overridden(
         mut self,
         py: Python<'_>,
+        vehicle: Option<&str>,
         overrides: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let Some(overrides) = overrides.filter(|o| !o.is_empty()) else {
+        let overrides = overrides.filter(|o| !o.is_empty());
+        if vehicle.is_none() && overrides.is_none() {
             return Ok(self);
-        };
-        let mut settings = Vec::with_capacity(overrides.len());
-        for (k, v) in overrides.iter() {
+        }
+        let mut settings = Vec::new();
+        if let Some(name) = vehicle {
+            // The preset first: the overrides then change its figures.
+            settings.push((
+                "vehicle.preset".to_owned(),
+                quatcopter_scenario::Setting(toml::Value::String(name.to_owned())),
+            ));
+        }
+        for (k, v) in overrides.iter().flat_map(|o| o.iter()) {
             let key: String = k.extract().map_err(|_| {
                 pyo3::exceptions::PyTypeError::new_err(format!(
                     "overrides: a key is a dotted scenario key such as \"vehicle.mass\", got {}",
                     k.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
                 ))
             })?;
+            if vehicle.is_some() && key == "vehicle.preset" {
+                return Err(pyo3::exceptions::PyValueError::new_err(
+                    "`vehicle` and overrides[\"vehicle.preset\"] both name a preset: give one",
+                ));
+            }
             settings.push((key, quatcopter_scenario::Setting(setting(&v)?)));
         }
         let refs: Vec<(&str, quatcopter_scenario::Setting)> = settings
@@ -179,15 +193,18 @@ impl PyScenario {
     }
 }
 
-/// Parses and validates TOML `text`; `file` names it in errors;
-/// `overrides` (``{"vehicle.mass": 1.2}``) sets keys as
-/// :meth:`Scenario.set` does.
+/// Parses and validates TOML `text`; `file` names it in errors; `vehicle`
+/// (``"crazyflie-2.1"``) flies that preset vehicle instead of the file's
+/// (``quatcopter vehicles`` lists them); `overrides`
+/// (``{"vehicle.mass": 1.2}``) sets keys as :meth:`Scenario.set` does,
+/// after the preset.
 #[pyfunction]
-#[pyo3(signature = (text, file = "<string>", *, overrides = None))]
+#[pyo3(signature = (text, file = "<string>", *, vehicle = None, overrides = None))]
 pub fn parse(
     py: Python<'_>,
     text: &str,
     file: &str,
+    vehicle: Option<&str>,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyScenario> {
     let scenario = quatcopter_scenario::parse(text, file).map_err(|e| scenario_error(py, &e))?;
@@ -200,19 +217,23 @@ pub fn parse(
         name,
         text: text.to_owned(),
     }
-    .overridden(py, overrides)
+    .overridden(py, vehicle, overrides)
 }
 
 /// The scenario `source` names: the file at that path, or else the
 /// built-in scenario of that name (``quatcopter scenarios`` lists them),
-/// validated; `overrides` (``{"vehicle.mass": 1.2}``) sets keys as
-/// :meth:`Scenario.set` does, all at once (a bad key or value raises
-/// ScenarioError naming it).
+/// validated; `vehicle` (``"crazyflie-2.1"``) flies that preset vehicle
+/// instead of the scenario's (``quatcopter vehicles`` lists them; a bad
+/// name raises ScenarioError listing them); `overrides`
+/// (``{"vehicle.mass": 1.2}``) sets keys as :meth:`Scenario.set` does, all
+/// at once, after the preset (a bad key or value raises ScenarioError
+/// naming it).
 #[pyfunction]
-#[pyo3(signature = (source, *, overrides = None))]
+#[pyo3(signature = (source, *, vehicle = None, overrides = None))]
 pub fn load(
     py: Python<'_>,
     source: std::path::PathBuf,
+    vehicle: Option<&str>,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyScenario> {
     let arg = source.to_string_lossy().into_owned();
@@ -225,5 +246,5 @@ pub fn load(
         name: src.name,
         text: src.text,
     }
-    .overridden(py, overrides)
+    .overridden(py, vehicle, overrides)
 }

@@ -346,3 +346,41 @@ def test_turbulent_episodes_repeat_with_their_seed():
     first, again, other = episode(5), episode(5), episode(6)
     assert np.array_equal(first, again)
     assert not np.array_equal(first, other)
+
+
+@pytest.mark.parametrize("preset", ["crazyflie-2.1", "fpv-5in"])
+def test_the_envs_fly_a_preset_vehicle_with_randomisation_around_it(preset):
+    # The Crazyflie's curve motors and asymmetric lags, the racer's DC
+    # motors: Gymnasium's checker is clean, and the native vector env is
+    # SyncVectorEnv bit for bit with the preset's figures randomised.
+    scenario = quatcopter.load("hover", vehicle=preset)
+    assert f'preset = "{preset}"' in scenario.to_toml()
+    for mode in MODES:
+        env = gym.make("quatcopter/Hover-v0", action_mode=mode, scenario=scenario)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            check_env(env.unwrapped)
+        env.close()
+    mass = scenario.mass
+    worst, _, _ = run_both(
+        "quatcopter/Hover-v0",
+        4,
+        300,
+        5,
+        mixed_actions("voltages"),
+        action_mode="voltages",
+        episode_seconds=0.5,
+        scenario=scenario,
+        randomize={"vehicle.mass": (0.9 * mass, 1.1 * mass), "vehicle.inertia*": (0.8, 1.2)},
+    )
+    assert worst == 0.0, f"differs by {worst}"
+
+
+def test_vehicle_and_an_override_of_the_preset_are_one_too_many():
+    with pytest.raises(ValueError, match="give one"):
+        quatcopter.load("hover", vehicle="x500", overrides={"vehicle.preset": "x500"})
+    with pytest.raises(quatcopter.ScenarioError) as info:
+        quatcopter.load("hover", vehicle="x5000")
+    assert info.value.key == "vehicle.preset" and '"fpv-5in"' in str(info.value)
+    x500 = quatcopter.load("hover", vehicle="x500", overrides={"vehicle.mass": 2.2})
+    assert x500.mass == 2.2

@@ -204,8 +204,8 @@ def test_where_they_differ_the_thrust_curve_and_the_slower_fall():
     curve = a0 + a1 * x + a2 * x * x
     linear = k * (full * x) ** 2
     assert np.abs(curve - linear).max() > 0.01, "l2f's curve is not a pure square"
-    # A step up, then a step down, all four rotors alike.
-    hover = resolved(s)  # the hover command is where the curve carries the weight
+    # A step up, then a step down, all four rotors alike, about the hover
+    # command (where the curve carries the weight).
     u_hover = (-a1 + math.sqrt(a1 * a1 + 4 * a2 * (v["mass"] * 9.81 / 4 - a0))) / (2 * a2)
     up, down = u_hover + 0.1, u_hover - 0.1
     u = np.array([[up] * 4] * 25 + [[down] * 4] * 25)
@@ -231,7 +231,6 @@ def test_where_they_differ_the_thrust_curve_and_the_slower_fall():
     gap = np.abs(ours_down - theirs_down).max()
     print(f"fall: quatcopter tau {fall} s, RotorPy tau_m {rise} s: rotor speeds differ by up to {gap:.1f} rad/s")
     assert gap > 50.0
-    assert hover is not None
 
 
 def test_rotorpys_own_crazyflie_inertia_is_no_rigid_body():

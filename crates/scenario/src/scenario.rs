@@ -14,6 +14,7 @@ use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
 use crate::error::ScenarioError;
 use crate::estimator::{self, Estimator, RawEstimator};
+use crate::fault::{self, Fault, RawFault};
 use crate::initial::{self, Initial, RawInitial};
 use crate::limits::Limits;
 use crate::scene::SceneObject;
@@ -21,7 +22,6 @@ use crate::schema::{Sections, schema};
 use crate::sensors::{self, RawSensors, Sensors};
 use crate::sim::{self, RawSim, Sim};
 use crate::trajectory::{self, RawTrajectory, Trajectory};
-use crate::fault::{self, Fault, RawFault};
 use crate::vehicle::{self, RawVehicle, Vehicle};
 use crate::world::{
     Aero, Disturbance, Environment, Ground, Mission, RawAero, RawDisturbance, RawEnvironment,

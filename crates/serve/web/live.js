@@ -350,6 +350,9 @@
     const w = v.rotor_speeds;
     lines.push(`rotors   ${w.map((x) => fmt(x, 0, 5)).join(" ")} rad/s   health ${v.rotor_health.map((x) => fmt(x, 1)).join(" ")}`);
     if (s.wind_i) lines.push(`wind     x ${fmt(s.wind_i[0], 2, 6)}  y ${fmt(s.wind_i[1], 2, 6)}  z ${fmt(s.wind_i[2], 2, 6)} m/s`);
+    const b = v.battery;
+    if (b) lines.push(`battery  ${fmt(b.voltage, 2)} V  ${fmt(b.current, 2)} A  ${fmt(b.soc * 100, 1)} %  ${fmt(b.energy / 3600, 3)} Wh drawn${b.empty ? "  EMPTY" : ""}`);
+    for (const f of v.failures || []) lines.push(`FAILURE  ${f.text}`);
     return lines.join("\n");
   }
 

@@ -219,7 +219,11 @@ fn a_sweep_varies_the_figures_of_a_preset_vehicle() {
         "[vehicle]\nmass = 1.0\ninertia = [0.025, 0.025, 0.030]\narm = [0.17, 0.17]\nthrust_coefficient = 5.0e-6\ndrag_coefficient = 1.0e-7\n\n[vehicle.motor]\nidle_speed = 1000.0\ntime_constant = 0.05\n",
         "[vehicle]\npreset = \"crazyflie-2.1\"\n",
     );
-    let base = parse(&text.replace("duration = 1.0", "duration = 0.01"), "cf.toml").unwrap();
+    let base = parse(
+        &text.replace("duration = 1.0", "duration = 0.01"),
+        "cf.toml",
+    )
+    .unwrap();
     let vary = specs(&[
         "vehicle.mass=0.028..0.034",
         "vehicle.inertia*=0.9..1.1",
@@ -236,7 +240,13 @@ fn a_sweep_varies_the_figures_of_a_preset_vehicle() {
         assert!((v.motor().fall_time_constant() - fall).abs() < 1e-15);
         // The rest is the preset's.
         assert_eq!(v.rotors(), cf.rotors());
-        assert_eq!(v.motor().rise_time_constant(), cf.motor().rise_time_constant());
-        assert_eq!(s.resolved().vehicle.preset.as_deref(), Some("crazyflie-2.1"));
+        assert_eq!(
+            v.motor().rise_time_constant(),
+            cf.motor().rise_time_constant()
+        );
+        assert_eq!(
+            s.resolved().vehicle.preset.as_deref(),
+            Some("crazyflie-2.1")
+        );
     }
 }

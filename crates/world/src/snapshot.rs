@@ -5,7 +5,7 @@
 
 use quatcopter_core::math::EulerZyx;
 use quatcopter_core::math::quaternion::tilt;
-use quatcopter_core::sim::{Run, Status};
+use quatcopter_core::sim::{FailingSensor, Fault, FaultKind, Run, Status};
 use quatcopter_core::trajectory::Reference;
 use serde::Serialize;
 
@@ -34,6 +34,72 @@ pub struct VehicleView {
     pub voltages: [f64; 4],
     /// Each rotor's health (1 healthy, 0 cut).
     pub rotor_health: [f64; 4],
+    /// The battery, when the vehicle has one (`[vehicle.battery]`).
+    pub battery: Option<BatteryView>,
+    /// The scheduled failures in effect (`[[fault]]`), in the scenario's
+    /// order.
+    pub failures: Vec<FailureView>,
+}
+
+/// A failure in effect: what part failed, and the failure in words.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailureView {
+    /// The motor stopped or damaged, 1 … 4.
+    pub motor: Option<u8>,
+    /// The sensor failed: `gyro`, `accelerometer`, `position`,
+    /// `barometer`, `magnetometer` in JSON.
+    #[serde(serialize_with = "sensor_name")]
+    pub sensor: Option<FailingSensor>,
+    /// Whether a battery cell failed.
+    pub battery: bool,
+    /// What failed and when, in words.
+    pub text: String,
+}
+
+fn sensor_name<S: serde::Serializer>(s: &Option<FailingSensor>, to: S) -> Result<S::Ok, S::Error> {
+    match s {
+        Some(s) => to.serialize_some(s.name()),
+        None => to.serialize_none(),
+    }
+}
+
+impl FailureView {
+    fn of(f: &Fault) -> Self {
+        let (mut motor, mut sensor, mut battery) = (None, None, false);
+        match *f.kind() {
+            FaultKind::MotorStop { motor: m } | FaultKind::ThrustLoss { motor: m, .. } => {
+                motor = u8::try_from(m + 1).ok();
+            }
+            FaultKind::BatteryCell => battery = true,
+            FaultKind::Sensor { sensor: s, .. } => sensor = Some(s),
+        }
+        Self {
+            motor,
+            sensor,
+            battery,
+            text: f.to_string(),
+        }
+    }
+}
+
+/// The vehicle's battery at the last tick (`quatcopter_core::vehicle::BatteryState`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BatteryView {
+    /// Terminal voltage under load, V.
+    pub voltage: f64,
+    /// Current drawn, A.
+    pub current: f64,
+    /// State of charge, 0 … 1.
+    pub soc: f64,
+    /// Cells in series still working.
+    pub cells: u32,
+    /// Energy drawn since the start, J.
+    pub energy: f64,
+    /// Charge drawn since the start, C.
+    pub charge: f64,
+    /// Whether it is empty (its charge gone, its loaded voltage below its
+    /// empty voltage, or unable to deliver the motors' power).
+    pub empty: bool,
 }
 
 /// What the controller was asked at the last control tick.
@@ -59,7 +125,7 @@ pub struct ReferenceView {
 /// How the run stands.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StatusView {
-    /// `ok`, `diverged`, `crashed`, `nonfinite`.
+    /// `ok`, `diverged`, `crashed`, `nonfinite`, `battery_empty`.
     pub name: &'static str,
     /// Why it stopped, when it did.
     pub message: Option<String>,
@@ -208,6 +274,16 @@ pub(crate) fn views(run: &Run) -> (VehicleView, ReferenceView, Option<[f64; 3]>,
         rotor_speeds: s.rotor_speeds.into(),
         voltages: c.voltages.into(),
         rotor_health: (*run.rotor_health()).into(),
+        battery: run.battery().map(|b| BatteryView {
+            voltage: b.voltage,
+            current: b.current,
+            soc: b.soc,
+            cells: b.cells,
+            energy: b.energy,
+            charge: b.charge,
+            empty: b.empty,
+        }),
+        failures: run.failures().map(FailureView::of).collect(),
     };
     let stage = match r {
         Reference::Path(_) => "path",

@@ -198,7 +198,10 @@ fn vehicles_lists_the_presets_and_prints_one_to_paste() {
     let out = quatcopter(&["vehicles", "--print", "crazyflie"]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("\"crazyflie-2.1\"") && err.contains("\"fpv-5in\""), "{err}");
+    assert!(
+        err.contains("\"crazyflie-2.1\"") && err.contains("\"fpv-5in\""),
+        "{err}"
+    );
 }
 
 #[test]

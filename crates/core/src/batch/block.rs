@@ -313,7 +313,15 @@ impl<B: Build> Pilot<V> for Commanded<'_, B> {
         plant: &Plant<V>,
         exogenous: Option<(&Exogenous<V>, M)>,
     ) {
-        B::sense(sensing, lanes, ticks, state, effectiveness, plant, exogenous);
+        B::sense(
+            sensing,
+            lanes,
+            ticks,
+            state,
+            effectiveness,
+            plant,
+            exogenous,
+        );
     }
 
     #[inline(always)]

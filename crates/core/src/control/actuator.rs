@@ -139,7 +139,11 @@ mod tests {
         }
         // A sagging supply is divided out: at 90 % of the voltage the steady
         // speed of the command is 90 % of the curve's, so aim 1/0.9 higher.
-        let u = a.commands(&Vector4::repeat(1700.0), &Vector4::repeat(1700.0), Some(0.9));
+        let u = a.commands(
+            &Vector4::repeat(1700.0),
+            &Vector4::repeat(1700.0),
+            Some(0.9),
+        );
         assert!((m.steady_speed(u[0]) * 0.9 - 1700.0).abs() < 1e-9);
     }
 }

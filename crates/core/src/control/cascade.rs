@@ -310,9 +310,9 @@ impl<T: Real> CascadeLaw<T> {
             thrust: thrust_d,
             torque_b: torque_d,
         });
-        let voltages =
-            self.actuator
-                .commands(&state.rotor_speeds, &mixed.rotor_speeds_d, supply);
+        let voltages = self
+            .actuator
+            .commands(&state.rotor_speeds, &mixed.rotor_speeds_d, supply);
         CascadeOutput {
             acceleration_d,
             tilt,

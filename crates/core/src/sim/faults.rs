@@ -127,9 +127,7 @@ impl Fault {
                     format!("a quad-X has motors 1 to 4, got {}", motor + 1),
                 ));
             }
-            FaultKind::ThrustLoss { fraction, .. }
-                if !(fraction > 0.0 && fraction <= 1.0) =>
-            {
+            FaultKind::ThrustLoss { fraction, .. } if !(fraction > 0.0 && fraction <= 1.0) => {
                 return Err(ParamError::new(
                     "fraction",
                     format!("the thrust lost must be in (0, 1], got {fraction}"),
@@ -197,7 +195,9 @@ impl core::fmt::Display for Fault {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         let at = self.at;
         match self.kind {
-            FaultKind::MotorStop { motor } => write!(f, "motor {} stopped at t = {at} s", motor + 1),
+            FaultKind::MotorStop { motor } => {
+                write!(f, "motor {} stopped at t = {at} s", motor + 1)
+            }
             FaultKind::ThrustLoss { motor, fraction } => write!(
                 f,
                 "rotor {} lost {}% of its thrust at t = {at} s",
@@ -385,7 +385,10 @@ mod tests {
             Outage::at(&o, FailingSensor::Position, 1000),
             Some(SensorFailure::Freeze)
         );
-        assert_eq!(Outage::at(&o, FailingSensor::Position, 1199), Some(SensorFailure::Freeze));
+        assert_eq!(
+            Outage::at(&o, FailingSensor::Position, 1199),
+            Some(SensorFailure::Freeze)
+        );
         assert_eq!(Outage::at(&o, FailingSensor::Position, 1200), None);
         assert_eq!(Outage::at(&o, FailingSensor::Gyro, 1100), None);
     }
@@ -393,7 +396,9 @@ mod tests {
     #[test]
     fn bad_faults_name_their_field() {
         assert_eq!(
-            Fault::new(FaultKind::MotorStop { motor: 4 }, 1.0).unwrap_err().field,
+            Fault::new(FaultKind::MotorStop { motor: 4 }, 1.0)
+                .unwrap_err()
+                .field,
             "motor"
         );
         let loss = FaultKind::ThrustLoss {

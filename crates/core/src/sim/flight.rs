@@ -38,12 +38,12 @@ use super::faults::FaultSchedule;
 use super::sensing::SensingRun;
 use super::summary::Accumulator;
 use crate::dynamics::{Exogenous, Held, Plant, State, rk4};
-use crate::vehicle::{Battery, BatteryState};
 use crate::environment::wind::Wind;
 use crate::environment::{Disturbance, Ground, Loads};
 use crate::math::lanes::lanes_fields;
 use crate::math::real::{Mask, PerLane, Real, choose, select};
 use crate::math::vector::{max_component, norm, norm_squared, up_component};
+use crate::vehicle::{Battery, BatteryState};
 
 /// What a flight's tick computes beyond the paper's plant and cascade:
 /// [`Paper`] nothing (the paper's DC motors at their reference voltage, no
@@ -432,9 +432,10 @@ impl<T: Real> Flight<T> {
 
         // 6. The step.
         let drive = if E::ON {
-            let mut drive = setup
-                .plant
-                .drive(&self.voltages, &self.state.rotor_speeds, self.supply);
+            let mut drive =
+                setup
+                    .plant
+                    .drive(&self.voltages, &self.state.rotor_speeds, self.supply);
             if self.stopped {
                 drive.target = drive.target.component_mul(&self.running);
             }
@@ -512,8 +513,7 @@ impl<T: Real> Flight<T> {
         for (i, b) in self.books.as_mut().iter_mut().enumerate() {
             if active.lane(i) && b.faults.apply(b.tick) {
                 changed = true;
-                self.running
-                    .place(i, &Vector4::from(b.faults.running));
+                self.running.place(i, &Vector4::from(b.faults.running));
                 self.effectiveness
                     .place(i, &Vector4::from(b.faults.effectiveness));
                 if let Some((battery, state)) = &mut b.battery {

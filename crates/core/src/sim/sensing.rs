@@ -440,9 +440,7 @@ impl<T: Real> SensingRun<T> {
                     let truth: State = state.pick(i);
                     let tick = ticks[i];
                     let failed = l.failed(FailingSensor::Gyro, tick);
-                    let w = reading(failed, l.readings.gyro_b, || {
-                        l.gyro.measure(&truth.rates_b)
-                    });
+                    let w = reading(failed, l.readings.gyro_b, || l.gyro.measure(&truth.rates_b));
                     let failed = l.failed(FailingSensor::Accelerometer, tick);
                     let gravity = l.gravity;
                     let f = reading(failed, l.readings.specific_force_b, || {
@@ -481,7 +479,8 @@ impl<T: Real> SensingRun<T> {
                     let Some(sensor) = l.position.as_mut() else {
                         continue;
                     };
-                    let Some(measured) = reading(failed, last, || sensor.measure(&truth.position_i))
+                    let Some(measured) =
+                        reading(failed, last, || sensor.measure(&truth.position_i))
                     else {
                         continue;
                     };
@@ -551,9 +550,9 @@ impl<T: Real> SensingRun<T> {
                     let Some(sensor) = l.barometer.as_mut() else {
                         continue;
                     };
-                    let Some(zi) = reading(failed, last, || {
-                        sensor.measure(state.position_i.z.pick(i))
-                    }) else {
+                    let Some(zi) =
+                        reading(failed, last, || sensor.measure(state.position_i.z.pick(i)))
+                    else {
                         dropped |= 1 << i;
                         continue;
                     };
@@ -581,9 +580,9 @@ impl<T: Real> SensingRun<T> {
                     let Some(sensor) = l.magnetometer.as_mut() else {
                         continue;
                     };
-                    let Some(heading) = reading(failed, last, || {
-                        sensor.measure(&state.attitude_ib.pick(i))
-                    }) else {
+                    let Some(heading) =
+                        reading(failed, last, || sensor.measure(&state.attitude_ib.pick(i)))
+                    else {
                         dropped |= 1 << i;
                         continue;
                     };

@@ -9,13 +9,11 @@ use nalgebra::{Vector3, Vector4};
 use super::Controller;
 use super::faults::{Fault, FaultSchedule};
 use super::flight::{
-    Book, Everything, Flight, Paper, Pilot, Setup, Steering, every, given_steering,
-    outputs_finite,
+    Book, Everything, Flight, Paper, Pilot, Setup, Steering, every, given_steering, outputs_finite,
 };
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::sensing::SensingRun;
 use super::summary::BatterySummary;
-use crate::vehicle::BatteryState;
 use crate::control::{CascadeConfig, CascadeOutput, ControlOutput};
 use crate::dynamics::State;
 use crate::environment::wind::{Wind, WindConfig};
@@ -24,6 +22,7 @@ use crate::math::real::Mask;
 use crate::math::vector::up_component;
 use crate::params::ParamError;
 use crate::trajectory::{Reference, Target, Trajectory};
+use crate::vehicle::BatteryState;
 
 /// One run in progress: [`Simulation::start`] makes it, [`Run::step`]
 /// advances it one tick, and the setters change what it flies from the next
@@ -312,7 +311,10 @@ impl Run {
     /// only for its duration), in the scenario's order.
     pub fn failures(&self) -> impl Iterator<Item = &Fault> {
         let (tick, dt) = (self.tick(), self.sim.clock.dt());
-        self.sim.faults().iter().filter(move |f| f.active_at(tick, dt))
+        self.sim
+            .faults()
+            .iter()
+            .filter(move |f| f.active_at(tick, dt))
     }
 
     /// The wind at the vehicle at the last tick, m/s, inertial; `None`

@@ -239,9 +239,7 @@ impl Battery {
         if need <= self.curve[0] {
             return 0.0;
         }
-        let i = (0..10)
-            .find(|&i| self.curve[i + 1] >= need)
-            .unwrap_or(9);
+        let i = (0..10).find(|&i| self.curve[i + 1] >= need).unwrap_or(9);
         let (a, b) = (self.curve[i], self.curve[i + 1]);
         let f = if b > a { (need - a) / (b - a) } else { 0.0 };
         (i as f64 + f) / 10.0
@@ -373,7 +371,10 @@ mod tests {
         let e0 = 3.0 * 4.2;
         let expect = (e0 * e0 - 2.0 * 3.0 * p * t / b.capacity()).sqrt();
         let e = b.open_circuit_voltage(s.soc, 3);
-        assert!((e - expect).abs() < 1e-5, "E = {e} V, closed form {expect} V");
+        assert!(
+            (e - expect).abs() < 1e-5,
+            "E = {e} V, closed form {expect} V"
+        );
         // Every step delivers P: the energy is P t (rounding only).
         assert!((s.energy - p * t).abs() < 1e-9 * p * t);
     }

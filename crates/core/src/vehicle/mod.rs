@@ -11,11 +11,9 @@ mod motor;
 mod rotors;
 
 pub use aero::Aero;
-pub use battery::{
-    Battery, BatterySpec, BatteryState, LIPO_CELL_CURVE, LIPO_NOMINAL_VOLTAGE,
-};
-pub(crate) use motor::{curve_command, curve_speed};
+pub use battery::{Battery, BatterySpec, BatteryState, LIPO_CELL_CURVE, LIPO_NOMINAL_VOLTAGE};
 pub use motor::{Motor, MotorLaw, ThrustCurve};
+pub(crate) use motor::{curve_command, curve_speed};
 pub use rotors::{RotorGeometry, Wrench, rotor_squares, rotor_wrench};
 
 /// Also reachable here, where it was first defined: see [`crate::params`].

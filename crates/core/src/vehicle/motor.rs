@@ -74,7 +74,10 @@ impl ThrustCurve {
         }
         let [a0, a1, a2] = thrust;
         non_negative(KEY, a0).map_err(|_| {
-            ParamError::new(KEY, format!("a₀ = {a0} N: a rotor at idle cannot pull down"))
+            ParamError::new(
+                KEY,
+                format!("a₀ = {a0} N: a rotor at idle cannot pull down"),
+            )
         })?;
         if a1 < 0.0 || a1 + 2.0 * a2 < 0.0 || a1 + a2 <= 0.0 {
             return Err(ParamError::new(
@@ -346,8 +349,8 @@ mod tests {
     #[test]
     fn the_curves_command_inverts_its_speed_over_the_whole_range() {
         // The Crazyflie 2.1 curve of l2f (N per rotor).
-        let curve = ThrustCurve::new([0.003_525, 0.014_373, 0.092_230], 2.27e-8, 0.0555, 0.2494)
-            .unwrap();
+        let curve =
+            ThrustCurve::new([0.003_525, 0.014_373, 0.092_230], 2.27e-8, 0.0555, 0.2494).unwrap();
         let m = Motor::from_thrust_curve(curve);
         for i in 0..=100 {
             let u = f64::from(i) / 100.0;

@@ -13,7 +13,7 @@ use quatcopter_core::environment::Environment;
 use quatcopter_core::estimation::EstimatorConfig;
 use quatcopter_core::sensors::{PositionParams, SensorsConfig};
 use quatcopter_core::sim::{
-    Clock, FailingSensor, Fault, FaultKind, Outcome, Sample, SensorFailure, Sensing, Status,
+    Clock, FailingSensor, Fault, FaultKind, Outcome, Sample, Sensing, SensorFailure, Status,
 };
 use quatcopter_core::trajectory::{Circle, Hover, Trajectory, Yaw};
 use quatcopter_core::vehicle::{
@@ -198,10 +198,7 @@ fn curves_batteries_and_failures_fly_in_the_batch_as_alone() {
         "{:?}",
         status(5)
     );
-    assert!(matches!(
-        batch.status(5),
-        Status::BatteryEmpty { .. }
-    ));
+    assert!(matches!(batch.status(5), Status::BatteryEmpty { .. }));
     assert!(!status(4).is_ok(), "a stopped motor: {:?}", status(4));
     for v in [0, 1, 2, 3, 6, 7, 8, 9] {
         assert!(status(v).is_ok(), "vehicle {v}: {:?}", status(v));
@@ -246,5 +243,8 @@ fn a_held_command_on_a_sagging_pack_settles_at_its_share_of_the_speed() {
         "Ω = {w}, Ω_idle U V/V_ref = {}",
         1000.0 * u * ratio
     );
-    assert!((ratio - 1.0).abs() > 0.02, "the pack is not at its reference: {ratio}");
+    assert!(
+        (ratio - 1.0).abs() > 0.02,
+        "the pack is not at its reference: {ratio}"
+    );
 }

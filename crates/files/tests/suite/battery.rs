@@ -29,8 +29,11 @@ position = [0.0, 0.0, 1.0]
 /// until the loaded voltage reaches the empty voltage.
 fn hover_time_by_hand() -> f64 {
     let (m, g, k, b): (f64, f64, f64, f64) = (0.0306, 9.81, 2.2183e-8, 1.0348e-10);
-    let (eta, avionics, r, q, empty): (f64, f64, f64, f64, f64) = (0.355, 0.96, 0.163, 250.0 * 3.6, 3.0);
-    let curve: [f64; 11] = [3.00, 3.78, 3.83, 3.87, 3.89, 3.92, 3.96, 4.00, 4.04, 4.10, 4.20];
+    let (eta, avionics, r, q, empty): (f64, f64, f64, f64, f64) =
+        (0.355, 0.96, 0.163, 250.0 * 3.6, 3.0);
+    let curve: [f64; 11] = [
+        3.00, 3.78, 3.83, 3.87, 3.89, 3.92, 3.96, 4.00, 4.04, 4.10, 4.20,
+    ];
     let w = (m * g / (4.0 * k)).sqrt();
     let p = 4.0 * b * w * w * w / eta + avionics;
     let ocv = |s: f64| {
@@ -68,7 +71,13 @@ fn a_long_hover_stops_when_the_battery_is_empty_at_the_hand_calculated_time() {
     );
     assert!(voltage < 3.0 && soc > 0.0 && soc < 0.1);
     assert_eq!(f.summary.status, "battery_empty");
-    assert!(f.summary.stop_reason.as_deref().unwrap().contains("battery"));
+    assert!(
+        f.summary
+            .stop_reason
+            .as_deref()
+            .unwrap()
+            .contains("battery")
+    );
     // Until the end the cascade held the hover (its commands divide the
     // sagging voltage out): within 2 cm of the point for the first 350 s.
     let z = f.columns.column("z").unwrap();
@@ -83,9 +92,17 @@ fn a_long_hover_stops_when_the_battery_is_empty_at_the_hand_calculated_time() {
     let soc_log = f.columns.column("battery_soc").unwrap();
     let current = f.columns.column("battery_current").unwrap();
     // A full cell (4.20 V) sags to 3.852 V under the hover's 2.13 A.
-    assert!((v[0] - 3.852).abs() < 1e-3 && *v.last().unwrap() < 3.0, "{} .. {}", v[0], v.last().unwrap());
+    assert!(
+        (v[0] - 3.852).abs() < 1e-3 && *v.last().unwrap() < 3.0,
+        "{} .. {}",
+        v[0],
+        v.last().unwrap()
+    );
     assert!(soc_log.windows(2).all(|w| w[1] <= w[0]));
-    assert!(current.iter().all(|i| (1.8..2.9).contains(i)), "hover current");
+    assert!(
+        current.iter().all(|i| (1.8..2.9).contains(i)),
+        "hover current"
+    );
     let b = f.outcome.summary.battery.unwrap();
     let drawn = (1.0 - b.battery_final_soc) * 250.0;
     assert!((b.battery_charge_used_mah - drawn).abs() < 1e-9 * 250.0);
@@ -115,7 +132,12 @@ fn a_sagging_pack_slows_the_papers_motors_and_the_cascade_holds_the_hover() {
     let col = |n: &str| f.columns.column(n).unwrap().to_vec();
     let (v, u1, w1, z) = (col("battery_v"), col("u1"), col("omega1"), col("z"));
     let last = v.len() - 1;
-    assert!(v[0] - v[last] > 0.5, "the pack sags: {} V to {} V", v[0], v[last]);
+    assert!(
+        v[0] - v[last] > 0.5,
+        "the pack sags: {} V to {} V",
+        v[0],
+        v[last]
+    );
     // The rotors hold the hover speed, so the commands rise as the voltage
     // falls: U V / V_ref is the hover's U = Ω_h / Ω_idle.
     for i in [10, last / 2, last] {

@@ -43,7 +43,10 @@ fn a_quad_x_losing_a_motor_cannot_hold_yaw_and_spins_up() {
     // speed after t_c = 0.05 s, the rotor stopped within 0.5 s.
     let w0 = omega1[at(2.0)];
     let after = omega1[at(2.05)];
-    assert!((after / w0 - (-1.0_f64).exp()).abs() < 0.02, "{after} of {w0}");
+    assert!(
+        (after / w0 - (-1.0_f64).exp()).abs() < 0.02,
+        "{after} of {w0}"
+    );
     assert!(omega1[at(2.5)] < 1e-3 * w0);
     // It spins up about z, the way the three rotors left turn it (rotor 1
     // turned counter-clockwise, so its reaction torque −bΩ² is gone and the
@@ -64,10 +67,17 @@ fn a_quad_x_losing_a_motor_cannot_hold_yaw_and_spins_up() {
 
 #[test]
 fn a_partial_loss_of_thrust_is_survived_within_its_bound() {
-    let text = HOVER.replace("KIND", "thrust_loss").replace("motor = 1", "motor = 1\nfraction = 0.3");
+    let text = HOVER
+        .replace("KIND", "thrust_loss")
+        .replace("motor = 1", "motor = 1\nfraction = 0.3");
     let f = fly_in_memory(&parse(&text, "loss.toml").unwrap(), "loss");
     assert!(f.outcome.status.is_ok(), "{:?}", f.outcome.status);
-    let (t, x, y, z) = (column(&f, "t"), column(&f, "x"), column(&f, "y"), column(&f, "z"));
+    let (t, x, y, z) = (
+        column(&f, "t"),
+        column(&f, "x"),
+        column(&f, "y"),
+        column(&f, "z"),
+    );
     let error: Vec<f64> = (0..t.len())
         .map(|i| (x[i] * x[i] + y[i] * y[i] + (z[i] - 10.0) * (z[i] - 10.0)).sqrt())
         .collect();
@@ -77,12 +87,17 @@ fn a_partial_loss_of_thrust_is_survived_within_its_bound() {
         .cloned()
         .fold(0.0, f64::max);
     let end = *error.last().unwrap();
-    println!("30 % thrust lost on motor 1: worst {worst} m, after 6 s at most {settled} m, at the end {end} m");
+    println!(
+        "30 % thrust lost on motor 1: worst {worst} m, after 6 s at most {settled} m, at the end {end} m"
+    );
     // The loops have no integrator: the lost rotor's torque is balanced by
     // a held attitude error, and the position by a held offset. It settles
     // there, within the bound this test states.
     assert!(worst < 0.4, "{worst} m");
-    assert!(settled < 0.4 && (settled - end).abs() < 0.01, "{settled} m, {end} m");
+    assert!(
+        settled < 0.4 && (settled - end).abs() < 0.01,
+        "{settled} m, {end} m"
+    );
     // It holds its heading too (three rotors and a weak one can).
     let wz = column(&f, "wz");
     let spin = wz.iter().cloned().fold(0.0, |a: f64, w| a.max(w.abs()));

@@ -33,9 +33,14 @@ fn fly(name: &str, preset: &str) -> (String, f64, f64, f64) {
 fn preset_flies(preset: &str) {
     for (name, rms_bound, saturated_bound) in BOUNDS {
         let (status, rms, max, saturated) = fly(name, preset);
-        println!("{preset:>20} {name:>13}: {status} rms {rms:.6} m, max {max:.6} m, saturated {saturated:.4}");
+        println!(
+            "{preset:>20} {name:>13}: {status} rms {rms:.6} m, max {max:.6} m, saturated {saturated:.4}"
+        );
         assert_eq!(status, "ok", "{name} on {preset}");
-        assert!(rms <= rms_bound, "{name} on {preset}: RMS {rms} m above {rms_bound} m");
+        assert!(
+            rms <= rms_bound,
+            "{name} on {preset}: RMS {rms} m above {rms_bound} m"
+        );
         assert!(
             saturated <= saturated_bound,
             "{name} on {preset}: {saturated} of the control steps saturated, above {saturated_bound}"

@@ -88,14 +88,25 @@ class Scenario:
 
 _Value = Union[float, int, bool, str, Sequence[Any]]
 
-def load(source: _Source, *, overrides: Optional[Dict[str, _Value]] = None) -> Scenario:
+def load(
+    source: _Source,
+    *,
+    vehicle: Optional[str] = None,
+    overrides: Optional[Dict[str, _Value]] = None,
+) -> Scenario:
     """The scenario at path ``source``, or else the built-in of that name,
-    validated; ``overrides`` (``{"vehicle.mass": 1.2}``) sets keys as
-    ``Scenario.set`` does, all at once. Raises ScenarioError (with
+    validated; ``vehicle`` (``"crazyflie-2.1"``) flies that preset vehicle
+    instead of the scenario's (``quatcopter vehicles`` lists them);
+    ``overrides`` (``{"vehicle.mass": 1.2}``) sets keys as ``Scenario.set``
+    does, all at once, after the preset. Raises ScenarioError (with
     ``file``, ``line``, ``column``, ``key``)."""
 
 def parse(
-    text: str, file: str = "<string>", *, overrides: Optional[Dict[str, _Value]] = None
+    text: str,
+    file: str = "<string>",
+    *,
+    vehicle: Optional[str] = None,
+    overrides: Optional[Dict[str, _Value]] = None,
 ) -> Scenario:
     """Parses and validates TOML ``text`` (``file`` names it in errors);
     ``overrides`` as for ``load``. Raises ScenarioError."""

@@ -119,7 +119,11 @@ pub(crate) fn resolve(
         motor_efficiency,
         avionics_power: b.avionics_power.unwrap_or(0.0),
     };
-    cx.each("vehicle.battery.ocv_curve", resolved.ocv_curve, Ctx::positive)?;
+    cx.each(
+        "vehicle.battery.ocv_curve",
+        resolved.ocv_curve,
+        Ctx::positive,
+    )?;
     let core = CoreBattery::new(BatterySpec {
         cells: resolved.cells,
         capacity_mah: resolved.capacity_mah,

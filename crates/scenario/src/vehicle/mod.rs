@@ -85,7 +85,11 @@ impl RawVehicle {
             return false;
         };
         let mut v = &value;
-        for part in key.trim_start_matches("vehicle").split('.').filter(|p| !p.is_empty()) {
+        for part in key
+            .trim_start_matches("vehicle")
+            .split('.')
+            .filter(|p| !p.is_empty())
+        {
             let part = part.split('[').next().unwrap_or(part);
             match v.get(part) {
                 Some(next) => v = next,

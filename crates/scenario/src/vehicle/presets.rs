@@ -94,7 +94,9 @@ impl Preset {
             .get("vehicle")
             .cloned()
             .ok_or_else(|| "no [vehicle] table".to_owned())?;
-        vehicle.try_into().map_err(|e: toml::de::Error| e.to_string())
+        vehicle
+            .try_into()
+            .map_err(|e: toml::de::Error| e.to_string())
     }
 
     /// The vehicle it builds (with its battery, if the file has one), under

@@ -58,13 +58,29 @@ fn figures_of(name: &str) {
         .find(|(n, ..)| n == name)
         .unwrap_or_else(|| panic!("{name} is not in docs/vehicles.md's table"));
     let v = preset(name).unwrap().vehicle(G).unwrap();
-    close(v.hover_speed(G), *hover, &format!("{name} hover rotor speed"));
-    close(v.thrust_to_weight(G), *ratio, &format!("{name} thrust-to-weight"));
-    close(v.hover_command(G), *command, &format!("{name} hover command"));
+    close(
+        v.hover_speed(G),
+        *hover,
+        &format!("{name} hover rotor speed"),
+    );
+    close(
+        v.thrust_to_weight(G),
+        *ratio,
+        &format!("{name} thrust-to-weight"),
+    );
+    close(
+        v.hover_command(G),
+        *command,
+        &format!("{name} hover command"),
+    );
     // The hover command holds the hover speed: its steady thrust carries
     // the weight (the curve's, or eq. 6's Ω_idle U).
     let w = v.motor().steady_speed(*command);
-    close(w, *hover, &format!("{name} steady speed of the hover command"));
+    close(
+        w,
+        *hover,
+        &format!("{name} steady speed of the hover command"),
+    );
 }
 
 #[test]
@@ -123,7 +139,11 @@ fn every_preset_is_in_the_table_and_parses_as_a_scenario() {
     assert_eq!(rows.len(), PRESETS.len());
     for p in PRESETS {
         assert!(rows.iter().any(|(n, ..)| n == p.name), "{}", p.name);
-        assert!(!p.description().is_empty() && !p.source().is_empty(), "{}", p.name);
+        assert!(
+            !p.description().is_empty() && !p.source().is_empty(),
+            "{}",
+            p.name
+        );
         // The file is a scenario's [vehicle] tables: pasted in, it flies.
         let text = format!(
             "[sim]\ndt = 0.001\nduration = 1.0\n\n{}\n[trajectory]\nkind = \"hover\"\nposition = [0.0, 0.0, 1.0]\n",
@@ -181,7 +201,10 @@ fn a_preset_with_keys_that_override_it() {
     assert_eq!(v.mass(), 0.032);
     assert_eq!(v.inertia(), cf.inertia());
     assert_eq!(v.motor().rise_time_constant(), 0.06);
-    assert_eq!(v.motor().fall_time_constant(), cf.motor().fall_time_constant());
+    assert_eq!(
+        v.motor().fall_time_constant(),
+        cf.motor().fall_time_constant()
+    );
     assert!(v.battery().is_none(), "the preset's pack flies when asked");
     // It starts at its own hover speed.
     assert_eq!(s.initial().rotor_speeds[0], v.hover_speed(G));
@@ -207,7 +230,12 @@ fn a_preset_with_keys_that_override_it() {
 fn a_bad_preset_name_lists_the_presets() {
     let bad = PRESET.replace("crazyflie-2.1\"", "crazyflie\"");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "vehicle.preset", line_of(&bad, "preset ="), "no preset vehicle named \"crazyflie\"");
+    check(
+        &e,
+        "vehicle.preset",
+        line_of(&bad, "preset ="),
+        "no preset vehicle named \"crazyflie\"",
+    );
     for p in PRESETS {
         assert!(e.message.contains(&format!("\"{}\"", p.name)), "{e}");
     }
@@ -221,7 +249,12 @@ fn a_preset_and_a_contradicting_key_is_refused_at_its_place() {
         "rise_time_constant = 0.06\nmax_speed = 3000.0",
     );
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "vehicle.motor.max_speed", line_of(&bad, "max_speed"), "above");
+    check(
+        &e,
+        "vehicle.motor.max_speed",
+        line_of(&bad, "max_speed"),
+        "above",
+    );
     // A DC motor's key on the preset's curve motor.
     let bad = PRESET.replace("rise_time_constant = 0.06", "idle_speed = 2000.0");
     let e = parse(&bad, "bad.toml").unwrap_err();
@@ -246,11 +279,21 @@ fn a_preset_and_a_contradicting_key_is_refused_at_its_place() {
     // RotorPy's Crazyflie inertia is no rigid body.
     let bad = PRESET.replace("mass = 0.032", "inertia = [1.43e-5, 1.43e-5, 2.89e-5]");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "vehicle.inertia", line_of(&bad, "inertia"), "triangle inequality");
+    check(
+        &e,
+        "vehicle.inertia",
+        line_of(&bad, "inertia"),
+        "triangle inequality",
+    );
     // Another model replaces the preset's motor whole: it needs its keys.
     let bad = PRESET.replace("rise_time_constant = 0.06", "model = \"dc\"");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "vehicle.motor", line_of(&bad, "[vehicle.motor]"), "idle_speed");
+    check(
+        &e,
+        "vehicle.motor",
+        line_of(&bad, "[vehicle.motor]"),
+        "idle_speed",
+    );
 }
 
 #[test]
@@ -266,7 +309,9 @@ fn setting_a_preset_starts_the_vehicle_from_it() {
     // The built-ins give every key of their vehicle: naming a preset in a
     // change replaces it (what Python's overrides and --vary do).
     let s = parse(EXAMPLE, "example.toml").unwrap();
-    let cf = s.with(&[("vehicle.preset", "crazyflie-2.1".into())]).unwrap();
+    let cf = s
+        .with(&[("vehicle.preset", "crazyflie-2.1".into())])
+        .unwrap();
     let want = preset("crazyflie-2.1").unwrap().vehicle(G).unwrap();
     let mut got = cf.simulation().vehicle().clone();
     assert!(got.battery().is_none());
@@ -277,7 +322,10 @@ fn setting_a_preset_starts_the_vehicle_from_it() {
     // A figure of the preset, changed afterwards, is an override.
     let heavier = cf.with(&[("vehicle.mass", 0.034.into())]).unwrap();
     assert_eq!(heavier.simulation().vehicle().mass(), 0.034);
-    assert_eq!(heavier.resolved().vehicle.preset.as_deref(), Some("crazyflie-2.1"));
+    assert_eq!(
+        heavier.resolved().vehicle.preset.as_deref(),
+        Some("crazyflie-2.1")
+    );
     assert_eq!(heavier.get("vehicle.mass").unwrap().as_float(), Some(0.034));
     let e = s.with(&[("vehicle.preset", "nope".into())]).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("vehicle.preset"));
@@ -297,17 +345,45 @@ fn a_battery_and_faults_are_read_and_checked() {
     // A fault's key of another kind, a motor out of range, a cell without a pack.
     let bad = text.replace("fraction = 0.25", "fraction = 0.25\nsensor = \"gyro\"");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "fault[0].sensor", line_of(&bad, "sensor ="), "kind = \"thrust_loss\"");
+    check(
+        &e,
+        "fault[0].sensor",
+        line_of(&bad, "sensor ="),
+        "kind = \"thrust_loss\"",
+    );
     let bad = text.replace("motor = 2", "motor = 5");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "fault[0].motor", line_of(&bad, "motor = 5"), "motors 1 to 4");
+    check(
+        &e,
+        "fault[0].motor",
+        line_of(&bad, "motor = 5"),
+        "motors 1 to 4",
+    );
     let bad = text.replace("[vehicle.battery]\ninitial_soc = 0.8\n", "");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "fault[1].kind", line_of(&bad, "kind = \"battery_cell\""), "no battery");
-    let bad = text.replace("kind = \"battery_cell\"", "kind = \"sensor_freeze\"\nsensor = \"position\"");
+    check(
+        &e,
+        "fault[1].kind",
+        line_of(&bad, "kind = \"battery_cell\""),
+        "no battery",
+    );
+    let bad = text.replace(
+        "kind = \"battery_cell\"",
+        "kind = \"sensor_freeze\"\nsensor = \"position\"",
+    );
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "fault[1].sensor", line_of(&bad, "sensor = \"position\""), "[sensors]");
+    check(
+        &e,
+        "fault[1].sensor",
+        line_of(&bad, "sensor = \"position\""),
+        "[sensors]",
+    );
     let bad = text.replace("initial_soc = 0.8", "initial_soc = 1.5");
     let e = parse(&bad, "bad.toml").unwrap_err();
-    check(&e, "vehicle.battery.initial_soc", line_of(&bad, "initial_soc"), "(0, 1]");
+    check(
+        &e,
+        "vehicle.battery.initial_soc",
+        line_of(&bad, "initial_soc"),
+        "(0, 1]",
+    );
 }

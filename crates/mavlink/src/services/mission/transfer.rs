@@ -41,7 +41,8 @@ impl MissionService {
             items,
             mission_type,
         };
-        self.waiting.ask(io, Command::Mission { items: world }, then);
+        self.waiting
+            .ask(io, Command::Mission { items: world }, then);
     }
 
     /// MISSION_COUNT: an upload begins (0 items: a clear).

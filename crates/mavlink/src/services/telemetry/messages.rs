@@ -27,7 +27,7 @@ use crate::services::mission::progress;
 use crate::services::telemetry::battery::Battery;
 use crate::services::time;
 use crate::site::Site;
-use crate::world::{LandedState, Snapshot};
+use crate::world::{FailingSensor, FailureView, LandedState, Snapshot};
 
 /// PX4 version reported in AUTOPILOT_VERSION (v1.15.0, official):
 /// clients written for PX4 pick their code paths by it.
@@ -142,13 +142,16 @@ pub(crate) fn message(message_id: u32, view: &View<'_>) -> Option<MavMessage> {
                 | MavSysStatusSensor::MAV_SYS_STATUS_AHRS
                 | MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_BATTERY
                 | MavSysStatusSensor::MAV_SYS_STATUS_PREARM_CHECK;
-            let health = if flying(s) {
+            let mut health = if flying(s) {
                 sensors
             } else {
                 sensors
                     - MavSysStatusSensor::MAV_SYS_STATUS_PREARM_CHECK
                     - MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
             };
+            for f in &s.vehicle.failures {
+                health -= failed_part(f);
+            }
             let battery = Battery::of(s);
             MavMessage::SYS_STATUS(SYS_STATUS_DATA {
                 onboard_control_sensors_present: sensors,
@@ -308,9 +311,10 @@ pub(crate) fn message(message_id: u32, view: &View<'_>) -> Option<MavMessage> {
         }
         BATTERY_STATUS_DATA::ID => {
             let battery = Battery::of(s);
+            let cell_failed = s.vehicle.failures.iter().any(|f| f.battery);
             MavMessage::BATTERY_STATUS(BATTERY_STATUS_DATA {
-                current_consumed: -1,
-                energy_consumed: -1,
+                current_consumed: battery.consumed_mah(),
+                energy_consumed: battery.consumed_hectojoules(),
                 temperature: i16::MAX,
                 voltages: battery.cell_millivolts(),
                 current_battery: battery.centiamps(),
@@ -319,16 +323,62 @@ pub(crate) fn message(message_id: u32, view: &View<'_>) -> Option<MavMessage> {
                 mavtype: MavBatteryType::MAV_BATTERY_TYPE_LIPO,
                 battery_remaining: battery.percent(),
                 time_remaining: 0,
-                charge_state: MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_OK,
+                charge_state: charge_state(&battery, cell_failed),
                 voltages_ext: [0; 4],
                 mode: MavBatteryMode::MAV_BATTERY_MODE_UNKNOWN,
-                fault_bitmask: MavBatteryFault::empty(),
+                fault_bitmask: if cell_failed {
+                    MavBatteryFault::MAV_BATTERY_FAULT_CELL_FAIL
+                } else {
+                    MavBatteryFault::empty()
+                },
             })
         }
         MISSION_CURRENT_DATA::ID => progress::current(s),
         HIGHRES_IMU_DATA::ID => return highres_imu(view),
         _ => return None,
     })
+}
+
+/// The SYS_STATUS sensor bit a failure makes unhealthy: a stopped or
+/// damaged motor the motor outputs, a failed cell the battery, a sensor
+/// its own.
+fn failed_part(f: &FailureView) -> MavSysStatusSensor {
+    let mut bits = MavSysStatusSensor::empty();
+    if f.motor.is_some() {
+        bits |= MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS;
+    }
+    if f.battery {
+        bits |= MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_BATTERY;
+    }
+    bits |= match f.sensor {
+        None => MavSysStatusSensor::empty(),
+        Some(FailingSensor::Gyro) => MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_3D_GYRO,
+        Some(FailingSensor::Accelerometer) => MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_3D_ACCEL,
+        Some(FailingSensor::Position) => MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_GPS,
+        Some(FailingSensor::Barometer) => {
+            MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE
+        }
+        Some(FailingSensor::Magnetometer) => MavSysStatusSensor::MAV_SYS_STATUS_SENSOR_3D_MAG,
+    };
+    bits
+}
+
+/// BATTERY_STATUS's charge state: emergency once the run stopped on it,
+/// unhealthy with a failed cell (the message's definition asks it of a
+/// fault bit), else by the charge left (PX4's default thresholds
+/// `BAT_LOW_THR` 15 %, `BAT_CRIT_THR` 7 %).
+fn charge_state(b: &Battery, cell_failed: bool) -> MavBatteryChargeState {
+    if b.empty {
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_EMERGENCY
+    } else if cell_failed {
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_UNHEALTHY
+    } else if b.remaining < 0.07 {
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_CRITICAL
+    } else if b.remaining < 0.15 {
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_LOW
+    } else {
+        MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_OK
+    }
 }
 
 /// HIGHRES_IMU from the virtual sensors (FRD), when the scenario has them:

@@ -10,7 +10,9 @@
 //!   read a stream's interval on the client's link (µs; −1 off, 0 the
 //!   default); `REQUEST_MESSAGE` (512) sends one now, and
 //!   `REQUEST_AUTOPILOT_CAPABILITIES` (520) AUTOPILOT_VERSION;
-//! - the run's end (a crash, a divergence) is said in a STATUSTEXT.
+//! - the run's end (a crash, a divergence, an empty battery) and each
+//!   scheduled failure as it happens (`[[fault]]`) are said in a
+//!   STATUSTEXT.
 
 pub mod battery;
 pub mod messages;
@@ -45,6 +47,8 @@ pub(crate) struct TelemetryService {
     heartbeat: (Instant, f64),
     /// The run's status, as last said.
     status: &'static str,
+    /// The failures in effect, as last said.
+    failures: Vec<String>,
 }
 
 fn view<'a>(io: &'a Io<'_>) -> View<'a> {
@@ -62,6 +66,7 @@ impl TelemetryService {
             streams: BTreeMap::new(),
             heartbeat: (Instant::now(), 0.0),
             status: "ok",
+            failures: Vec::new(),
         }
     }
 
@@ -161,6 +166,19 @@ impl Service for TelemetryService {
                 }
             }
         }
+        let failures: Vec<String> = io
+            .snap
+            .vehicle
+            .failures
+            .iter()
+            .map(|f| f.text.clone())
+            .collect();
+        for f in &failures {
+            if !self.failures.contains(f) {
+                io.say(MavSeverity::MAV_SEVERITY_CRITICAL, &format!("Failure: {f}"));
+            }
+        }
+        self.failures = failures;
         let status = &io.snap.status;
         if status.name != self.status {
             self.status = status.name;
@@ -175,6 +193,7 @@ impl Service for TelemetryService {
     }
 
     fn restart(&mut self, io: &mut Io<'_>) {
+        self.failures.clear();
         for s in self.streams.values_mut() {
             s.restart();
         }
