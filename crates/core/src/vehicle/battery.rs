@@ -259,7 +259,7 @@ impl Battery {
         let e = self.open_circuit_voltage(soc, cells);
         let r = self.resistance(cells);
         let discriminant = e * e - 4.0 * r * power;
-        if !(discriminant >= 0.0) || cells == 0 {
+        if discriminant.is_nan() || discriminant < 0.0 || cells == 0 {
             return None;
         }
         let current = 2.0 * power / (e + discriminant.sqrt());

@@ -44,7 +44,7 @@ fn pack(capacity_mah: f64) -> Battery {
 fn vehicle(i: usize) -> Vehicle {
     let k = 5.0e-6;
     let rotors = RotorGeometry::new(0.17, 0.17, k, 1.0e-7).unwrap();
-    let motor = if i % 2 == 0 {
+    let motor = if i.is_multiple_of(2) {
         Motor::from_time_constant(1000.0, 0.05).unwrap()
     } else {
         // 5.2 N per rotor at full command, a little idle thrust.
