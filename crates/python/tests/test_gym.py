@@ -349,19 +349,23 @@ def test_turbulent_episodes_repeat_with_their_seed():
 
 
 @pytest.mark.parametrize("preset", ["crazyflie-2.1", "fpv-5in"])
-def test_the_envs_fly_a_preset_vehicle_with_randomisation_around_it(preset):
+def test_the_envs_fly_a_preset_vehicle_with_randomisation_around_it(preset, tmp_path):
     # The Crazyflie's curve motors and asymmetric lags, the racer's DC
     # motors: Gymnasium's checker is clean, and the native vector env is
-    # SyncVectorEnv bit for bit with the preset's figures randomised.
-    scenario = quatcopter.load("hover", vehicle=preset)
-    assert f'preset = "{preset}"' in scenario.to_toml()
+    # SyncVectorEnv bit for bit with the preset's figures randomised. (The
+    # envs take the scenario as a file: make_vec copies its arguments.)
+    loaded = quatcopter.load("hover", vehicle=preset)
+    assert f'preset = "{preset}"' in loaded.to_toml()
+    scenario = str(tmp_path / f"{preset}.toml")
+    with open(scenario, "w") as f:
+        f.write(loaded.to_toml())
     for mode in MODES:
         env = gym.make("quatcopter/Hover-v0", action_mode=mode, scenario=scenario)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             check_env(env.unwrapped)
         env.close()
-    mass = scenario.mass
+    mass = loaded.mass
     worst, _, _ = run_both(
         "quatcopter/Hover-v0",
         4,

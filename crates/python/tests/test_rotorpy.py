@@ -203,7 +203,12 @@ def test_where_they_differ_the_thrust_curve_and_the_slower_fall():
     x = np.linspace(0.0, 1.0, 11)
     curve = a0 + a1 * x + a2 * x * x
     linear = k * (full * x) ** 2
-    assert np.abs(curve - linear).max() > 0.01, "l2f's curve is not a pure square"
+    # l2f's idle thrust a0 and linear term a1: up to 6.4 mN per rotor off
+    # the square, 8.5 % of the hover thrust.
+    per_rotor = v["mass"] * 9.81 / 4
+    off = np.abs(curve - linear).max()
+    print(f"thrust curve off RotorPy's k (Omega_max u)^2 by up to {off * 1e3:.2f} mN, {off / per_rotor:.1%} of hover")
+    assert off > 0.05 * per_rotor, "l2f's curve is not a pure square"
     # A step up, then a step down, all four rotors alike, about the hover
     # command (where the curve carries the weight).
     u_hover = (-a1 + math.sqrt(a1 * a1 + 4 * a2 * (v["mass"] * 9.81 / 4 - a0))) / (2 * a2)
