@@ -9,7 +9,9 @@
 //! omega1_d..omega4_d, saturated`; then, when the scenario has `[wind]`,
 //! `wind_x, wind_y, wind_z` ([`WIND_COLUMNS`]); then, when sensors fly, the
 //! estimated state the controller read: `x_est .. wz_est` (the rigid body's
-//! state columns with [`ESTIMATE_SUFFIX`]); then the probes of a scheme (`block.port`, with
+//! state columns with [`ESTIMATE_SUFFIX`]); then, when the vehicle has a
+//! battery, `battery_v, battery_soc, battery_current` ([`BATTERY_COLUMNS`]);
+//! then the probes of a scheme (`block.port`, with
 //! `.x .y .z` / `.1 .. .4` / `.w .x .y .z` per component). [`columns`] lists
 //! them for a simulation. A value that does not exist at that
 //! instant (the desired position while an attitude schedule flies) is an
@@ -81,9 +83,15 @@ pub const WIND_COLUMNS: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
 /// [`State::COLUMNS`]: `x_est` .. `wz_est`, `docs/files.md`).
 pub const ESTIMATE_SUFFIX: &str = "_est";
 
+/// The battery columns, present when the vehicle has a battery: its
+/// terminal voltage (V), state of charge (0 to 1) and current (A), held
+/// over the step.
+pub const BATTERY_COLUMNS: [&str; 3] = ["battery_v", "battery_soc", "battery_current"];
+
 /// The columns of `simulation`'s log, in order: [`COLUMNS`], the
 /// [`WIND_COLUMNS`] when it has wind, the estimate's (`x_est` ..
-/// [`ESTIMATE_SUFFIX`]) when it has sensors, its scheme's probes.
+/// [`ESTIMATE_SUFFIX`]) when it has sensors, the [`BATTERY_COLUMNS`] when
+/// it has a battery, its scheme's probes.
 #[must_use]
 pub fn columns(simulation: &Simulation) -> Vec<String> {
     let mut names: Vec<String> = COLUMNS.iter().map(|c| (*c).to_owned()).collect();
@@ -96,6 +104,9 @@ pub fn columns(simulation: &Simulation) -> Vec<String> {
                 .iter()
                 .map(|c| format!("{c}{ESTIMATE_SUFFIX}")),
         );
+    }
+    if simulation.vehicle().battery().is_some() {
+        names.extend(BATTERY_COLUMNS.iter().map(|c| (*c).to_owned()));
     }
     names.extend(simulation.controller().probe_names().iter().cloned());
     names
@@ -128,6 +139,9 @@ pub fn row(s: &Sample<'_>, out: &mut Vec<Option<f64>>) {
     }
     if let Some(e) = s.estimate {
         out.extend(e.to_row()[..State::BODY_COLUMNS].iter().map(|v| Some(*v)));
+    }
+    if let Some(b) = &s.battery {
+        out.extend([Some(b.voltage), Some(b.soc), Some(b.current)]);
     }
     out.extend(s.probes.iter().map(|v| Some(*v)));
 }

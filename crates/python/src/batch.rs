@@ -473,7 +473,8 @@ impl PyBatch {
 
     /// Every vehicle's status as a code: a new ``(N,)`` uint8 array,
     /// indices into :attr:`STATUS_NAMES` (0 ``ok``, 1 ``nonfinite``, 2
-    /// ``diverged``, 3 ``crashed``: hit the ground too fast or too tilted).
+    /// ``diverged``, 3 ``crashed``: hit the ground too fast or too tilted,
+    /// 4 ``collided``, 5 ``battery_empty``).
     fn statuses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
         let v: Vec<u8> = self.inner.statuses().map(|s| s.code()).collect();
         PyArray1::from_vec(py, v)

@@ -47,6 +47,7 @@ pub mod airspace;
 pub mod betaflight;
 pub mod controller;
 pub mod estimator;
+pub mod fault;
 pub mod initial;
 pub mod sensors;
 pub mod sim;

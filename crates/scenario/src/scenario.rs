@@ -19,6 +19,7 @@ use crate::context::Ctx;
 use crate::controller::{self, Controller, RawController};
 use crate::error::ScenarioError;
 use crate::estimator::{self, Estimator, RawEstimator};
+use crate::fault::{self, Fault, RawFault};
 use crate::initial::{self, Initial, RawInitial};
 use crate::limits::Limits;
 use crate::scene::SceneObject;
@@ -26,7 +27,7 @@ use crate::schema::{Sections, schema};
 use crate::sensors::{self, RawSensors, Sensors};
 use crate::sim::{self, RawSim, Sim};
 use crate::trajectory::{self, RawTrajectory, Trajectory};
-use crate::vehicle::{self, MotorForm, RawVehicle, Vehicle};
+use crate::vehicle::{self, RawVehicle, Vehicle};
 use crate::world::{
     Aero, Disturbance, Environment, Ground, Mission, RawAero, RawDisturbance, RawEnvironment,
     RawGround, RawMission, RawWind, Wind, aero, disturbance, environment, ground, mission, wind,
@@ -41,7 +42,7 @@ pub struct RawScenario {
     /// `[environment]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub environment: Option<RawEnvironment>,
-    /// `[vehicle]`.
+    /// `[vehicle]` (empty when the file has none: the default preset).
     pub vehicle: RawVehicle,
     /// `[controller]`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -69,6 +70,9 @@ pub struct RawScenario {
     /// `[[disturbance]]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub disturbance: Option<Vec<RawDisturbance>>,
+    /// `[[fault]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault: Option<Vec<RawFault>>,
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<RawMission>,
@@ -124,6 +128,9 @@ pub struct Resolved {
     /// `[[disturbance]]`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub disturbance: Vec<Disturbance>,
+    /// `[[fault]]`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub fault: Vec<Fault>,
     /// `[mission]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mission: Option<Mission>,
@@ -373,10 +380,7 @@ impl Scenario {
         let aero = match &raw.aero {
             None => None,
             Some(a) => {
-                let passport = match vehicle.motor.form {
-                    MotorForm::Passport { inertia, .. } => Some(inertia),
-                    MotorForm::TimeConstant(_) => None,
-                };
+                let passport = vehicle.motor.passport_inertia();
                 let (aero, core) = aero::resolve(a, passport, cx)?;
                 core_vehicle = core_vehicle.with_aero(core);
                 Some(aero)
@@ -414,7 +418,7 @@ impl Scenario {
         let core_controller = controller::build(&controller, &core_vehicle, &core_env, &clock, cx)?;
         let preset_motor_gain = controller.scheme.is_none().then_some(controller.motor_gain);
         crate::stability::check(&clock, &core_vehicle, preset_motor_gain, cx)?;
-        let thrust_to_weight = (core_vehicle.motor().max_speed() / hover_speed).powi(2);
+        let thrust_to_weight = core_vehicle.thrust_to_weight(env.gravity);
         let (trajectory, built) = trajectory::resolve(&raw.trajectory, thrust_to_weight, cx)?;
         let (mission, core_trajectory) = match &raw.mission {
             None => (None, built.trajectory),
@@ -482,6 +486,18 @@ impl Scenario {
             sensing,
             cx,
         )?;
+        let mut faults = Vec::new();
+        let mut core_faults = Vec::new();
+        for (i, f) in raw.fault.iter().flatten().enumerate() {
+            let (f, core) = fault::resolve(f, i, cx)?;
+            faults.push(f);
+            core_faults.push(core);
+        }
+        let simulation = if core_faults.is_empty() {
+            simulation
+        } else {
+            fault::attach(simulation, core_faults, &faults, cx)?
+        };
         let resolved = Resolved {
             sim,
             environment: env,
@@ -495,6 +511,7 @@ impl Scenario {
             aero,
             ground,
             disturbance: disturbances,
+            fault: faults,
             mission,
             obstacles: airspace.obstacles.clone(),
             contact: (raw.contact.is_some() || !airspace.obstacles.is_empty())
@@ -527,7 +544,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         trajectory: trajectory::read(s.trajectory, cx)?,
         sim: s.sim,
         environment: s.environment,
-        vehicle: s.vehicle,
+        vehicle: s.vehicle.unwrap_or_default(),
         controller: s.controller,
         initial: s.initial,
         sensors: s.sensors,
@@ -536,6 +553,7 @@ pub(crate) fn read(table: Table, cx: &Ctx<'_>) -> Result<RawScenario, ScenarioEr
         aero: s.aero,
         ground: s.ground,
         disturbance: s.disturbance,
+        fault: s.fault,
         mission: s.mission,
         obstacles: s.obstacles,
         contact: s.contact,

@@ -13,7 +13,8 @@
 //! ```
 //! use quatcopter_scenario::schema::{Shape, schema};
 //! let mass = schema().find("vehicle.mass", None).unwrap();
-//! assert!(mass.required && matches!(mass.shape, Shape::Number));
+//! assert!(matches!(mass.shape, Shape::Number));
+//! assert!(!mass.required, "a preset may give it");
 //! assert_eq!(mass.shape.describe(), "a number");
 //! let radius = schema().find("trajectory.radius", Some("circle")).unwrap();
 //! assert!(radius.required);
@@ -29,6 +30,7 @@ use crate::airspace::{RawContact, RawDownwash, RawFleetVehicle, RawObstacle, Raw
 use crate::betaflight::RawBetaflight;
 use crate::controller::RawController;
 use crate::estimator::RawEstimator;
+use crate::fault::RawFault;
 use crate::initial::RawInitial;
 use crate::sensors::RawSensors;
 use crate::sim::RawSim;
@@ -45,7 +47,7 @@ use crate::world::{RawAero, RawDisturbance, RawEnvironment, RawGround, RawMissio
 pub(crate) struct Sections {
     pub(crate) sim: RawSim,
     pub(crate) environment: Option<RawEnvironment>,
-    pub(crate) vehicle: RawVehicle,
+    pub(crate) vehicle: Option<RawVehicle>,
     pub(crate) controller: Option<RawController>,
     pub(crate) trajectory: Table,
     pub(crate) initial: Option<RawInitial>,
@@ -55,6 +57,7 @@ pub(crate) struct Sections {
     pub(crate) aero: Option<RawAero>,
     pub(crate) ground: Option<RawGround>,
     pub(crate) disturbance: Option<Vec<RawDisturbance>>,
+    pub(crate) fault: Option<Vec<RawFault>>,
     pub(crate) mission: Option<RawMission>,
     pub(crate) obstacles: Option<Vec<RawObstacle>>,
     pub(crate) contact: Option<RawContact>,

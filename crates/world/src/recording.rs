@@ -18,6 +18,7 @@ use quatcopter_core::control::ControlOutput;
 use quatcopter_core::dynamics::State;
 use quatcopter_core::sim::{Halving, Sample};
 use quatcopter_core::trajectory::Reference;
+use quatcopter_core::vehicle::BatteryState;
 use quatcopter_scenario::Scenario;
 
 /// Samples a recording holds at most by default.
@@ -42,6 +43,8 @@ pub struct RecordedSample {
     pub probes: Box<[f64]>,
     /// The wind at the vehicle, inertial, m/s; `None` in calm air.
     pub wind_i: Option<Vector3<f64>>,
+    /// The battery over the step, when the vehicle has one.
+    pub battery: Option<BatteryState>,
 }
 
 impl RecordedSample {
@@ -57,6 +60,7 @@ impl RecordedSample {
             control: *s.control,
             probes: s.probes.into(),
             wind_i: s.wind_i,
+            battery: s.battery,
         }
     }
 
@@ -75,6 +79,7 @@ impl RecordedSample {
             control: &self.control,
             probes: &self.probes,
             wind_i,
+            battery: self.battery,
         }
     }
 }

@@ -14,6 +14,7 @@ mod scenarios;
 mod scheme;
 mod serve;
 mod sweep;
+mod vehicles;
 
 pub use sweep::SweepArgs;
 
@@ -47,6 +48,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Bench { json, plain_kernel } => bench::bench(json, plain_kernel.as_deref()),
         Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
         Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        Command::Vehicles { print } => vehicles::vehicles(print.as_deref()),
         Command::Serve {
             scenario,
             folders,

@@ -117,7 +117,7 @@ impl Batch {
             check_spec(vehicle, s, dt)?;
         }
         Ok(Self {
-            blocks: specs.chunks(LANES).map(Block::new).collect(),
+            blocks: specs.chunks(LANES).map(|c| Block::new(c, dt)).collect(),
             len: specs.len(),
             dt,
         })
@@ -340,6 +340,7 @@ impl Batch {
     /// When the index is out of range.
     pub fn reset_with(&mut self, vehicle: usize, spec: VehicleSpec) -> Result<(), BatchError> {
         check_spec(vehicle, &spec, self.dt)?;
+        let dt = self.dt;
         let (b, i) = self.lane_mut(vehicle);
         if b.specs[i].sensing.is_some() != spec.sensing.is_some() {
             return Err(BatchError::Unsupported {
@@ -351,7 +352,7 @@ impl Batch {
         specs[i] = spec;
         // Every lane's parameters derived again (the others' to the same
         // bits), the flights kept; then lane `i` started afresh.
-        let fresh = Block::new(&specs);
+        let fresh = Block::new(&specs, dt);
         b.setup = fresh.setup;
         b.law = fresh.law;
         b.circle = fresh.circle;

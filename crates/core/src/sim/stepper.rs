@@ -7,9 +7,13 @@ use std::sync::OnceLock;
 use nalgebra::{Vector3, Vector4};
 
 use super::Controller;
-use super::flight::{Book, Flight, Pilot, Setup, Steering, every, given_steering, outputs_finite};
+use super::faults::{Fault, FaultSchedule};
+use super::flight::{
+    Book, Everything, Flight, Paper, Pilot, Setup, Steering, every, given_steering, outputs_finite,
+};
 use super::run::{Observer, Outcome, Sample, Simulation, Status};
 use super::sensing::SensingRun;
+use super::summary::BatterySummary;
 use crate::control::{CascadeConfig, CascadeOutput, ControlOutput};
 use crate::dynamics::State;
 use crate::environment::wind::{Wind, WindConfig};
@@ -18,14 +22,15 @@ use crate::math::real::Mask;
 use crate::math::vector::up_component;
 use crate::params::ParamError;
 use crate::trajectory::{Reference, Target, Trajectory};
+use crate::vehicle::BatteryState;
 
 /// One run in progress: [`Simulation::start`] makes it, [`Run::step`]
 /// advances it one tick, and the setters change what it flies from the next
 /// tick on. Stepping it to its end gives exactly [`Simulation::run`]'s
 /// samples and outcome, bit for bit (that function is this loop).
 ///
-/// Per tick, as [`Simulation::run`] documents: the wind and loads at the
-/// tick's start; the sensors and estimator; on control ticks the reference,
+/// Per tick, as [`Simulation::run`] documents: the failures due; the wind
+/// and loads at the tick's start; the battery; the sensors and estimator; on control ticks the reference,
 /// the controller (its voltages clamped to `[0, 1]` and scaled by the
 /// rotors' health, [`Run::set_rotor_health`]) and the stop checks (a
 /// non-finite controller output, the divergence); the sample to the
@@ -40,6 +45,8 @@ pub struct Run {
     reference: Reference,
     signals: Signals,
     control: OnceLock<ControlOutput>,
+    /// Whether the paper's tick flies it ([`Flight::plain`]).
+    plain: bool,
     /// Motor inputs given from outside ([`Run::set_motor_inputs`]).
     inputs: Option<Vector4<f64>>,
 }
@@ -82,7 +89,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
     }
 
     #[inline(always)]
-    fn steer(&mut self, _: bool, t: f64, sensed: &State, _: &Flight<f64>) -> Steering<f64> {
+    fn steer(&mut self, _: bool, t: f64, sensed: &State, flight: &Flight<f64>) -> Steering<f64> {
         *self.control = OnceLock::new();
         if let Some(u) = self.inputs {
             // Flown from outside: the inputs as given, no controller.
@@ -99,7 +106,9 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
         let bounded = matches!(self.sim.controller, Controller::Preset(_));
         let (voltages, saturated, finite) = match &mut self.sim.controller {
             Controller::Preset(c) => {
-                let o = c.law().compute(&Target::from(&*self.reference), sensed);
+                let o = c
+                    .law()
+                    .compute(&Target::from(&*self.reference), sensed, flight.supply);
                 let finite =
                     outputs_finite(o.tilt.thrust, &o.torque_d, &o.rotor_speeds_d, &o.voltages);
                 // A non-finite output ends the run unapplied: the last
@@ -150,6 +159,7 @@ impl<O: Observer> Pilot<f64> for Flyer<'_, O> {
             control,
             probes: self.sim.controller.probe_values(),
             wind_i: flight.windy.then_some(flight.wind_i),
+            battery: book.battery.as_ref().map(|(_, s)| *s),
         });
     }
 }
@@ -165,15 +175,20 @@ impl Run {
             .sensing
             .as_ref()
             .map(|s| s.start(&initial, environment.gravity()));
-        let book = Book::new(
+        let mut book = Book::new(
             Some(sim.clock.steps()),
             sim.clock.control_every(),
             environment.wind().map(Wind::new),
             environment.disturbances().to_vec(),
         );
-        let flight = Flight::new(initial, [book], sensing);
+        book.faults = FaultSchedule::new(&sim.faults, sim.clock.dt());
+        book.battery = sim.vehicle.battery().map(|b| (*b, BatteryState::new(b)));
+        let setup = setup_of(&sim);
+        let mut flight = Flight::new(initial, [book], sensing);
+        flight.refresh();
         Self {
-            setup: setup_of(&sim),
+            plain: flight.plain(&setup),
+            setup,
             sim,
             flight,
             reference,
@@ -195,7 +210,7 @@ impl Run {
     /// the last, then advances the state by one step. Returns `None` while
     /// the run goes on, and its [`Status`] once it has ended (from then on
     /// `step` does nothing).
-    #[inline]
+    #[inline(always)]
     pub fn step(&mut self, observer: &mut impl Observer) -> Option<Status> {
         if self.book().ended {
             return Some(self.book().status);
@@ -209,7 +224,11 @@ impl Run {
             observer,
         };
         let dt = flyer.sim.clock.dt();
-        let ended = self.flight.tick(&self.setup, dt, &mut flyer);
+        let ended = if self.plain {
+            self.flight.tick::<Paper>(&self.setup, dt, &mut flyer)
+        } else {
+            self.flight.tick::<Everything>(&self.setup, dt, &mut flyer)
+        };
         ended.any().then(|| self.book().status)
     }
 
@@ -225,6 +244,11 @@ impl Run {
             crate::math::vector::norm(&state.velocity_i),
         );
         summary.estimation = self.flight.sensing.as_ref().map(SensingRun::summary);
+        summary.battery = self
+            .book()
+            .battery
+            .as_ref()
+            .map(|(b, s)| BatterySummary::new(b, s, self.time()));
         Outcome {
             status: self.status(),
             summary,
@@ -274,6 +298,23 @@ impl Run {
     pub fn control(&self) -> &ControlOutput {
         self.control
             .get_or_init(|| self.signals.output(&self.reference, &self.flight.voltages))
+    }
+
+    /// The battery at the last tick (its voltage and current over the
+    /// step, its state of charge), when the vehicle has one.
+    #[must_use]
+    pub fn battery(&self) -> Option<&BatteryState> {
+        self.book().battery.as_ref().map(|(_, s)| s)
+    }
+
+    /// The scheduled failures in effect at the current tick (a sensor's
+    /// only for its duration), in the scenario's order.
+    pub fn failures(&self) -> impl Iterator<Item = &Fault> {
+        let (tick, dt) = (self.tick(), self.sim.clock.dt());
+        self.sim
+            .faults()
+            .iter()
+            .filter(move |f| f.active_at(tick, dt))
     }
 
     /// The wind at the vehicle at the last tick, m/s, inertial; `None`

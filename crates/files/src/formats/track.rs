@@ -14,9 +14,7 @@ use quatcopter_core::nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 use quatcopter_core::sensors::specific_force_b;
 use quatcopter_scenario::Scenario;
 
-/// The battery columns a battery model adds to the log: voltage (V), state
-/// of charge (0 to 1) and current (A).
-pub const BATTERY_COLUMNS: [&str; 3] = ["battery_v", "battery_soc", "battery_current"];
+use crate::log::BATTERY_COLUMNS;
 
 /// A column the formats need is not in the log.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

@@ -3,9 +3,12 @@
 //! instantiated and optimised, once rather than once per file.
 
 mod accuracy;
+mod battery;
 mod builtins;
+mod faults;
 mod golden;
 mod log;
 mod property;
 mod recorded;
 mod replay;
+mod vehicles;

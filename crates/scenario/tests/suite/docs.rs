@@ -192,7 +192,9 @@ fn with_every_table(kind: Option<&str>) -> quatcopter_scenario::Scenario {
          [[disturbance]]\nkind = \"force\"\nstart = 0.0\nvalue = [0.0, 0.0, 0.0]\n\
          [contact]\n[downwash]\n[ranger]\n\
          [[obstacles]]\nshape = \"sphere\"\nradius = 1.0\nposition = [50.0, 50.0, 50.0]\n\
-         [betaflight]\n",
+         [betaflight]\n\
+         [vehicle.battery]\ncells = 1\ncapacity_mah = 250.0\ncell_resistance = 0.1\nmotor_efficiency = 0.5\n\
+         [[fault]]\nkind = \"motor_stop\"\nmotor = 1\nat = 0.5\n",
     );
     if kind != Some("loop") {
         text.push_str("[mission]\n");

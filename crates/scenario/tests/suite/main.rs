@@ -13,4 +13,5 @@ mod newcomer;
 mod scheme;
 mod sensing;
 mod set;
+mod vehicles;
 mod world;
