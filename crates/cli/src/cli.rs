@@ -35,12 +35,12 @@ the ground (the output is still written in these cases).";
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: CliCommand,
 }
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub enum CliCommand {
     /// Run a scenario and write its folder: log.csv, summary.json,
     /// scenario.toml and replay.html.
     Run {
@@ -118,7 +118,7 @@ pub enum Command {
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
     /// scripts written for PX4 connect to (see docs/mavlink.md).
     #[cfg(feature = "mavlink")]
-    Mavlink(crate::commands::mavlink::Args),
+    Mavlink(crate::commands::mavlink::MavlinkArgs),
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
     /// scripts written for PX4 connect to (docs/mavlink.md). Not in this
     /// build (`--no-default-features`): rebuild with the default features.
@@ -131,7 +131,7 @@ pub enum Command {
     /// Fly the vehicle with the real Betaflight firmware in the loop (its
     /// SITL build, its stick script from the scenario), and write the run's
     /// folder (see docs/betaflight.md).
-    Betaflight(crate::commands::betaflight::Args),
+    Betaflight(crate::commands::betaflight::BetaflightArgs),
     /// List the built-in scenarios (or print one with --print NAME).
     Scenarios {
         /// Print this built-in scenario's file.
@@ -139,7 +139,7 @@ pub enum Command {
         print: Option<String>,
     },
     /// List the preset vehicles: name, mass, size, thrust-to-weight, hover
-    /// command, source (or print one's [vehicle] tables with --print NAME).
+    /// command, source (or print one's vehicle tables with --print NAME).
     Vehicles {
         /// Print this preset's file (a TOML to paste into a scenario).
         #[arg(long)]

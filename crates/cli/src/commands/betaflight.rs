@@ -38,15 +38,14 @@ stops the flight early: the folder is still written, the firmware reaped.";
 /// `quatcopter betaflight`'s arguments.
 #[derive(Debug, clap::Args)]
 #[command(after_help = AFTER_HELP)]
-pub struct Args {
+pub struct BetaflightArgs {
     /// A scenario file or built-in name [default: the PX4 SIH quad and a
     /// short stick script, crates/betaflight/default-scenario.toml].
     scenario: Option<String>,
     /// The Betaflight SITL executable (betaflight_4.6.0_SITL).
     #[arg(long, value_name = "PATH")]
     firmware: Option<PathBuf>,
-    /// Output folder [default: runs/<scenario name>].
-    #[arg(long)]
+    #[arg(long, help = "Output folder [default: runs/<scenario name>]")]
     out: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long, short)]
@@ -62,7 +61,7 @@ extern "C" fn on_interrupt(_: libc::c_int) {
     INTERRUPTED.store(true, Ordering::SeqCst);
 }
 
-pub fn betaflight(args: Args) -> Result<ExitCode, CliError> {
+pub fn betaflight(args: BetaflightArgs) -> Result<ExitCode, CliError> {
     // Everything checked before the firmware starts.
     let (name, label, scenario) = match &args.scenario {
         Some(s) => {

@@ -72,7 +72,7 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         ),
         None => (None, None),
     };
-    let config = quatcopter_serve::Config {
+    let config = quatcopter_serve::ServerConfig {
         world,
         folders,
         bind,

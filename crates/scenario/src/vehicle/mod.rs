@@ -1,7 +1,7 @@
 //! `[vehicle]`: the rigid body and the rotors of the paper's eqs. (3)–(5),
 //! with its motor (`[vehicle.motor]`, eq. 6 or a thrust curve) and its
 //! battery (`[vehicle.battery]`, off when absent); or a preset vehicle
-//! ([`presets`]) whose figures the file's keys override.
+//! (`presets.rs`) whose figures the file's keys override.
 
 mod battery;
 mod motor;
