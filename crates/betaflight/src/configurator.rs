@@ -18,7 +18,7 @@
 //!   line per prompt.
 //! - **Errors are printed, not signalled**: `###ERROR IN <command>:
 //!   …###` (`cliPrintErrorLinef`) or `UNKNOWN COMMAND`; this client turns
-//!   them into [`CliError::Rejected`] naming the command.
+//!   them into [`FirmwareCliError::Rejected`] naming the command.
 //! - **`save` reboots**, and a SITL reboot is `exit(0)` (`systemReset`,
 //!   `sitl.c` 360–366): [`Configurator::save`] waits for the connection to
 //!   close; the caller starts the process again ([`crate::sitl::Sitl`]),
@@ -42,7 +42,7 @@ const SETTLE: Duration = Duration::from_millis(30);
 
 /// What can go wrong in the CLI.
 #[derive(Debug, Error)]
-pub enum CliError {
+pub enum FirmwareCliError {
     /// The connection failed or broke.
     #[error("Betaflight CLI on {addr}: {what}: {source}")]
     Io {
@@ -104,9 +104,9 @@ impl Configurator {
     /// the connection and for each prompt after.
     ///
     /// # Errors
-    /// [`CliError::Io`], [`CliError::Timeout`], [`CliError::Closed`].
-    pub fn enter(addr: SocketAddr, timeout: Duration) -> Result<Self, CliError> {
-        let io = |what, source| CliError::Io { addr, what, source };
+    /// [`FirmwareCliError::Io`], [`FirmwareCliError::Timeout`], [`FirmwareCliError::Closed`].
+    pub fn enter(addr: SocketAddr, timeout: Duration) -> Result<Self, FirmwareCliError> {
+        let io = |what, source| FirmwareCliError::Io { addr, what, source };
         let stream = TcpStream::connect_timeout(&addr, timeout).map_err(|e| io("connect", e))?;
         stream.set_nodelay(true).map_err(|e| io("set_nodelay", e))?;
         let mut c = Self {
@@ -122,9 +122,10 @@ impl Configurator {
             c.stream.write_all(b"#").map_err(|e| io("write", e))?;
             match c.read_to_prompt("#") {
                 Ok(_) => break,
-                Err(CliError::Timeout { .. }) if Instant::now() + ENTER_RETRY < deadline => {}
-                Err(CliError::Timeout { got, .. }) => {
-                    return Err(CliError::Timeout {
+                Err(FirmwareCliError::Timeout { .. })
+                    if Instant::now() + ENTER_RETRY < deadline => {}
+                Err(FirmwareCliError::Timeout { got, .. }) => {
+                    return Err(FirmwareCliError::Timeout {
                         addr,
                         sent: "#".into(),
                         after: timeout,
@@ -142,12 +143,12 @@ impl Configurator {
     /// the echo and the prompt).
     ///
     /// # Errors
-    /// [`CliError::Rejected`] when the firmware prints an error;
-    /// [`CliError::NotACommand`] for an empty or multi-line `command`,
+    /// [`FirmwareCliError::Rejected`] when the firmware prints an error;
+    /// [`FirmwareCliError::NotACommand`] for an empty or multi-line `command`,
     /// `save`, `exit` or a `#` (use [`Configurator::save`]); the I/O errors.
-    pub fn command(&mut self, command: &str) -> Result<String, CliError> {
+    pub fn command(&mut self, command: &str) -> Result<String, FirmwareCliError> {
         let line = command.trim();
-        let not = |why| CliError::NotACommand {
+        let not = |why| FirmwareCliError::NotACommand {
             command: command.to_string(),
             why,
         };
@@ -170,7 +171,7 @@ impl Configurator {
             .to_string();
         if reply.contains("###ERROR") || reply.contains("UNKNOWN COMMAND") || reply.contains("ERR_")
         {
-            return Err(CliError::Rejected {
+            return Err(FirmwareCliError::Rejected {
                 command: line.to_string(),
                 reply,
             });
@@ -182,8 +183,8 @@ impl Configurator {
     /// Returns once it has closed the connection.
     ///
     /// # Errors
-    /// [`CliError::Timeout`] if it is still connected after the timeout.
-    pub fn save(mut self) -> Result<(), CliError> {
+    /// [`FirmwareCliError::Timeout`] if it is still connected after the timeout.
+    pub fn save(mut self) -> Result<(), FirmwareCliError> {
         self.send("save")?;
         let deadline = Instant::now() + self.timeout;
         let mut buf = [0u8; 4096];
@@ -195,11 +196,11 @@ impl Configurator {
         }
     }
 
-    fn send(&mut self, line: &str) -> Result<(), CliError> {
+    fn send(&mut self, line: &str) -> Result<(), FirmwareCliError> {
         let addr = self.addr;
         self.stream
             .write_all(format!("{line}\n").as_bytes())
-            .map_err(|source| CliError::Io {
+            .map_err(|source| FirmwareCliError::Io {
                 addr,
                 what: "write",
                 source,
@@ -212,12 +213,12 @@ impl Configurator {
         buf: &mut [u8],
         deadline: Instant,
         sent: &str,
-    ) -> Result<usize, CliError> {
+    ) -> Result<usize, FirmwareCliError> {
         let addr = self.addr;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
             if left.is_zero() {
-                return Err(CliError::Timeout {
+                return Err(FirmwareCliError::Timeout {
                     addr,
                     sent: sent.to_string(),
                     after: self.timeout,
@@ -226,7 +227,7 @@ impl Configurator {
             }
             self.stream
                 .set_read_timeout(Some(left))
-                .map_err(|source| CliError::Io {
+                .map_err(|source| FirmwareCliError::Io {
                     addr,
                     what: "set_read_timeout",
                     source,
@@ -240,7 +241,7 @@ impl Configurator {
                     ) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => return Ok(0),
                 Err(source) => {
-                    return Err(CliError::Io {
+                    return Err(FirmwareCliError::Io {
                         addr,
                         what: "read",
                         source,
@@ -250,18 +251,18 @@ impl Configurator {
         }
     }
 
-    fn read_to_prompt(&mut self, sent: &str) -> Result<String, CliError> {
+    fn read_to_prompt(&mut self, sent: &str) -> Result<String, FirmwareCliError> {
         let deadline = Instant::now() + self.timeout;
         let mut got = Vec::new();
         let mut buf = [0u8; 4096];
         loop {
             let n = match self.read_some(&mut buf, deadline, sent) {
                 Ok(n) => n,
-                Err(CliError::Timeout {
+                Err(FirmwareCliError::Timeout {
                     addr, sent, after, ..
                 }) => {
                     let tail = String::from_utf8_lossy(&got[got.len().saturating_sub(200)..]);
-                    return Err(CliError::Timeout {
+                    return Err(FirmwareCliError::Timeout {
                         addr,
                         sent,
                         after,
@@ -271,7 +272,7 @@ impl Configurator {
                 Err(e) => return Err(e),
             };
             if n == 0 {
-                return Err(CliError::Closed {
+                return Err(FirmwareCliError::Closed {
                     addr: self.addr,
                     sent: sent.to_string(),
                 });
@@ -285,9 +286,9 @@ impl Configurator {
     }
 
     /// Whether nothing more arrives within [`SETTLE`].
-    fn quiet(&mut self) -> Result<bool, CliError> {
+    fn quiet(&mut self) -> Result<bool, FirmwareCliError> {
         let addr = self.addr;
-        let io = |what, source| CliError::Io { addr, what, source };
+        let io = |what, source| FirmwareCliError::Io { addr, what, source };
         self.stream
             .set_read_timeout(Some(SETTLE))
             .map_err(|e| io("set_read_timeout", e))?;

@@ -156,7 +156,7 @@ impl Attitude {
 
 /// MSP_RAW_IMU (`msp.c` 1139–1157), in Betaflight's (FLU) sensor frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RawImu {
+pub struct MspRawImu {
     /// Accelerometer, raw counts (the virtual sensor: 256 per g, `sitl.c`
     /// `ACC_SCALE`).
     pub acc: [i16; 3],
@@ -168,7 +168,7 @@ pub struct RawImu {
     pub gyro: [i16; 3],
 }
 
-impl RawImu {
+impl MspRawImu {
     /// # Errors
     /// [`ShortPayload`] under 12 bytes.
     pub fn decode(p: &[u8]) -> Result<Self, ShortPayload> {
@@ -376,7 +376,7 @@ mod tests {
     #[test]
     fn rc_imu_and_motors() {
         assert_eq!(decode_rc(&[0xdc, 0x05, 0xe8, 0x03, 7]), [1500, 1000]);
-        let imu = RawImu::decode(&[0, 0, 0, 0, 0, 1, 10, 0, 0xf6, 0xff, 0, 0]).unwrap();
+        let imu = MspRawImu::decode(&[0, 0, 0, 0, 0, 1, 10, 0, 0xf6, 0xff, 0, 0]).unwrap();
         assert_eq!(imu.acc, [0, 0, 256]);
         assert_eq!(imu.gyro, [10, -10, 0]);
         let mut p = vec![];

@@ -39,7 +39,7 @@ pub enum Direction {
 
 /// One decoded frame.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Frame {
+pub struct MspFrame {
     /// Its direction.
     pub direction: Direction,
     /// The command.
@@ -139,7 +139,7 @@ impl Decoder {
     }
 
     /// Feeds `bytes`; returns the frames they complete.
-    pub fn push(&mut self, bytes: &[u8]) -> Vec<Frame> {
+    pub fn push(&mut self, bytes: &[u8]) -> Vec<MspFrame> {
         let mut frames = Vec::new();
         for &b in bytes {
             if let Some(f) = self.byte(b) {
@@ -149,7 +149,7 @@ impl Decoder {
         frames
     }
 
-    fn byte(&mut self, b: u8) -> Option<Frame> {
+    fn byte(&mut self, b: u8) -> Option<MspFrame> {
         match self.stage {
             Stage::Dollar => {
                 if b == b'$' {
@@ -210,7 +210,7 @@ impl Decoder {
             Stage::Checksum => {
                 self.stage = Stage::Dollar;
                 if b == self.checksum {
-                    return Some(Frame {
+                    return Some(MspFrame {
                         direction: self.direction,
                         command: self.command,
                         payload: core::mem::take(&mut self.payload),
@@ -256,7 +256,7 @@ mod tests {
             let frames = d.push(&bytes);
             assert_eq!(
                 frames,
-                vec![Frame {
+                vec![MspFrame {
                     direction: dir,
                     command: 150,
                     payload

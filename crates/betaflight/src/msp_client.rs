@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use thiserror::Error;
 
 use crate::messages::{
-    Attitude, FcStatus, ModeRange, RawImu, ShortPayload, command, decode_motors, decode_rc,
+    Attitude, FcStatus, ModeRange, MspRawImu, ShortPayload, command, decode_motors, decode_rc,
     decode_rtc, encode_set_rtc,
 };
 use crate::msp::{Decoder, Direction, encode_request};
@@ -198,9 +198,9 @@ impl MspClient {
     ///
     /// # Errors
     /// As [`MspClient::request`]; [`MspError::Short`].
-    pub fn raw_imu(&mut self) -> Result<RawImu, MspError> {
+    pub fn raw_imu(&mut self) -> Result<MspRawImu, MspError> {
         let p = self.request(command::RAW_IMU, &[])?;
-        RawImu::decode(&p).map_err(|e| self.short(e))
+        MspRawImu::decode(&p).map_err(|e| self.short(e))
     }
 
     /// MSP_MOTOR: the 8 outputs in Betaflight's motor order.

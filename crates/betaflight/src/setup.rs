@@ -38,7 +38,7 @@ use std::time::{Duration, Instant};
 use thiserror::Error;
 
 use crate::arming::BoxId;
-use crate::configurator::{CliError, Configurator};
+use crate::configurator::{Configurator, FirmwareCliError};
 use crate::messages::ModeRange;
 use crate::msp_client::{MspClient, MspError};
 use crate::sitl::{Sitl, SitlError};
@@ -109,7 +109,7 @@ impl Setup {
 pub enum SetupError {
     /// The CLI failed or rejected a line.
     #[error(transparent)]
-    Cli(#[from] CliError),
+    Cli(#[from] FirmwareCliError),
     /// The process failed.
     #[error(transparent)]
     Sitl(#[from] SitlError),

@@ -34,12 +34,12 @@ is still written in both cases).";
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: CliCommand,
 }
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub enum CliCommand {
     /// Run a scenario and write its folder: log.csv, summary.json,
     /// scenario.toml and replay.html.
     Run {
@@ -117,7 +117,7 @@ pub enum Command {
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
     /// scripts written for PX4 connect to (see docs/mavlink.md).
     #[cfg(feature = "mavlink")]
-    Mavlink(crate::commands::mavlink::Args),
+    Mavlink(crate::commands::mavlink::MavlinkArgs),
     /// Fly a MAVLink vehicle that ground stations and MAVSDK / pymavlink
     /// scripts written for PX4 connect to (docs/mavlink.md). Not in this
     /// build (`--no-default-features`): rebuild with the default features.

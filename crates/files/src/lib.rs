@@ -53,5 +53,5 @@ pub mod summary;
 
 pub use crate::error::FilesError;
 pub use crate::fly::{FlyOptions, MemoryFlight, RunFiles, fly, fly_in_memory};
-pub use crate::source::{Origin, Source, SourceError};
+pub use crate::source::{Source, SourceError, SourceOrigin};
 pub use crate::summary::SummaryFile;

@@ -7,7 +7,7 @@ use crate::builtin;
 
 /// Where a [`Source`] was read from.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Origin {
+pub enum SourceOrigin {
     /// A file, at this path (as the user gave it).
     File(PathBuf),
     /// The built-in scenario of this name ([`builtin::SCENARIOS`]).
@@ -25,7 +25,7 @@ pub struct Source {
     /// The scenario's TOML text.
     pub text: String,
     /// Where it came from.
-    pub origin: Origin,
+    pub origin: SourceOrigin,
 }
 
 /// The largest scenario file [`load`] reads, bytes (10 MB; the default of
@@ -78,7 +78,7 @@ impl Source {
             label: format!("{name} (built-in)"),
             name: (*name).to_owned(),
             text: (*text).to_owned(),
-            origin: Origin::Builtin(name),
+            origin: SourceOrigin::Builtin(name),
         })
     }
 
@@ -106,7 +106,7 @@ impl Source {
                 .file_stem()
                 .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned()),
             text,
-            origin: Origin::File(path.to_path_buf()),
+            origin: SourceOrigin::File(path.to_path_buf()),
         })
     }
 }
@@ -122,10 +122,10 @@ impl Source {
 /// path nor a built-in name ([`SourceError::NotFound`]).
 ///
 /// ```
-/// use quatcopter_files::source::{Origin, load};
+/// use quatcopter_files::source::{SourceOrigin, load};
 ///
 /// let s = load("paper-loop").unwrap(); // no file of that name here
-/// assert_eq!(s.origin, Origin::Builtin("paper-loop"));
+/// assert_eq!(s.origin, SourceOrigin::Builtin("paper-loop"));
 /// let err = load("no-such-scenario").unwrap_err();
 /// assert!(err.to_string().contains("paper-circle"), "{err}");
 /// ```

@@ -29,12 +29,12 @@
 //! ```no_run
 //! use quatcopter_world::{Engine, Options, World};
 //! use quatcopter_core::environment::geodetic::Origin;
-//! use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+//! use quatcopter_mavlink::{VehicleConfig, Endpoint, MavlinkVehicle};
 //! let engine = Engine::spawn(World::default_vehicle(), Options::default()).unwrap();
 //! let home = Origin::PX4_SITL;
-//! let vehicle = Vehicle::start(
+//! let vehicle = MavlinkVehicle::start(
 //!     engine.handle(),
-//!     Config {
+//!     VehicleConfig {
 //!         endpoints: vec!["udpout://127.0.0.1:14540".parse::<Endpoint>().unwrap()],
 //!         system_id: 1,
 //!         component_id: 1,
@@ -61,4 +61,4 @@ mod vehicle;
 mod world;
 
 pub use link::Endpoint;
-pub use vehicle::{Config, Vehicle};
+pub use vehicle::{MavlinkVehicle, VehicleConfig};

@@ -3,7 +3,7 @@
 //!
 //! **Home** is the world's: where the vehicle was last armed on the ground
 //! (at first, its start), `Snapshot::flight.home_i`. **The origin** is, for
-//! now, the vehicle's configuration ([`Config::origin`](crate::Config):
+//! now, the vehicle's configuration ([`VehicleConfig::origin`](crate::VehicleConfig):
 //! the command line's `--home`, PX4 SITL's by default), because the world
 //! does not carry a geodetic anchor yet. [`Site::of`] is the one place
 //! that says so: when the world engine carries its origin, it reads it

@@ -17,7 +17,7 @@ use crate::world::Handle;
 
 /// How the vehicle presents itself and where it listens.
 #[derive(Debug, Clone)]
-pub struct Config {
+pub struct VehicleConfig {
     /// The links, at least one.
     pub endpoints: Vec<Endpoint>,
     /// MAVLink system id (1–255; PX4's default 1).
@@ -30,29 +30,29 @@ pub struct Config {
 }
 
 /// A MAVLink vehicle over a world; stops when dropped.
-pub struct Vehicle {
+pub struct MavlinkVehicle {
     stop: Arc<AtomicBool>,
     threads: Vec<JoinHandle<()>>,
     addrs: Vec<SocketAddr>,
     inbox: Inbox<Answered>,
 }
 
-impl std::fmt::Debug for Vehicle {
+impl std::fmt::Debug for MavlinkVehicle {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Vehicle")
+        f.debug_struct("MavlinkVehicle")
             .field("addrs", &self.addrs)
             .finish_non_exhaustive()
     }
 }
 
-impl Vehicle {
+impl MavlinkVehicle {
     /// Opens `config`'s endpoints and starts talking MAVLink for the
     /// session behind `world`.
     ///
     /// # Errors
     /// No endpoint, a system id of 0, or an endpoint that cannot be bound
     /// (named, with the system's reason).
-    pub fn start(world: Handle, config: Config) -> Result<Self, String> {
+    pub fn start(world: Handle, config: VehicleConfig) -> Result<Self, String> {
         if config.endpoints.is_empty() {
             return Err(
                 "give at least one MAVLink endpoint (udpout://…, udpin://… or tcpin://…)".into(),
@@ -116,7 +116,7 @@ impl Vehicle {
     }
 }
 
-impl Drop for Vehicle {
+impl Drop for MavlinkVehicle {
     fn drop(&mut self) {
         self.halt();
     }

@@ -20,7 +20,7 @@ pub const MAX_REQUEST: usize = 64 * 1024;
 
 /// The answer to one request.
 #[derive(Debug, Serialize)]
-pub struct Answer {
+pub struct ApiAnswer {
     #[serde(rename = "type")]
     kind: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -38,7 +38,7 @@ enum Body {
     Error { error: CommandError },
 }
 
-impl Answer {
+impl ApiAnswer {
     fn error(id: Option<Value>, error: CommandError) -> Self {
         Self {
             kind: "reply",
@@ -106,9 +106,9 @@ pub async fn request_to(
 }
 
 /// Answers one request given as JSON text.
-pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
+pub async fn handle(state: &Arc<AppState>, text: &str) -> ApiAnswer {
     if text.len() > MAX_REQUEST {
-        return Answer::error(
+        return ApiAnswer::error(
             None,
             bad(format!(
                 "is {} bytes; requests are at most {MAX_REQUEST}",
@@ -118,17 +118,17 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
     }
     let value: Value = match serde_json::from_str(text) {
         Ok(v) => v,
-        Err(e) => return Answer::error(None, bad(format!("is not JSON: {e}"))),
+        Err(e) => return ApiAnswer::error(None, bad(format!("is not JSON: {e}"))),
     };
     let Value::Object(mut map) = value else {
-        return Answer::error(
+        return ApiAnswer::error(
             None,
             bad(r#"must be a JSON object such as {"command": "pause"}"#),
         );
     };
     let id = map.remove("id");
     let Some(Value::String(name)) = map.get("command").cloned() else {
-        return Answer::error(
+        return ApiAnswer::error(
             id,
             bad(r#"has no "command" (a string such as "pause", "go_to", "load_scenario")"#),
         );
@@ -138,7 +138,7 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
         Some(v) => match serde_json::from_value::<VehicleKey>(v) {
             Ok(k) => k,
             Err(_) => {
-                return Answer::error(
+                return ApiAnswer::error(
                     id,
                     CommandError::new(
                         &name,
@@ -150,19 +150,19 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
         },
     };
     match name.as_str() {
-        "scenarios" => Answer::value(
+        "scenarios" => ApiAnswer::value(
             id,
             "scenarios",
             "scenarios",
             serde_json::to_value(state.catalog.entries()).unwrap_or(Value::Null),
         ),
-        "state" => Answer::value(
+        "state" => ApiAnswer::value(
             id,
             "state",
             "state",
             serde_json::to_value(&*state.live.latest()).unwrap_or(Value::Null),
         ),
-        "scene" => Answer::value(
+        "scene" => ApiAnswer::value(
             id,
             "scene",
             "scene",
@@ -170,15 +170,15 @@ pub async fn handle(state: &Arc<AppState>, text: &str) -> Answer {
         ),
         "load_scenario" => load(state, id, vehicle, &map).await,
         _ => match serde_json::from_value::<Command>(Value::Object(map)) {
-            Err(e) => Answer::error(id, CommandError::new(&name, "request", e.to_string())),
+            Err(e) => ApiAnswer::error(id, CommandError::new(&name, "request", e.to_string())),
             Ok(command) => match request_to(state, vehicle, command).await {
-                Ok(reply) => Answer {
+                Ok(reply) => ApiAnswer {
                     kind: "reply",
                     id,
                     ok: true,
                     body: Body::Reply(reply),
                 },
-                Err(e) => Answer::error(id, e),
+                Err(e) => ApiAnswer::error(id, e),
             },
         },
     }
@@ -189,10 +189,10 @@ async fn load(
     id: Option<Value>,
     vehicle: VehicleKey,
     map: &Map<String, Value>,
-) -> Answer {
+) -> ApiAnswer {
     const C: &str = "load_scenario";
     if let Some(k) = map.keys().find(|k| *k != "command" && *k != "name") {
-        return Answer::error(
+        return ApiAnswer::error(
             id,
             CommandError::new(
                 C,
@@ -202,7 +202,7 @@ async fn load(
         );
     }
     let Some(Value::String(name)) = map.get("name") else {
-        return Answer::error(
+        return ApiAnswer::error(
             id,
             CommandError::new(C, "name", "must be a scenario's name (see `scenarios`)"),
         );
@@ -212,8 +212,8 @@ async fn load(
     let loaded = tokio::task::spawn_blocking(move || catalog.load(&name)).await;
     let (name, scenario) = match loaded {
         Ok(Ok(s)) => s,
-        Ok(Err(message)) => return Answer::error(id, CommandError::new(C, "name", message)),
-        Err(e) => return Answer::error(id, CommandError::refused(C, e.to_string())),
+        Ok(Err(message)) => return ApiAnswer::error(id, CommandError::new(C, "name", message)),
+        Err(e) => return ApiAnswer::error(id, CommandError::refused(C, e.to_string())),
     };
     state.set_scene(Scene::new(&name, &scenario));
     match request_to(
@@ -226,7 +226,7 @@ async fn load(
     )
     .await
     {
-        Ok(_) => Answer::value(id, "loaded", "scenario", Value::String(name)),
-        Err(e) => Answer::error(id, e),
+        Ok(_) => ApiAnswer::value(id, "loaded", "scenario", Value::String(name)),
+        Err(e) => ApiAnswer::error(id, e),
     }
 }

@@ -129,7 +129,7 @@ pub fn parse(source: &Source) -> Result<(String, quatcopter_scenario::Scenario),
 #[must_use]
 pub fn name_of(source: &Source) -> String {
     match &source.origin {
-        quatcopter_files::Origin::Builtin(n) => (*n).to_owned(),
-        quatcopter_files::Origin::File(p) => Path::new(p).display().to_string(),
+        quatcopter_files::SourceOrigin::Builtin(n) => (*n).to_owned(),
+        quatcopter_files::SourceOrigin::File(p) => Path::new(p).display().to_string(),
     }
 }

@@ -23,4 +23,4 @@ mod routes;
 pub mod server;
 pub mod ws;
 
-pub use server::{Config, Listening, ServeError, Server, serve_with};
+pub use server::{Listening, ServeError, Server, ServerConfig, serve_with};

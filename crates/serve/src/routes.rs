@@ -71,7 +71,7 @@ fn css(body: &'static str) -> Response {
     with_type("text/css; charset=utf-8", body)
 }
 
-fn answer(a: &api::Answer) -> Response {
+fn answer(a: &api::ApiAnswer) -> Response {
     let status = if a.is_ok() {
         StatusCode::OK
     } else {

@@ -16,7 +16,7 @@ use crate::catalog::Catalog;
 
 /// How `quatcopter serve` starts.
 #[derive(Debug, Clone)]
-pub struct Config {
+pub struct ServerConfig {
     /// The world flown first (its first vehicle's scenario named as the
     /// catalog lists it).
     pub world: World,
@@ -70,7 +70,7 @@ impl Scene {
 
 /// One snapshot as JSON, for every WebSocket.
 #[derive(Debug, Clone)]
-pub struct Frame {
+pub struct JsonFrame {
     /// `{"type": "snapshot", ...}`.
     pub text: Utf8Bytes,
     /// Its scenario's name.
@@ -84,7 +84,7 @@ pub struct AppState {
     /// Scenarios on offer.
     pub catalog: Catalog,
     /// The latest snapshot as JSON.
-    pub frames: watch::Receiver<Frame>,
+    pub frames: watch::Receiver<JsonFrame>,
     scene: Mutex<Arc<Scene>>,
     _engine: Engine,
 }
@@ -109,13 +109,13 @@ struct Tagged<'a> {
     snapshot: &'a quatcopter_world::Snapshot,
 }
 
-fn frame(snapshot: &quatcopter_world::Snapshot) -> Frame {
+fn frame(snapshot: &quatcopter_world::Snapshot) -> JsonFrame {
     let text = serde_json::to_string(&Tagged {
         kind: "snapshot",
         snapshot,
     })
     .unwrap_or_else(|e| format!(r#"{{"type":"error","message":"{e}"}}"#));
-    Frame {
+    JsonFrame {
         text: text.into(),
         scenario: snapshot.scenario.as_str().into(),
     }
@@ -158,7 +158,7 @@ impl Server {
     ///
     /// # Errors
     /// An unreadable folder, a bad speed, an address that cannot be bound.
-    pub async fn bind(config: Config) -> Result<Self, ServeError> {
+    pub async fn bind(config: ServerConfig) -> Result<Self, ServeError> {
         let catalog = Catalog::new(&config.folders)?;
         let scene = Scene::new(config.world.name(), config.world.scenario());
         let engine = Engine::spawn(
@@ -242,7 +242,7 @@ fn url(addr: SocketAddr) -> String {
 /// # Errors
 /// What [`Server::bind`] reports, or `started`'s error.
 pub fn serve_with<T>(
-    config: Config,
+    config: ServerConfig,
     started: impl FnOnce(&Listening<'_>) -> Result<T, String>,
 ) -> Result<(), ServeError> {
     let runtime = tokio::runtime::Builder::new_multi_thread()

@@ -9,7 +9,7 @@ use std::net::{IpAddr, Ipv4Addr, SocketAddr, TcpStream};
 use std::time::Duration;
 
 use futures_util::{SinkExt, StreamExt};
-use quatcopter_serve::{Config, Server};
+use quatcopter_serve::{Server, ServerConfig};
 use quatcopter_world::{Pacing, World};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
@@ -20,7 +20,7 @@ type Ws =
 async fn start(scenario: &str, pacing: Pacing) -> SocketAddr {
     let source = quatcopter_files::Source::builtin(scenario).unwrap();
     let parsed = quatcopter_scenario::parse(&source.text, &source.label).unwrap();
-    let server = Server::bind(Config {
+    let server = Server::bind(ServerConfig {
         world: World::new(scenario, parsed),
         folders: Vec::new(),
         bind: IpAddr::V4(Ipv4Addr::LOCALHOST),

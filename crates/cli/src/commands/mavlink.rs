@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use quatcopter_core::environment::geodetic::Origin;
-use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+use quatcopter_mavlink::{Endpoint, MavlinkVehicle, VehicleConfig};
 use quatcopter_world::{Engine, Options, Pacing, World};
 
 use crate::error::CliError;
@@ -31,7 +31,7 @@ vehicle (PX4 SIH's generic quad) waits disarmed on the ground at home.";
 /// `quatcopter mavlink`'s arguments.
 #[derive(Debug, clap::Args)]
 #[command(after_help = AFTER_HELP)]
-pub struct Args {
+pub struct MavlinkArgs {
     /// An optional scenario (a file or a built-in name), then one or more
     /// MAVLink endpoints.
     #[arg(required = true, num_args = 1.., value_name = "[SCENARIO] ENDPOINT")]
@@ -79,7 +79,7 @@ fn home(arg: Option<&str>) -> Result<Origin, CliError> {
     .map_err(|e| bad(format!("--home `{arg}`: {e}")))
 }
 
-pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
+pub fn mavlink(args: MavlinkArgs) -> Result<ExitCode, CliError> {
     let (scenario, endpoints) = match args.args.split_first() {
         Some((first, rest)) if !first.contains("://") => (Some(first.as_str()), rest),
         _ => (None, &args.args[..]),
@@ -119,9 +119,9 @@ pub fn mavlink(args: Args) -> Result<ExitCode, CliError> {
         },
     )
     .map_err(|e| bad(e.to_string()))?;
-    let vehicle = Vehicle::start(
+    let vehicle = MavlinkVehicle::start(
         engine.handle(),
-        Config {
+        VehicleConfig {
             endpoints: endpoints.clone(),
             system_id: args.system_id,
             component_id: args.component_id,
@@ -169,9 +169,9 @@ pub fn for_serve(endpoints: &[String]) -> Result<super::Start, CliError> {
         if endpoints.is_empty() {
             return Ok(None);
         }
-        let vehicle = Vehicle::start(
+        let vehicle = MavlinkVehicle::start(
             live.clone(),
-            Config {
+            VehicleConfig {
                 endpoints: endpoints.clone(),
                 system_id: 1,
                 component_id: 1,

@@ -18,12 +18,12 @@ pub use sweep::SweepArgs;
 
 use std::process::ExitCode;
 
-use crate::cli::{Cli, Command};
+use crate::cli::{Cli, CliCommand};
 use crate::error::CliError;
 
 pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
-        Command::Run {
+        CliCommand::Run {
             scenario,
             out,
             quiet,
@@ -38,14 +38,14 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             &format,
             &limits.into(),
         ),
-        Command::Export { run_dir, to } => export::export(&run_dir, &to),
-        Command::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
-        Command::Check { scenario, limits } => check::check(&scenario, &limits.into()),
-        Command::Sweep(args) => sweep::sweep(&args),
-        Command::Bench { json, plain_kernel } => bench::bench(json, plain_kernel.as_deref()),
-        Command::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
-        Command::Scenarios { print } => scenarios::scenarios(print.as_deref()),
-        Command::Serve {
+        CliCommand::Export { run_dir, to } => export::export(&run_dir, &to),
+        CliCommand::Plot { run_dir, out } => plot::plot(&run_dir, out.as_deref()),
+        CliCommand::Check { scenario, limits } => check::check(&scenario, &limits.into()),
+        CliCommand::Sweep(args) => sweep::sweep(&args),
+        CliCommand::Bench { json, plain_kernel } => bench::bench(json, plain_kernel.as_deref()),
+        CliCommand::Scheme { scenario, out } => scheme::scheme(&scenario, out.as_deref()),
+        CliCommand::Scenarios { print } => scenarios::scenarios(print.as_deref()),
+        CliCommand::Serve {
             scenario,
             folders,
             port,
@@ -61,9 +61,9 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, CliError> {
             mavlink,
         }),
         #[cfg(feature = "mavlink")]
-        Command::Mavlink(args) => mavlink::mavlink(args),
+        CliCommand::Mavlink(args) => mavlink::mavlink(args),
         #[cfg(not(feature = "mavlink"))]
-        Command::Mavlink { .. } => {
+        CliCommand::Mavlink { .. } => {
             eprintln!(
                 "error: this quatcopter was built without the `mavlink` feature (--no-default-features), so it has no MAVLink vehicle.\n\
                  Rebuild it with the default features: cargo build --release\n\

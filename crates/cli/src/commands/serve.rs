@@ -54,7 +54,7 @@ pub fn serve(args: ServeArgs) -> Result<ExitCode, CliError> {
         other => other,
     };
     let world = world_for(scenario.as_deref(), !mavlink.is_empty())?;
-    let config = quatcopter_serve::Config {
+    let config = quatcopter_serve::ServerConfig {
         world,
         folders,
         bind,

@@ -10,14 +10,14 @@ use super::{Node, Scheme};
 
 /// One end of a wire: `block.port`.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Endpoint {
+pub struct WireEnd {
     /// Block name.
     pub block: String,
     /// Port name.
     pub port: String,
 }
 
-impl Endpoint {
+impl WireEnd {
     /// `block.port` split at its first dot (`None` without one).
     #[must_use]
     pub fn parse(s: &str) -> Option<Self> {
@@ -29,7 +29,7 @@ impl Endpoint {
     }
 }
 
-impl core::fmt::Display for Endpoint {
+impl core::fmt::Display for WireEnd {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(f, "{}.{}", self.block, self.port)
     }
@@ -39,9 +39,9 @@ impl core::fmt::Display for Endpoint {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Wire {
     /// The output it reads.
-    pub from: Endpoint,
+    pub from: WireEnd,
     /// The input it feeds.
-    pub to: Endpoint,
+    pub to: WireEnd,
 }
 
 /// A named block.
@@ -62,7 +62,7 @@ pub struct SchemeSpec {
     /// Every wire.
     pub wires: Vec<Wire>,
     /// Outputs to log (`block.port`).
-    pub probes: Vec<Endpoint>,
+    pub probes: Vec<WireEnd>,
 }
 
 /// The scheme's input blocks, added by the builder.

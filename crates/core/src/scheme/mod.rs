@@ -24,7 +24,7 @@
 //! use quatcopter_core::dynamics::State;
 //! use quatcopter_core::environment::Environment;
 //! use quatcopter_core::scheme::{
-//!     Block, BlockSpec, Endpoint, PortType, Scheme, SchemeSpec, Value, Wire,
+//!     Block, BlockSpec, WireEnd, PortType, Scheme, SchemeSpec, Value, Wire,
 //! };
 //! use quatcopter_core::sim::{Clock, Simulation, Status};
 //! use quatcopter_core::trajectory::{Hover, Trajectory};
@@ -37,7 +37,7 @@
 //! let earth = Environment::default();
 //! let omega = vehicle.hover_speed(earth.gravity());
 //! let u = omega / 1000.0;
-//! let end = |s: &str| Endpoint::parse(s).unwrap();
+//! let end = |s: &str| WireEnd::parse(s).unwrap();
 //! let spec = SchemeSpec {
 //!     blocks: vec![
 //!         BlockSpec {
@@ -80,7 +80,7 @@ pub mod types;
 
 pub use block::{Block, OUTPUT_PORTS, Port, PortKind, SENSOR_PORTS, TRAJECTORY_PORTS};
 pub use error::{Place, SchemeError};
-pub use graph::{BlockSpec, Endpoint, INPUT_BLOCKS, SchemeSpec, Wire};
+pub use graph::{BlockSpec, INPUT_BLOCKS, SchemeSpec, Wire, WireEnd};
 pub use params::SchemeParameter;
 pub use types::{PortType, Value};
 

@@ -2,7 +2,7 @@
 //! the paper's Fig. 2 from blocks, for benchmarks, tests and drawings.
 
 use super::block::Block;
-use super::graph::{BlockSpec, Endpoint, SchemeSpec, Wire};
+use super::graph::{BlockSpec, SchemeSpec, Wire, WireEnd};
 use super::library::paper::{Actuator, AttitudeControl, PositionControl, ThrustTiltBlock, Weight};
 use super::library::routing::{Criterion, Switch};
 use super::types::{PortType, Value};
@@ -23,8 +23,8 @@ pub enum References {
 
 fn wire(from: &str, to: &str) -> Wire {
     Wire {
-        from: Endpoint::parse(from).expect("block.port"),
-        to: Endpoint::parse(to).expect("block.port"),
+        from: WireEnd::parse(from).expect("block.port"),
+        to: WireEnd::parse(to).expect("block.port"),
     }
 }
 

@@ -16,8 +16,8 @@ fn block(name: &str, block: Block) -> BlockSpec {
 
 fn wire(from: &str, to: &str) -> Wire {
     Wire {
-        from: Endpoint::parse(from).unwrap(),
-        to: Endpoint::parse(to).unwrap(),
+        from: WireEnd::parse(from).unwrap(),
+        to: WireEnd::parse(to).unwrap(),
     }
 }
 
@@ -52,7 +52,7 @@ fn toy(k: f64) -> SchemeSpec {
             wire("zero.out", "mux.in4"),
             wire("mux.out", "output.voltages"),
         ],
-        probes: vec![Endpoint::parse("err.out").unwrap()],
+        probes: vec![WireEnd::parse("err.out").unwrap()],
     }
 }
 
@@ -259,7 +259,7 @@ fn reserved_and_duplicate_names_and_a_missing_output() {
 #[test]
 fn probes_of_unknown_outputs_are_rejected() {
     let mut spec = toy(1.0);
-    spec.probes = vec![Endpoint::parse("k.y").unwrap()];
+    spec.probes = vec![WireEnd::parse("k.y").unwrap()];
     let e = err(&spec);
     assert_eq!(e.place, Place::Probe(0));
     assert!(
@@ -289,7 +289,7 @@ fn eval_at(
     let spec = SchemeSpec {
         blocks,
         wires,
-        probes: probes.iter().map(|p| Endpoint::parse(p).unwrap()).collect(),
+        probes: probes.iter().map(|p| WireEnd::parse(p).unwrap()).collect(),
     };
     let mut s = Scheme::build(&spec).unwrap();
     let _ = s.compute(t, reference, &state());

@@ -454,9 +454,9 @@ pub struct SceneEntity {
     /// Arrows.
     pub arrows: Vec<Arrow>,
     /// Boxes.
-    pub cubes: Vec<Shape>,
+    pub cubes: Vec<Primitive>,
     /// Spheres.
-    pub spheres: Vec<Shape>,
+    pub spheres: Vec<Primitive>,
     /// Cylinders.
     pub cylinders: Vec<Cylinder>,
     /// Lines.
@@ -520,7 +520,7 @@ pub struct Arrow {
 
 /// `foxglove.CubePrimitive` or `foxglove.SpherePrimitive`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Shape {
+pub struct Primitive {
     /// Centre and orientation.
     pub pose: Pose,
     /// Extent along each axis, m.
@@ -691,7 +691,7 @@ mod tests {
             head_diameter: 0.03,
             color: grey,
         });
-        e.cubes.push(Shape {
+        e.cubes.push(Primitive {
             pose,
             size: pose.position,
             color: grey,

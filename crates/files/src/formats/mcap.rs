@@ -31,8 +31,8 @@ use quatcopter_core::nalgebra::{UnitQuaternion, Vector3};
 use quatcopter_scenario::{Scenario, SceneObject};
 
 use super::foxglove::{
-    self as fx, Arrow, Color, Cylinder, FrameTransform, Line, Pose, PoseInFrame, Quat, SceneEntity,
-    SceneUpdate, Shape, Text, Time, Xyz,
+    self as fx, Arrow, Color, Cylinder, FrameTransform, Line, Pose, PoseInFrame, Primitive, Quat,
+    SceneEntity, SceneUpdate, Text, Time, Xyz,
 };
 use super::px4::RunInfo;
 use super::track::{TrackColumns, micros};
@@ -476,7 +476,7 @@ impl<W: Write + Seek> McapLog<W> {
                     });
                 }
                 SceneObject::Marker { position, label } => {
-                    e.spheres.push(Shape {
+                    e.spheres.push(Primitive {
                         pose: Pose::at((*position).into()),
                         size: Xyz {
                             x: 0.1,
@@ -567,7 +567,7 @@ fn body_entity(t: Time, frame: &str, lx: f64, ly: f64, radius: f64) -> SceneEnti
     let mut e = SceneEntity::new(t, frame, "body", true);
     let reach = (lx * lx + ly * ly).sqrt();
     for angle in [ly.atan2(lx), (-ly).atan2(lx)] {
-        e.cubes.push(Shape {
+        e.cubes.push(Primitive {
             pose: Pose {
                 position: Xyz::default(),
                 orientation: Quat::from(UnitQuaternion::from_euler_angles(0.0, 0.0, angle)),
@@ -580,7 +580,7 @@ fn body_entity(t: Time, frame: &str, lx: f64, ly: f64, radius: f64) -> SceneEnti
             color: GREY,
         });
     }
-    e.cubes.push(Shape {
+    e.cubes.push(Primitive {
         pose: Pose::at(Xyz::default()),
         size: Xyz {
             x: radius,

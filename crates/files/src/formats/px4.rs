@@ -14,7 +14,7 @@
 //! - `vehicle_local_position_setpoint`, `vehicle_attitude_setpoint`,
 //!   `vehicle_rates_setpoint`: the cascade's references;
 //! - `sensor_combined` (with `[sensors]`): the ideal IMU at the logged state
-//!   ([`Imu`]);
+//!   ([`IdealImu`]);
 //! - `battery_status`: from the battery columns when the log has them (every
 //!   row), else PX4's "unknown" values once a simulated second;
 //! - `vehicle_status`: armed, in offboard (or mission) mode, once a
@@ -32,8 +32,8 @@ use quatcopter_core::nalgebra::{UnitQuaternion, Vector3};
 use quatcopter_core::trajectory::Trajectory;
 use quatcopter_scenario::Scenario;
 
-use super::track::{Imu, ImuReading, TrackColumns, TrackRow};
-use super::ulog::{Layout, Record, Slot, UlogWriter, Value};
+use super::track::{IdealImu, ImuReading, TrackColumns, TrackRow};
+use super::ulog::{FieldValue, Layout, Record, Slot, UlogWriter};
 
 /// A uORB message: its `.msg` fields, `(type, name)`, in the file's order.
 pub type Definition = &'static [(&'static str, &'static str)];
@@ -370,16 +370,16 @@ impl Message {
     fn begin(&mut self, us: u64) -> &mut Self {
         self.record = self.layout.record();
         let t = self.slot("timestamp");
-        self.record.set(t, Value::U64(us));
+        self.record.set(t, FieldValue::U64(us));
         if let Some(s) = self.layout.slot("timestamp_sample") {
-            self.record.set(s, Value::U64(us));
+            self.record.set(s, FieldValue::U64(us));
         }
         self
     }
 
     fn num(&mut self, field: &str, x: f64) -> &mut Self {
         let s = self.slot(field);
-        self.record.set(s, Value::Number(x));
+        self.record.set(s, FieldValue::Number(x));
         self
     }
 
@@ -415,7 +415,7 @@ pub struct Px4Log<W: Write> {
     out: UlogWriter<W>,
     vehicles: Vec<Vehicle>,
     messages: Vec<Message>,
-    imu: Imu,
+    imu: IdealImu,
     full_thrust: f64,
     nav_state: u8,
     imu_period_us: f64,
@@ -512,7 +512,7 @@ impl<W: Write> Px4Log<W> {
             out,
             vehicles,
             messages,
-            imu: Imu::new(s),
+            imu: IdealImu::new(s),
             full_thrust,
             nav_state,
             imu_period_us,

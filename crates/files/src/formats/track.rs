@@ -1,7 +1,7 @@
 //! The mapping from a run's log to the values the formats write: one
 //! vehicle's columns of `log.csv` found by name ([`TrackColumns`]), and one
 //! row read as typed values in quatcopter's frames ([`TrackRow`]), with the
-//! ideal IMU reading derived from it ([`Imu`]).
+//! ideal IMU reading derived from it ([`IdealImu`]).
 //!
 //! A run today has one vehicle, `vehicle`, whose columns are log.csv's. The
 //! formats take a list of tracks (one namespace each: a ULog `multi_id`, an
@@ -228,7 +228,7 @@ pub fn micros(t: f64) -> u64 {
 /// ([`Plant::derivative`] with the logged wind and the scenario's
 /// disturbances at that time): what the simulator's accelerometer measures
 /// before its noise and bias (`sensors::Accelerometer`).
-pub struct Imu {
+pub struct IdealImu {
     plant: Plant,
     gravity: f64,
     disturbances: Vec<Disturbance>,
@@ -248,7 +248,7 @@ pub struct ImuReading {
     pub angular_acceleration_b: Vector3<f64>,
 }
 
-impl Imu {
+impl IdealImu {
     /// The IMU of `scenario`'s vehicle in its world.
     #[must_use]
     pub fn new(scenario: &Scenario) -> Self {
@@ -324,7 +324,7 @@ mod tests {
                 }
             });
         let row = cols.read(&first.unwrap());
-        let imu = Imu::new(&s).read(&row);
+        let imu = IdealImu::new(&s).read(&row);
         let g = s.simulation().environment().gravity();
         assert!(imu.acceleration_i.norm() < 1e-9, "{}", imu.acceleration_i);
         assert!((imu.specific_force_b - Vector3::new(0.0, 0.0, g)).norm() < 1e-9);

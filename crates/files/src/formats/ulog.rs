@@ -273,7 +273,7 @@ impl Layout {
 
 /// A value for a field.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
+pub enum FieldValue {
     /// Any float or integer field: converted to the field's type (floats
     /// rounded to the nearest `float`, a NaN written as the quiet NaN, integers
     /// rounded and saturated; a bool is `x != 0`).
@@ -291,21 +291,21 @@ pub struct Record {
 impl Record {
     /// Sets element `index` of the field at `slot` (0 for a plain field);
     /// an index past the array is ignored.
-    pub fn set_at(&mut self, slot: Slot, index: usize, value: Value) {
+    pub fn set_at(&mut self, slot: Slot, index: usize, value: FieldValue) {
         if index >= slot.len {
             return;
         }
         let at = slot.offset + index * slot.scalar.size();
         let out = &mut self.bytes[at..at + slot.scalar.size()];
         let x = match value {
-            Value::U64(v) => {
+            FieldValue::U64(v) => {
                 match slot.scalar {
                     Scalar::U64 | Scalar::I64 => out.copy_from_slice(&v.to_le_bytes()),
-                    _ => self.set_at(slot, index, Value::Number(v as f64)),
+                    _ => self.set_at(slot, index, FieldValue::Number(v as f64)),
                 }
                 return;
             }
-            Value::Number(x) => x,
+            FieldValue::Number(x) => x,
         };
         // `as` saturates and sends NaN to 0 for the integer types.
         let r = x.round();
@@ -331,14 +331,14 @@ impl Record {
     }
 
     /// Sets the field at `slot` (its first element for an array).
-    pub fn set(&mut self, slot: Slot, value: Value) {
+    pub fn set(&mut self, slot: Slot, value: FieldValue) {
         self.set_at(slot, 0, value);
     }
 
     /// Sets the elements of the array at `slot` from `values`.
     pub fn set_all(&mut self, slot: Slot, values: &[f64]) {
         for (i, v) in values.iter().enumerate() {
-            self.set_at(slot, i, Value::Number(*v));
+            self.set_at(slot, i, FieldValue::Number(*v));
         }
     }
 
@@ -363,15 +363,15 @@ fn too_long(what: &str, len: usize) -> io::Error {
 /// Writes ULog messages, in order, into any writer.
 ///
 /// ```
-/// use quatcopter_files::formats::ulog::{Layout, UlogWriter, Value};
+/// use quatcopter_files::formats::ulog::{Layout, UlogWriter, FieldValue};
 /// let layout = Layout::new("t", &[("uint64", "timestamp"), ("float32", "x")]).unwrap();
 /// let mut w = UlogWriter::new(Vec::new(), 0).unwrap();
 /// w.info("sys_name", "quatcopter").unwrap();
 /// w.format(&layout).unwrap();
 /// w.add_logged(0, 0, "t").unwrap();
 /// let mut r = layout.record();
-/// r.set(layout.slot("timestamp").unwrap(), Value::U64(10));
-/// r.set(layout.slot("x").unwrap(), Value::Number(1.5));
+/// r.set(layout.slot("timestamp").unwrap(), FieldValue::U64(10));
+/// r.set(layout.slot("x").unwrap(), FieldValue::Number(1.5));
 /// w.data(0, &r).unwrap();
 /// let bytes = w.finish().unwrap();
 /// assert_eq!(&bytes[..8], b"ULog\x01\x12\x35\x01");
@@ -593,11 +593,11 @@ mod tests {
         )
         .unwrap();
         let mut r = l.record();
-        r.set(l.slot("timestamp").unwrap(), Value::U64(u64::MAX));
-        r.set(l.slot("f").unwrap(), Value::Number(f64::from(-0.0f32)));
-        r.set(l.slot("u").unwrap(), Value::Number(300.0));
-        r.set(l.slot("b").unwrap(), Value::Number(2.0));
-        r.set(l.slot("i").unwrap(), Value::Number(-7.6));
+        r.set(l.slot("timestamp").unwrap(), FieldValue::U64(u64::MAX));
+        r.set(l.slot("f").unwrap(), FieldValue::Number(f64::from(-0.0f32)));
+        r.set(l.slot("u").unwrap(), FieldValue::Number(300.0));
+        r.set(l.slot("b").unwrap(), FieldValue::Number(2.0));
+        r.set(l.slot("i").unwrap(), FieldValue::Number(-7.6));
         r.set_all(l.slot("v").unwrap(), &[1.0, f64::NAN, 3.0, 4.0]);
         let b = r.bytes();
         assert_eq!(&b[0..8], &u64::MAX.to_le_bytes());

@@ -15,7 +15,7 @@ use mavlink::error::MessageReadError;
 use mavlink::{MavHeader, MavlinkReader};
 use quatcopter_core::environment::geodetic::Origin;
 use quatcopter_core::environment::geodetic::to_e7;
-use quatcopter_mavlink::{Config, Endpoint, Vehicle};
+use quatcopter_mavlink::{Endpoint, MavlinkVehicle, VehicleConfig};
 use quatcopter_world::{Engine, Options, Pacing, World as Session};
 
 /// The vehicle's system id in the tests.
@@ -28,7 +28,7 @@ pub fn origin() -> Origin {
 
 /// A session, its engine and the vehicle on `udpin://127.0.0.1:0`.
 pub struct Rig {
-    pub vehicle: Vehicle,
+    pub vehicle: MavlinkVehicle,
     pub engine: Engine,
     pub addr: SocketAddr,
 }
@@ -51,9 +51,9 @@ pub fn rig_on(session: Session, pacing: Pacing, endpoints: Vec<Endpoint>) -> Rig
         },
     )
     .unwrap();
-    let vehicle = Vehicle::start(
+    let vehicle = MavlinkVehicle::start(
         engine.handle(),
-        Config {
+        VehicleConfig {
             endpoints,
             system_id: SYSTEM,
             component_id: 1,

@@ -24,7 +24,7 @@ mod params;
 use std::collections::BTreeMap;
 
 use quatcopter_core::environment::Environment;
-use quatcopter_core::scheme::{Block, BlockSpec, Endpoint, Place, Scheme, SchemeSpec, Wire};
+use quatcopter_core::scheme::{Block, BlockSpec, Place, Scheme, SchemeSpec, Wire, WireEnd};
 use quatcopter_core::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
 
@@ -82,8 +82,8 @@ pub struct RawWire {
 
 const PREFIX: &str = "controller.scheme";
 
-fn endpoint(cx: &Ctx<'_>, key: &str, s: &str) -> Result<Endpoint, ScenarioError> {
-    Endpoint::parse(s).ok_or_else(|| {
+fn endpoint(cx: &Ctx<'_>, key: &str, s: &str) -> Result<WireEnd, ScenarioError> {
+    WireEnd::parse(s).ok_or_else(|| {
         cx.error(
             key,
             format!("expected \"block.port\" (e.g. \"sensor.position\"), got \"{s}\""),
@@ -158,7 +158,7 @@ pub(crate) fn build(
             let k = format!("{key}.inputs.{port}");
             spec.wires.push(Wire {
                 from: endpoint(keys, &k, from)?,
-                to: Endpoint {
+                to: WireEnd {
                     block: b.name.clone(),
                     port: port.clone(),
                 },
@@ -183,7 +183,7 @@ pub(crate) fn build(
         let k = format!("{PREFIX}.output.{port}");
         spec.wires.push(Wire {
             from: endpoint(keys, &k, from)?,
-            to: Endpoint {
+            to: WireEnd {
                 block: "output".into(),
                 port: port.clone(),
             },
