@@ -26,6 +26,10 @@ if [ "${#names[@]}" -lt 1 ]; then
   echo "error: no built-in scenarios listed" >&2
   exit 1
 fi
+# The folder is this test's own: emptied, so a second run finds no
+# screenshot of the first where a run folder goes.
+rm -rf "$out"
+mkdir -p "$out"
 for name in "${names[@]}"; do
   # A run that diverges or crashes still writes its replay (exit 3 or 4).
   "$bin" run "$name" --out "$out/$name" --quiet || { s=$?; [ "$s" -eq 3 ] || [ "$s" -eq 4 ] || exit "$s"; }
