@@ -114,6 +114,13 @@ fn killed_parent_takes_the_firmware_with_it() {
             "firmware {pid} orphaned after {name}"
         );
         println!("[process] parent killed by {name} ({status}): its firmware {pid} gone");
+        // Its leader thread shows as a zombie while its other threads still
+        // exit; the ports are free once the last one has.
+        let end = Instant::now() + Duration::from_secs(3);
+        while check_ports().is_err() && Instant::now() < end {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        check_ports().unwrap_or_else(|e| panic!("firmware {pid} gone but its ports held: {e}"));
         // Its folder stays (no destructor ran) until the next start sweeps it.
         let next = Sitl::start(&firmware(), SitlOptions::default()).expect("starts again");
         assert!(!Path::new(&dir).exists(), "stale folder {dir} not swept");
