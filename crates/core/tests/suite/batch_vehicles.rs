@@ -201,8 +201,8 @@ fn curves_batteries_and_failures_fly_in_the_batch_as_alone() {
     assert!(matches!(batch.status(5), Status::BatteryEmpty { .. }));
     // The stopped motor lost the vehicle: 3 s after the stop it has fallen
     // tens of metres, tumbling (this test has no ground, and the run's
-    // divergence check did not fire in that time: see the closing note of
-    // 2026-12-22), while every healthy vehicle holds within centimetres.
+    // divergence check does not fire within that time), while every
+    // healthy vehicle holds within centimetres.
     let (start, end) = (runs[4].0[0], *runs[4].0.last().unwrap());
     assert!(
         start.position_i.z - end.position_i.z > 20.0 && end.rates_b.norm() > 10.0,
